@@ -1,0 +1,665 @@
+//! The only home of `unsafe` FFI: safe, owning wrappers around MuJoCo's `mjModel` and `mjData`.
+//!
+//! * [`Model`] owns an `mjModel`, is immutable once shared (`Send + Sync`), and is loaded from a
+//!   file or from in-memory XML buffers (a virtual file system, so `<include>` works in memory).
+//! * [`Data`] owns an `mjData`, shares its model through an `Arc`, and belongs to one thread.
+//! * Every call that can reach `mju_error` runs under [`guard`]: our log handler turns a MuJoCo
+//!   error into a Rust unwind that is caught at the FFI boundary and returned as [`Error::Mujoco`].
+//!   MuJoCo never prints, never writes `MUJOCO_LOG.TXT`, never calls `exit`.
+//! * [`Data::step`] checks the warning counters and the state after every step, so a diverged
+//!   simulation is an [`Error::Diverged`] with its reason; auto-reset is disabled on every model.
+
+#[allow(
+    non_camel_case_types,
+    non_snake_case,
+    non_upper_case_globals,
+    dead_code,
+    unused_imports,
+    unsafe_op_in_unsafe_fn,
+    clippy::all
+)]
+mod bindings;
+
+use std::ffi::{CStr, CString, c_char, c_int};
+use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
+use std::path::Path;
+use std::ptr::NonNull;
+use std::sync::{Arc, Once};
+
+use bindings as ffi;
+
+/// The MuJoCo version the committed bindings were generated from (`mjVERSION_HEADER`).
+pub const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
+
+/// Errors from the physics layer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// MuJoCo rejected a model; carries MuJoCo's own message.
+    #[error("MuJoCo could not load {source_name}: {message}")]
+    Load { source_name: String, message: String },
+    /// MuJoCo raised an error (`mju_error`) during a call; the `Data` was reset.
+    #[error("MuJoCo error: {0}")]
+    Mujoco(String),
+    /// The simulation became unstable; never silently reset.
+    #[error("simulation diverged at t = {time:.4} s: {reason}")]
+    Diverged { time: f64, reason: String },
+    /// The library loaded at run time is not the one the bindings were made for.
+    #[error("MuJoCo library version {library} does not match header version {header}")]
+    Version { library: i32, header: i32 },
+    /// A name looked up in the model does not exist.
+    #[error("the model has no {kind} named '{name}'")]
+    MissingName { kind: &'static str, name: String },
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// The unwind payload our log handler raises for `mju_error`.
+struct MujocoPanic(String);
+
+static INIT: Once = Once::new();
+
+/// Installs the log handler (once per process) and checks the library version.
+pub fn init() -> Result<()> {
+    INIT.call_once(|| unsafe {
+        let mut config = ffi::mju_getLogConfig();
+        config.logto_console = false;
+        config.logto_file = false;
+        ffi::mju_setLogConfig(config);
+        ffi::mju_setLogHandler(Some(log_handler));
+    });
+    let library = unsafe { ffi::mj_version() };
+    if library != HEADER_VERSION {
+        return Err(Error::Version { library, header: HEADER_VERSION });
+    }
+    Ok(())
+}
+
+/// Version string of the loaded library, e.g. "3.17.0".
+pub fn version_string() -> String {
+    unsafe { CStr::from_ptr(ffi::mj_versionString()) }.to_string_lossy().into_owned()
+}
+
+/// Errors unwind back to the [`guard`] around the FFI call; warnings go to the `log` facade.
+/// `resume_unwind` skips the panic hook, so a caught MuJoCo error prints nothing.
+unsafe extern "C-unwind" fn log_handler(message: *const ffi::mjLogMessage) {
+    let message = unsafe { &*message };
+    let subject = unsafe { CStr::from_ptr(message.subject.as_ptr()) }.to_string_lossy().into_owned();
+    match message.level as u32 {
+        ffi::mjLOG_ERROR => resume_unwind(Box::new(MujocoPanic(subject))),
+        ffi::mjLOG_WARNING => log::warn!(target: "mujoco", "{subject}"),
+        _ => log::debug!(target: "mujoco", "{subject}"),
+    }
+}
+
+/// Runs an FFI call, turning a MuJoCo error raised inside it into `Err`. Real Rust panics pass.
+fn guard<T>(call: impl FnOnce() -> T) -> Result<T> {
+    match catch_unwind(AssertUnwindSafe(call)) {
+        Ok(value) => Ok(value),
+        Err(payload) => match payload.downcast::<MujocoPanic>() {
+            Ok(error) => Err(Error::Mujoco(error.0)),
+            Err(other) => resume_unwind(other),
+        },
+    }
+}
+
+/// MuJoCo object kinds we look up by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ObjType {
+    Body,
+    Joint,
+    Geom,
+    Actuator,
+    Site,
+}
+
+impl ObjType {
+    fn raw(self) -> c_int {
+        (match self {
+            ObjType::Body => ffi::mjOBJ_BODY,
+            ObjType::Joint => ffi::mjOBJ_JOINT,
+            ObjType::Geom => ffi::mjOBJ_GEOM,
+            ObjType::Actuator => ffi::mjOBJ_ACTUATOR,
+            ObjType::Site => ffi::mjOBJ_SITE,
+        }) as c_int
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            ObjType::Body => "body",
+            ObjType::Joint => "joint",
+            ObjType::Geom => "geom",
+            ObjType::Actuator => "actuator",
+            ObjType::Site => "site",
+        }
+    }
+}
+
+/// Geometric primitive types, as far as our models and logs use them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeomShape {
+    Plane,
+    Sphere,
+    Capsule,
+    Ellipsoid,
+    Cylinder,
+    Box,
+    Other,
+}
+
+/// An owned, compiled MuJoCo model. Immutable once shared; auto-reset is always disabled.
+pub struct Model {
+    ptr: NonNull<ffi::mjModel>,
+}
+
+// SAFETY: an mjModel is plain data; MuJoCo only reads it during simulation, and our API only
+// mutates it through `&mut self`.
+unsafe impl Send for Model {}
+unsafe impl Sync for Model {}
+
+impl Drop for Model {
+    fn drop(&mut self) {
+        unsafe { ffi::mj_deleteModel(self.ptr.as_ptr()) }
+    }
+}
+
+const ERROR_BUFFER: usize = 1024;
+
+impl Model {
+    /// Loads an MJCF (or URDF) file from disk.
+    pub fn from_file(path: &Path) -> Result<Model> {
+        init()?;
+        let source_name = path.display().to_string();
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| Error::Load {
+            source_name: source_name.clone(),
+            message: "path contains a NUL byte".into(),
+        })?;
+        let mut error = [0 as c_char; ERROR_BUFFER];
+        let raw = guard(|| unsafe {
+            ffi::mj_loadXML(c_path.as_ptr(), std::ptr::null(), error.as_mut_ptr(), ERROR_BUFFER as c_int)
+        });
+        Self::finish_load(raw, &error, source_name)
+    }
+
+    /// Loads a model from in-memory files: `files[main]` is the top-level MJCF, the others are
+    /// reachable from it by `<include file="name"/>`.
+    pub fn from_buffers(main: &str, files: &[(&str, &[u8])]) -> Result<Model> {
+        init()?;
+        let load_error = |message: String| Error::Load { source_name: main.to_owned(), message };
+        let mut error = [0 as c_char; ERROR_BUFFER];
+        let mut vfs = Box::new(std::mem::MaybeUninit::<ffi::mjVFS>::uninit());
+        unsafe { ffi::mj_defaultVFS(vfs.as_mut_ptr()) };
+        // SAFETY: initialised by mj_defaultVFS; freed by mj_deleteVFS below on every path.
+        let vfs = unsafe { vfs.assume_init_mut() };
+        let result = (|| {
+            for (name, bytes) in files {
+                let c_name = CString::new(*name).map_err(|_| load_error(format!("bad file name {name:?}")))?;
+                let rc = guard(|| unsafe {
+                    ffi::mj_addBufferVFS(vfs, c_name.as_ptr(), bytes.as_ptr().cast(), bytes.len() as c_int)
+                })?;
+                if rc != 0 {
+                    return Err(load_error(format!("could not add {name} to the virtual file system ({rc})")));
+                }
+            }
+            let c_main = CString::new(main).map_err(|_| load_error("bad file name".into()))?;
+            let raw = guard(|| unsafe {
+                ffi::mj_loadXML(c_main.as_ptr(), &*vfs, error.as_mut_ptr(), ERROR_BUFFER as c_int)
+            });
+            Self::finish_load(raw, &error, main.to_owned())
+        })();
+        unsafe { ffi::mj_deleteVFS(vfs) };
+        result
+    }
+
+    /// Loads a model from a single XML string.
+    pub fn from_xml_str(xml: &str) -> Result<Model> {
+        Self::from_buffers("model.xml", &[("model.xml", xml.as_bytes())])
+    }
+
+    fn finish_load(raw: Result<*mut ffi::mjModel>, error: &[c_char], source_name: String) -> Result<Model> {
+        let raw = raw.map_err(|e| Error::Load { source_name: source_name.clone(), message: e.to_string() })?;
+        match NonNull::new(raw) {
+            Some(ptr) => {
+                let mut model = Model { ptr };
+                model.raw_mut().opt.disableflags |= ffi::mjDSBL_AUTORESET as c_int;
+                Ok(model)
+            }
+            None => {
+                let message = unsafe { CStr::from_ptr(error.as_ptr()) }.to_string_lossy().trim().to_owned();
+                Err(Error::Load { source_name, message })
+            }
+        }
+    }
+
+    fn raw(&self) -> &ffi::mjModel {
+        unsafe { self.ptr.as_ref() }
+    }
+
+    fn raw_mut(&mut self) -> &mut ffi::mjModel {
+        unsafe { self.ptr.as_mut() }
+    }
+
+    pub fn nq(&self) -> usize {
+        self.raw().nq as usize
+    }
+    pub fn nv(&self) -> usize {
+        self.raw().nv as usize
+    }
+    pub fn nu(&self) -> usize {
+        self.raw().nu as usize
+    }
+    pub fn nbody(&self) -> usize {
+        self.raw().nbody as usize
+    }
+    pub fn ngeom(&self) -> usize {
+        self.raw().ngeom as usize
+    }
+    pub fn njnt(&self) -> usize {
+        self.raw().njnt as usize
+    }
+
+    pub fn timestep(&self) -> f64 {
+        self.raw().opt.timestep
+    }
+    /// Changes the integration timestep (only before the model is shared).
+    pub fn set_timestep(&mut self, dt: f64) {
+        self.raw_mut().opt.timestep = dt;
+    }
+    pub fn gravity(&self) -> [f64; 3] {
+        self.raw().opt.gravity
+    }
+    /// Scales every geom's sliding friction coefficient (sensitivity studies).
+    pub fn scale_friction(&mut self, factor: f64) {
+        let n = self.ngeom();
+        let friction = unsafe { std::slice::from_raw_parts_mut(self.raw_mut().geom_friction, 3 * n) };
+        for g in 0..n {
+            friction[3 * g] *= factor;
+        }
+    }
+
+    /// Id of a named object, or `MissingName`.
+    pub fn id(&self, kind: ObjType, name: &str) -> Result<usize> {
+        let missing = || Error::MissingName { kind: kind.label(), name: name.to_owned() };
+        let c_name = CString::new(name).map_err(|_| missing())?;
+        let id = unsafe { ffi::mj_name2id(self.ptr.as_ptr(), kind.raw(), c_name.as_ptr()) };
+        usize::try_from(id).map_err(|_| missing())
+    }
+
+    /// Name of an object, empty if unnamed.
+    pub fn name(&self, kind: ObjType, id: usize) -> String {
+        let ptr = unsafe { ffi::mj_id2name(self.ptr.as_ptr(), kind.raw(), id as c_int) };
+        if ptr.is_null() { String::new() } else { unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned() }
+    }
+
+    fn slice<T>(&self, ptr: *const T, len: usize) -> &[T] {
+        if len == 0 { &[] } else { unsafe { std::slice::from_raw_parts(ptr, len) } }
+    }
+
+    pub fn body_mass(&self) -> &[f64] {
+        self.slice(self.raw().body_mass, self.nbody())
+    }
+    /// Inertia diagonal per body, in the body's principal frame.
+    pub fn body_inertia(&self) -> &[[f64; 3]] {
+        self.slice(self.raw().body_inertia.cast(), self.nbody())
+    }
+    pub fn body_parent(&self) -> &[c_int] {
+        self.slice(self.raw().body_parentid, self.nbody())
+    }
+    pub fn geom_shape(&self, geom: usize) -> GeomShape {
+        match self.slice(self.raw().geom_type, self.ngeom())[geom] as u32 {
+            ffi::mjGEOM_PLANE => GeomShape::Plane,
+            ffi::mjGEOM_SPHERE => GeomShape::Sphere,
+            ffi::mjGEOM_CAPSULE => GeomShape::Capsule,
+            ffi::mjGEOM_ELLIPSOID => GeomShape::Ellipsoid,
+            ffi::mjGEOM_CYLINDER => GeomShape::Cylinder,
+            ffi::mjGEOM_BOX => GeomShape::Box,
+            _ => GeomShape::Other,
+        }
+    }
+    pub fn geom_size(&self) -> &[[f64; 3]] {
+        self.slice(self.raw().geom_size.cast(), self.ngeom())
+    }
+    pub fn geom_body(&self) -> &[c_int] {
+        self.slice(self.raw().geom_bodyid, self.ngeom())
+    }
+    pub fn geom_pos(&self) -> &[[f64; 3]] {
+        self.slice(self.raw().geom_pos.cast(), self.ngeom())
+    }
+    pub fn geom_quat(&self) -> &[[f64; 4]] {
+        self.slice(self.raw().geom_quat.cast(), self.ngeom())
+    }
+    pub fn geom_rgba(&self) -> &[[f32; 4]] {
+        self.slice(self.raw().geom_rgba.cast(), self.ngeom())
+    }
+    /// Address in qpos of each joint's first coordinate.
+    pub fn jnt_qposadr(&self) -> &[c_int] {
+        self.slice(self.raw().jnt_qposadr, self.njnt())
+    }
+    pub fn jnt_dofadr(&self) -> &[c_int] {
+        self.slice(self.raw().jnt_dofadr, self.njnt())
+    }
+    pub fn jnt_range(&self) -> &[[f64; 2]] {
+        self.slice(self.raw().jnt_range.cast(), self.njnt())
+    }
+    /// The joint each actuator drives (our actuators are all joint transmissions).
+    pub fn actuator_joint(&self, actuator: usize) -> usize {
+        let trn: &[[c_int; 2]] = self.slice(self.raw().actuator_trnid.cast(), self.nu());
+        trn[actuator][0] as usize
+    }
+    pub fn actuator_ctrlrange(&self) -> &[[f64; 2]] {
+        self.slice(self.raw().actuator_ctrlrange.cast(), self.nu())
+    }
+
+    /// Number of values in a full integration-state snapshot.
+    pub fn state_size(&self) -> usize {
+        unsafe { ffi::mj_stateSize(self.ptr.as_ptr(), SNAPSHOT_SIG as c_int) as usize }
+    }
+}
+
+/// Everything `mj_step` depends on, warm-start included, so restore + replay is bitwise exact.
+const SNAPSHOT_SIG: u32 = ffi::mjSTATE_INTEGRATION;
+
+/// A snapshot of a simulation's integration state (`mj_getState`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    values: Vec<f64>,
+}
+
+impl Snapshot {
+    pub fn as_slice(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+/// Warning kinds that mean the simulation can no longer be trusted.
+const FATAL_WARNINGS: [(u32, &str); 5] = [
+    (ffi::mjWARN_BADQPOS, "bad number in qpos"),
+    (ffi::mjWARN_BADQVEL, "bad number in qvel"),
+    (ffi::mjWARN_BADQACC, "bad number in qacc"),
+    (ffi::mjWARN_CONTACTFULL, "contact buffer full"),
+    (ffi::mjWARN_CNSTRFULL, "constraint buffer full"),
+];
+
+/// One contact between two geoms.
+#[derive(Debug, Clone, Copy)]
+pub struct Contact {
+    pub geom: [usize; 2],
+    pub dist: f64,
+    pub pos: [f64; 3],
+}
+
+/// An owned `mjData` for one thread, sharing its [`Model`].
+pub struct Data {
+    model: Arc<Model>,
+    ptr: NonNull<ffi::mjData>,
+    warnings_seen: [c_int; FATAL_WARNINGS.len()],
+}
+
+// SAFETY: an mjData may move between threads; it is never used by two at once (`&mut self`).
+unsafe impl Send for Data {}
+
+impl Drop for Data {
+    fn drop(&mut self) {
+        unsafe { ffi::mj_deleteData(self.ptr.as_ptr()) }
+    }
+}
+
+impl Data {
+    /// Allocates simulation data for `model`, at the model's reference configuration.
+    pub fn new(model: Arc<Model>) -> Result<Data> {
+        init()?;
+        let raw = guard(|| unsafe { ffi::mj_makeData(model.ptr.as_ptr()) })?;
+        let ptr = NonNull::new(raw).ok_or_else(|| Error::Mujoco("mj_makeData returned no data".into()))?;
+        let mut data = Data { model, ptr, warnings_seen: [0; FATAL_WARNINGS.len()] };
+        data.forward()?;
+        Ok(data)
+    }
+
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    fn raw(&self) -> &ffi::mjData {
+        unsafe { self.ptr.as_ref() }
+    }
+
+    /// Resets to the reference configuration and clears warnings (also after a MuJoCo error,
+    /// which leaves the data's stack in use).
+    pub fn reset(&mut self) -> Result<()> {
+        let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+        guard(|| unsafe { ffi::mj_resetData(m, d) })?;
+        self.warnings_seen = [0; FATAL_WARNINGS.len()];
+        Ok(())
+    }
+
+    /// A MuJoCo error leaves the data unusable: reset it, then report the error.
+    fn recover<T>(&mut self, result: Result<T>) -> Result<T> {
+        if result.is_err() {
+            let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+            let _ = guard(|| unsafe { ffi::mj_resetData(m, d) });
+            self.warnings_seen = [0; FATAL_WARNINGS.len()];
+        }
+        result
+    }
+
+    /// One physics step, then the divergence checks.
+    pub fn step(&mut self) -> Result<()> {
+        let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+        let result = guard(|| unsafe { ffi::mj_step(m, d) });
+        self.recover(result)?;
+        self.check_divergence()
+    }
+
+    /// Steps without our checks: the baseline the wrapper is benchmarked against.
+    pub fn step_unchecked(&mut self) -> Result<()> {
+        let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+        let result = guard(|| unsafe { ffi::mj_step(m, d) });
+        self.recover(result)
+    }
+
+    /// Recomputes derived quantities (positions, contacts, ...) without advancing time.
+    pub fn forward(&mut self) -> Result<()> {
+        let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+        let result = guard(|| unsafe { ffi::mj_forward(m, d) });
+        self.recover(result)
+    }
+
+    fn check_divergence(&mut self) -> Result<()> {
+        let time = self.time();
+        for (i, (kind, reason)) in FATAL_WARNINGS.iter().enumerate() {
+            let count = self.raw().warning[*kind as usize].number;
+            if count != self.warnings_seen[i] {
+                self.warnings_seen[i] = count;
+                return Err(Error::Diverged { time, reason: (*reason).to_owned() });
+            }
+        }
+        let finite = self.qpos().iter().chain(self.qvel()).all(|v| v.is_finite());
+        if !finite {
+            return Err(Error::Diverged { time: self.time(), reason: "non-finite state".into() });
+        }
+        Ok(())
+    }
+
+    /// Writes the integration state into `snapshot` (allocation-free after the first call).
+    pub fn snapshot_into(&self, snapshot: &mut Snapshot) {
+        snapshot.values.resize(self.model.state_size(), 0.0);
+        unsafe {
+            ffi::mj_getState(self.model.ptr.as_ptr(), self.ptr.as_ptr(), snapshot.values.as_mut_ptr(), SNAPSHOT_SIG as c_int)
+        }
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        let mut snapshot = Snapshot { values: Vec::new() };
+        self.snapshot_into(&mut snapshot);
+        snapshot
+    }
+
+    /// Restores a snapshot taken from data of the same model.
+    pub fn restore(&mut self, snapshot: &Snapshot) -> Result<()> {
+        assert_eq!(snapshot.values.len(), self.model.state_size(), "snapshot from another model");
+        let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+        let result = guard(|| unsafe { ffi::mj_setState(m, d, snapshot.values.as_ptr(), SNAPSHOT_SIG as c_int) });
+        self.recover(result)
+    }
+
+    fn slice(&self, ptr: *const f64, len: usize) -> &[f64] {
+        if len == 0 { &[] } else { unsafe { std::slice::from_raw_parts(ptr, len) } }
+    }
+
+    fn slice_mut(&mut self, ptr: *mut f64, len: usize) -> &mut [f64] {
+        if len == 0 { &mut [] } else { unsafe { std::slice::from_raw_parts_mut(ptr, len) } }
+    }
+
+    pub fn time(&self) -> f64 {
+        self.raw().time
+    }
+    pub fn qpos(&self) -> &[f64] {
+        self.slice(self.raw().qpos, self.model.nq())
+    }
+    pub fn qpos_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.raw().qpos, self.model.nq());
+        self.slice_mut(p, n)
+    }
+    pub fn qvel(&self) -> &[f64] {
+        self.slice(self.raw().qvel, self.model.nv())
+    }
+    pub fn qvel_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.raw().qvel, self.model.nv());
+        self.slice_mut(p, n)
+    }
+    pub fn ctrl(&self) -> &[f64] {
+        self.slice(self.raw().ctrl, self.model.nu())
+    }
+    pub fn ctrl_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.raw().ctrl, self.model.nu());
+        self.slice_mut(p, n)
+    }
+    /// Cartesian force and torque applied to each body's COM, 6 values per body.
+    pub fn xfrc_applied_mut(&mut self) -> &mut [[f64; 6]] {
+        let (p, n) = (self.raw().xfrc_applied, self.model.nbody());
+        let flat = self.slice_mut(p, 6 * n);
+        unsafe { std::slice::from_raw_parts_mut(flat.as_mut_ptr().cast(), n) }
+    }
+    pub fn xpos(&self) -> &[[f64; 3]] {
+        self.vec3(self.raw().xpos, self.model.nbody())
+    }
+    /// Body orientations as unit quaternions (w, x, y, z).
+    pub fn xquat(&self) -> &[[f64; 4]] {
+        let n = self.model.nbody();
+        let flat = self.slice(self.raw().xquat, 4 * n);
+        unsafe { std::slice::from_raw_parts(flat.as_ptr().cast(), n) }
+    }
+    /// Body orientations as row-major 3×3 matrices.
+    pub fn xmat(&self) -> &[[f64; 9]] {
+        let n = self.model.nbody();
+        let flat = self.slice(self.raw().xmat, 9 * n);
+        unsafe { std::slice::from_raw_parts(flat.as_ptr().cast(), n) }
+    }
+    /// Centre of mass of each body's subtree (entry 0: the whole model).
+    pub fn subtree_com(&self) -> &[[f64; 3]] {
+        self.vec3(self.raw().subtree_com, self.model.nbody())
+    }
+    pub fn xipos(&self) -> &[[f64; 3]] {
+        self.vec3(self.raw().xipos, self.model.nbody())
+    }
+    pub fn geom_xpos(&self) -> &[[f64; 3]] {
+        self.vec3(self.raw().geom_xpos, self.model.ngeom())
+    }
+
+    fn vec3(&self, ptr: *const f64, n: usize) -> &[[f64; 3]] {
+        let flat = self.slice(ptr, 3 * n);
+        unsafe { std::slice::from_raw_parts(flat.as_ptr().cast(), n) }
+    }
+
+    /// The active contacts, as of the last step or forward.
+    pub fn contacts(&self) -> impl Iterator<Item = Contact> + '_ {
+        let raw = self.raw();
+        let n = raw.ncon.max(0) as usize;
+        let all: &[ffi::mjContact] =
+            if n == 0 { &[] } else { unsafe { std::slice::from_raw_parts(raw.contact, n) } };
+        all.iter().map(|c| Contact { geom: [c.geom[0] as usize, c.geom[1] as usize], dist: c.dist, pos: c.pos })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_matches_headers() {
+        init().unwrap();
+        assert_eq!(version_string(), "3.17.0");
+    }
+
+    #[test]
+    fn error_in_one_data_leaves_others_running() {
+        // A tiny arena: MuJoCo raises mju_error once the contacts no longer fit.
+        let tiny = Arc::new(
+            Model::from_xml_str(
+                r#"<mujoco><size memory="2K"/><worldbody><geom type="plane" size="1 1 .1"/>
+                   <body pos="0 0 .05"><freejoint/><geom type="box" size=".1 .1 .1"/></body>
+                   </worldbody></mujoco>"#,
+            )
+            .unwrap(),
+        );
+        let healthy = Arc::new(Model::from_xml_str(BALL).unwrap());
+        let mut ok = Data::new(healthy).unwrap();
+        for _ in 0..3 {
+            let err = Data::new(tiny.clone()).and_then(|mut d| (0..10).try_for_each(|_| d.step()));
+            assert!(matches!(err, Err(Error::Mujoco(_))), "{err:?}");
+            ok.step().unwrap();
+        }
+        assert!(ok.time() > 0.0);
+        assert!(!Path::new("MUJOCO_LOG.TXT").exists());
+    }
+
+    const BALL: &str = r#"<mujoco><worldbody><geom type="plane" size="1 1 .1"/>
+        <body pos="0 0 .3"><freejoint/><geom type="sphere" size=".05"/></body></worldbody></mujoco>"#;
+
+    #[test]
+    fn huge_timestep_diverges() {
+        let mut model = Model::from_xml_str(
+            r#"<mujoco><worldbody><body><joint type="hinge" stiffness="1e6"/>
+               <geom type="capsule" fromto="0 0 0 .1 0 0" size=".01"/></body></worldbody></mujoco>"#,
+        )
+        .unwrap();
+        model.set_timestep(10.0);
+        let mut data = Data::new(Arc::new(model)).unwrap();
+        data.qpos_mut()[0] = 1.0;
+        let result = (0..1000).try_for_each(|_| data.step());
+        assert!(matches!(result, Err(Error::Diverged { .. })), "{result:?}");
+    }
+
+    #[test]
+    fn malformed_xml_carries_mujoco_message() {
+        let Err(Error::Load { message, .. }) = Model::from_xml_str("<mujoco><worldbody><body>") else {
+            panic!("malformed XML loaded");
+        };
+        assert!(!message.is_empty());
+        let Err(Error::Load { message, .. }) = Model::from_file(Path::new("/nonexistent/robot.xml")) else {
+            panic!("missing file loaded");
+        };
+        assert!(message.to_lowercase().contains("file") || message.contains("nonexistent"), "{message}");
+    }
+
+    #[test]
+    fn snapshot_restore_replays_bitwise() {
+        let model = Arc::new(Model::from_xml_str(BALL).unwrap());
+        let mut data = Data::new(model).unwrap();
+        data.qvel_mut()[0] = 0.7;
+        for _ in 0..50 {
+            data.step().unwrap();
+        }
+        let snap = data.snapshot();
+        let run = |d: &mut Data| -> Vec<f64> {
+            (0..300).flat_map(|_| {
+                d.step().unwrap();
+                d.qpos().to_vec()
+            })
+            .collect()
+        };
+        let first = run(&mut data);
+        data.restore(&snap).unwrap();
+        let second = run(&mut data);
+        assert_eq!(first.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), second.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    }
+}
