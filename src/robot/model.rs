@@ -1,0 +1,216 @@
+//! Assembles a MiniDog6M variant (head × ground) from the shared MJCF and resolves the names the
+//! rest of the code relies on, so a missing joint or actuator is a load error, not a panic later.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::{Ground, Head, MOTORS, Motor};
+use crate::mujoco::{self, Model, ObjType};
+
+/// Errors while building a robot model.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error("cannot read MJCF file {path}: {source}")]
+    Read { path: PathBuf, source: std::io::Error },
+    #[error("{0}")]
+    Mujoco(#[from] mujoco::Error),
+    #[error("the MJCF ({origin}) is incomplete: it has no {kind} named '{name}', which MiniDog6M needs")]
+    Incomplete { origin: String, kind: &'static str, name: String },
+}
+
+/// The MJCF texts: the robot body file and one file per head.
+#[derive(Debug, Clone)]
+pub struct MjcfSource {
+    origin: String,
+    robot: String,
+    heads: [String; 3],
+}
+
+impl MjcfSource {
+    /// The models in this repository's `mjcf/`, compiled into the binary.
+    pub fn builtin() -> MjcfSource {
+        MjcfSource {
+            origin: "built-in mjcf/".into(),
+            robot: include_str!("../../mjcf/minidog6m.xml").into(),
+            heads: [
+                include_str!("../../mjcf/heads/original.xml").into(),
+                include_str!("../../mjcf/heads/vertical.xml").into(),
+                include_str!("../../mjcf/heads/round.xml").into(),
+            ],
+        }
+    }
+
+    /// Reads `minidog6m.xml` and `heads/<head>.xml` from a folder laid out like `mjcf/`.
+    pub fn from_dir(dir: &Path) -> Result<MjcfSource, ModelError> {
+        let read = |rel: &str| {
+            let path = dir.join(rel);
+            std::fs::read_to_string(&path).map_err(|source| ModelError::Read { path, source })
+        };
+        Ok(MjcfSource {
+            origin: dir.display().to_string(),
+            robot: read("minidog6m.xml")?,
+            heads: [read("heads/original.xml")?, read("heads/vertical.xml")?, read("heads/round.xml")?],
+        })
+    }
+
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    fn head(&self, head: Head) -> &str {
+        &self.heads[head as usize]
+    }
+}
+
+/// Physics settings a study may change (sensitivity, fault injection).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicsOverrides {
+    pub timestep: Option<f64>,
+    pub friction_scale: f64,
+}
+
+impl Default for PhysicsOverrides {
+    fn default() -> Self {
+        PhysicsOverrides { timestep: None, friction_scale: 1.0 }
+    }
+}
+
+/// Height of the hind body's origin above the ground when spawned standing.
+pub const SPAWN_HEIGHT: f64 = 0.135;
+
+/// A compiled MiniDog6M variant with the indices of everything we read or drive.
+pub struct RobotModel {
+    pub model: Arc<Model>,
+    pub head: Head,
+    pub ground: Ground,
+    /// Joint range of each motor, radians: its − and + positions.
+    pub range: [[f64; 2]; 6],
+    pub motor_qpos: [usize; 6],
+    pub motor_dof: [usize; 6],
+    pub actuator: [usize; 6],
+    pub body_hind: usize,
+    pub body_front: usize,
+    pub body_head: usize,
+    pub geom_ground: usize,
+    pub geom_feet: [usize; 4],
+    /// Every geom attached to the head body.
+    pub geom_head: Vec<usize>,
+    /// Length of the robot from hind body to the tip of the head along x, for speeds in
+    /// body lengths per second.
+    pub body_length: f64,
+}
+
+impl RobotModel {
+    pub fn load(source: &MjcfSource, head: Head, ground: Ground, overrides: PhysicsOverrides) -> Result<RobotModel, ModelError> {
+        let ground_xml = ground.mjcf();
+        let mut model = Model::from_buffers(
+            "minidog6m.xml",
+            &[
+                ("minidog6m.xml", source.robot.as_bytes()),
+                ("head.xml", source.head(head).as_bytes()),
+                ("ground.xml", ground_xml.as_bytes()),
+            ],
+        )
+        .map_err(|e| match e {
+            mujoco::Error::Load { message, .. } => mujoco::Error::Load {
+                source_name: format!("{} (head {head}, ground {ground})", source.origin),
+                message,
+            },
+            other => other,
+        })?;
+        if let Some(dt) = overrides.timestep {
+            model.set_timestep(dt);
+        }
+        if overrides.friction_scale != 1.0 {
+            model.scale_friction(overrides.friction_scale);
+        }
+        let id = |kind: ObjType, name: &str| {
+            model.id(kind, name).map_err(|_| ModelError::Incomplete {
+                origin: source.origin.clone(),
+                kind: match kind {
+                    ObjType::Body => "body",
+                    ObjType::Joint => "joint",
+                    ObjType::Geom => "geom",
+                    ObjType::Actuator => "actuator",
+                    ObjType::Site => "site",
+                },
+                name: name.to_owned(),
+            })
+        };
+        let mut range = [[0.0; 2]; 6];
+        let mut motor_qpos = [0; 6];
+        let mut motor_dof = [0; 6];
+        let mut actuator = [0; 6];
+        for motor in MOTORS {
+            let i = motor.index();
+            let joint = id(ObjType::Joint, motor.joint_name())?;
+            actuator[i] = id(ObjType::Actuator, motor.joint_name())?;
+            range[i] = model.jnt_range()[joint];
+            motor_qpos[i] = model.jnt_qposadr()[joint] as usize;
+            motor_dof[i] = model.jnt_dofadr()[joint] as usize;
+        }
+        let body_head = id(ObjType::Body, "head")?;
+        let geom_head: Vec<usize> = (0..model.ngeom()).filter(|&g| model.geom_body()[g] as usize == body_head).collect();
+        if geom_head.is_empty() {
+            return Err(ModelError::Incomplete { origin: source.origin.clone(), kind: "geom on body", name: "head".into() });
+        }
+        let feet = ["fl_foot", "fr_foot", "hl_foot", "hr_foot"];
+        let mut geom_feet = [0; 4];
+        for (slot, name) in geom_feet.iter_mut().zip(feet) {
+            *slot = id(ObjType::Geom, name)?;
+        }
+        let robot = RobotModel {
+            body_hind: id(ObjType::Body, "hind")?,
+            body_front: id(ObjType::Body, "front")?,
+            geom_ground: id(ObjType::Geom, "ground")?,
+            body_head,
+            geom_head,
+            geom_feet,
+            range,
+            motor_qpos,
+            motor_dof,
+            actuator,
+            head,
+            ground,
+            body_length: 0.0,
+            model: Arc::new(model),
+        };
+        let body_length = robot.measure_length()?;
+        Ok(RobotModel { body_length, ..robot })
+    }
+
+    /// Angle of a motor's −, 0 or + position.
+    pub fn position(&self, motor: Motor, level: i8) -> f64 {
+        let [lo, hi] = self.range[motor.index()];
+        match level.signum() {
+            -1 => lo,
+            1 => hi,
+            _ => 0.5 * (lo + hi),
+        }
+    }
+
+    /// Where the root body is placed when spawned standing: above the origin along the normal,
+    /// aligned with the slope.
+    pub fn spawn_pose(&self) -> (Vector3<f64>, UnitQuaternion<f64>) {
+        (self.ground.normal() * SPAWN_HEIGHT, self.ground.tilt())
+    }
+
+    /// Torso length (hind box's back to front box's front) at the reference pose.
+    fn measure_length(&self) -> Result<f64, ModelError> {
+        let data = mujoco::Data::new(self.model.clone())?;
+        let m = &self.model;
+        let torso = |name: &str| -> Result<(f64, f64), ModelError> {
+            let g = m.id(ObjType::Geom, name).map_err(|_| ModelError::Incomplete {
+                origin: "MJCF".into(),
+                kind: "geom",
+                name: name.to_owned(),
+            })?;
+            Ok((data.geom_xpos()[g][0], m.geom_size()[g][0]))
+        };
+        let (hind_x, hind_half) = torso("hind_torso")?;
+        let (front_x, front_half) = torso("front_torso")?;
+        Ok(front_x + front_half - (hind_x - hind_half))
+    }
+}
