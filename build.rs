@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const MUJOCO_VERSION: &str = "3.17.0";
-const WHEEL_FILE: &str = "mujoco-3.17.0-cp312-cp312-manylinux_2_27_x86_64.manylinux_2_28_x86_64.whl";
+const WHEEL_FILE: &str =
+    "mujoco-3.17.0-cp312-cp312-manylinux_2_27_x86_64.manylinux_2_28_x86_64.whl";
 const WHEEL_SHA256: &str = "42371356efe53a5f5f73ed03fcb967bdf04048017f80e2fca01e71a360e42da2";
 const LIB_SONAME: &str = "libmujoco.so.3.17.0";
 
@@ -27,7 +28,8 @@ fn main() {
     let root = match env::var_os("MUJOCO_DIR") {
         Some(dir) => {
             let dir = PathBuf::from(dir);
-            check_layout(&dir).unwrap_or_else(|e| fail(&format!("MUJOCO_DIR={}: {e}", dir.display())));
+            check_layout(&dir)
+                .unwrap_or_else(|e| fail(&format!("MUJOCO_DIR={}: {e}", dir.display())));
             dir
         }
         None => fetch_wheel().unwrap_or_else(|e| fail(&e)),
@@ -39,7 +41,10 @@ fn main() {
     println!("cargo:rustc-link-lib=dylib=mujoco");
     println!("cargo:rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
     println!("cargo:include={}", include_dir.display());
-    println!("cargo:rustc-env=MINIDOG_MUJOCO_LIB_DIR={}", lib_dir.display());
+    println!(
+        "cargo:rustc-env=MINIDOG_MUJOCO_LIB_DIR={}",
+        lib_dir.display()
+    );
 
     #[cfg(feature = "regenerate-bindings")]
     regenerate_bindings(&include_dir);
@@ -102,20 +107,34 @@ fn fetch_wheel() -> Result<PathBuf, String> {
     if !wheel.is_file() || sha256_hex(&wheel)? != WHEEL_SHA256 {
         let status = Command::new("python3")
             .args(["-m", "pip", "download", "--no-deps", "--only-binary=:all:"])
-            .args(["--platform", "manylinux_2_28_x86_64", "--python-version", "3.12"])
-            .args(["--implementation", "cp", "--disable-pip-version-check", "--quiet"])
+            .args([
+                "--platform",
+                "manylinux_2_28_x86_64",
+                "--python-version",
+                "3.12",
+            ])
+            .args([
+                "--implementation",
+                "cp",
+                "--disable-pip-version-check",
+                "--quiet",
+            ])
             .arg(format!("mujoco=={MUJOCO_VERSION}"))
             .arg("-d")
             .arg(&download)
             .status()
             .map_err(|e| format!("could not run `python3 -m pip`: {e}"))?;
         if !status.success() {
-            return Err(format!("`python3 -m pip download mujoco=={MUJOCO_VERSION}` failed ({status})"));
+            return Err(format!(
+                "`python3 -m pip download mujoco=={MUJOCO_VERSION}` failed ({status})"
+            ));
         }
     }
     let digest = sha256_hex(&wheel)?;
     if digest != WHEEL_SHA256 {
-        return Err(format!("{WHEEL_FILE} has sha256 {digest}, expected {WHEEL_SHA256}"));
+        return Err(format!(
+            "{WHEEL_FILE} has sha256 {digest}, expected {WHEEL_SHA256}"
+        ));
     }
     extract(&wheel, &root)?;
     fs::write(&done, WHEEL_SHA256).map_err(|e| e.to_string())?;
@@ -125,7 +144,10 @@ fn fetch_wheel() -> Result<PathBuf, String> {
 fn sha256_hex(path: &Path) -> Result<String, String> {
     use sha2::{Digest, Sha256};
     let bytes = fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect())
+    Ok(Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect())
 }
 
 /// Extracts `libmujoco.so.3.17.0` into `lib/` (plus the `libmujoco.so` link name) and the public
@@ -153,10 +175,13 @@ fn extract(wheel: &Path, root: &Path) -> Result<(), String> {
         entry.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
         fs::write(&dest, bytes).map_err(|e| format!("{}: {e}", dest.display()))?;
     }
-    if !staging.join("lib").join(LIB_SONAME).is_file() || !staging.join("include/mujoco/mujoco.h").is_file() {
+    if !staging.join("lib").join(LIB_SONAME).is_file()
+        || !staging.join("include/mujoco/mujoco.h").is_file()
+    {
         return Err(format!("{WHEEL_FILE} lacks {LIB_SONAME} or mujoco.h"));
     }
-    std::os::unix::fs::symlink(LIB_SONAME, staging.join("lib/libmujoco.so")).map_err(|e| e.to_string())?;
+    std::os::unix::fs::symlink(LIB_SONAME, staging.join("lib/libmujoco.so"))
+        .map_err(|e| e.to_string())?;
     let _ = fs::remove_dir_all(root);
     fs::rename(&staging, root).map_err(|e| e.to_string())?;
     Ok(())
@@ -183,6 +208,9 @@ fn regenerate_bindings(include_dir: &Path) {
         .raw_line("// `cargo build --features regenerate-bindings`. Do not edit by hand.")
         .generate()
         .unwrap_or_else(|e| panic!("bindgen failed on {}: {e}", header.display()));
-    let dest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").unwrap()).join("src/mujoco/bindings.rs");
-    bindings.write_to_file(&dest).unwrap_or_else(|e| panic!("{}: {e}", dest.display()));
+    let dest =
+        PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").unwrap()).join("src/mujoco/bindings.rs");
+    bindings
+        .write_to_file(&dest)
+        .unwrap_or_else(|e| panic!("{}: {e}", dest.display()));
 }

@@ -36,7 +36,10 @@ pub const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
 pub enum Error {
     /// MuJoCo rejected a model; carries MuJoCo's own message.
     #[error("MuJoCo could not load {source_name}: {message}")]
-    Load { source_name: String, message: String },
+    Load {
+        source_name: String,
+        message: String,
+    },
     /// MuJoCo raised an error (`mju_error`) during a call; the `Data` was reset.
     #[error("MuJoCo error: {0}")]
     Mujoco(String),
@@ -69,21 +72,28 @@ pub fn init() -> Result<()> {
     });
     let library = unsafe { ffi::mj_version() };
     if library != HEADER_VERSION {
-        return Err(Error::Version { library, header: HEADER_VERSION });
+        return Err(Error::Version {
+            library,
+            header: HEADER_VERSION,
+        });
     }
     Ok(())
 }
 
 /// Version string of the loaded library, e.g. "3.17.0".
 pub fn version_string() -> String {
-    unsafe { CStr::from_ptr(ffi::mj_versionString()) }.to_string_lossy().into_owned()
+    unsafe { CStr::from_ptr(ffi::mj_versionString()) }
+        .to_string_lossy()
+        .into_owned()
 }
 
 /// Errors unwind back to the [`guard`] around the FFI call; warnings go to the `log` facade.
 /// `resume_unwind` skips the panic hook, so a caught MuJoCo error prints nothing.
 unsafe extern "C-unwind" fn log_handler(message: *const ffi::mjLogMessage) {
     let message = unsafe { &*message };
-    let subject = unsafe { CStr::from_ptr(message.subject.as_ptr()) }.to_string_lossy().into_owned();
+    let subject = unsafe { CStr::from_ptr(message.subject.as_ptr()) }
+        .to_string_lossy()
+        .into_owned();
     match message.level as u32 {
         ffi::mjLOG_ERROR => resume_unwind(Box::new(MujocoPanic(subject))),
         ffi::mjLOG_WARNING => log::warn!(target: "mujoco", "{subject}"),
@@ -169,13 +179,19 @@ impl Model {
     pub fn from_file(path: &Path) -> Result<Model> {
         init()?;
         let source_name = path.display().to_string();
-        let c_path = CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| Error::Load {
-            source_name: source_name.clone(),
-            message: "path contains a NUL byte".into(),
-        })?;
+        let c_path =
+            CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| Error::Load {
+                source_name: source_name.clone(),
+                message: "path contains a NUL byte".into(),
+            })?;
         let mut error = [0 as c_char; ERROR_BUFFER];
         let raw = guard(|| unsafe {
-            ffi::mj_loadXML(c_path.as_ptr(), std::ptr::null(), error.as_mut_ptr(), ERROR_BUFFER as c_int)
+            ffi::mj_loadXML(
+                c_path.as_ptr(),
+                std::ptr::null(),
+                error.as_mut_ptr(),
+                ERROR_BUFFER as c_int,
+            )
         });
         Self::finish_load(raw, &error, source_name)
     }
@@ -184,7 +200,10 @@ impl Model {
     /// reachable from it by `<include file="name"/>`.
     pub fn from_buffers(main: &str, files: &[(&str, &[u8])]) -> Result<Model> {
         init()?;
-        let load_error = |message: String| Error::Load { source_name: main.to_owned(), message };
+        let load_error = |message: String| Error::Load {
+            source_name: main.to_owned(),
+            message,
+        };
         let mut error = [0 as c_char; ERROR_BUFFER];
         let mut vfs = Box::new(std::mem::MaybeUninit::<ffi::mjVFS>::uninit());
         unsafe { ffi::mj_defaultVFS(vfs.as_mut_ptr()) };
@@ -192,17 +211,30 @@ impl Model {
         let vfs = unsafe { vfs.assume_init_mut() };
         let result = (|| {
             for (name, bytes) in files {
-                let c_name = CString::new(*name).map_err(|_| load_error(format!("bad file name {name:?}")))?;
+                let c_name = CString::new(*name)
+                    .map_err(|_| load_error(format!("bad file name {name:?}")))?;
                 let rc = guard(|| unsafe {
-                    ffi::mj_addBufferVFS(vfs, c_name.as_ptr(), bytes.as_ptr().cast(), bytes.len() as c_int)
+                    ffi::mj_addBufferVFS(
+                        vfs,
+                        c_name.as_ptr(),
+                        bytes.as_ptr().cast(),
+                        bytes.len() as c_int,
+                    )
                 })?;
                 if rc != 0 {
-                    return Err(load_error(format!("could not add {name} to the virtual file system ({rc})")));
+                    return Err(load_error(format!(
+                        "could not add {name} to the virtual file system ({rc})"
+                    )));
                 }
             }
             let c_main = CString::new(main).map_err(|_| load_error("bad file name".into()))?;
             let raw = guard(|| unsafe {
-                ffi::mj_loadXML(c_main.as_ptr(), &*vfs, error.as_mut_ptr(), ERROR_BUFFER as c_int)
+                ffi::mj_loadXML(
+                    c_main.as_ptr(),
+                    &*vfs,
+                    error.as_mut_ptr(),
+                    ERROR_BUFFER as c_int,
+                )
             });
             Self::finish_load(raw, &error, main.to_owned())
         })();
@@ -215,8 +247,15 @@ impl Model {
         Self::from_buffers("model.xml", &[("model.xml", xml.as_bytes())])
     }
 
-    fn finish_load(raw: Result<*mut ffi::mjModel>, error: &[c_char], source_name: String) -> Result<Model> {
-        let raw = raw.map_err(|e| Error::Load { source_name: source_name.clone(), message: e.to_string() })?;
+    fn finish_load(
+        raw: Result<*mut ffi::mjModel>,
+        error: &[c_char],
+        source_name: String,
+    ) -> Result<Model> {
+        let raw = raw.map_err(|e| Error::Load {
+            source_name: source_name.clone(),
+            message: e.to_string(),
+        })?;
         match NonNull::new(raw) {
             Some(ptr) => {
                 let mut model = Model { ptr };
@@ -224,8 +263,14 @@ impl Model {
                 Ok(model)
             }
             None => {
-                let message = unsafe { CStr::from_ptr(error.as_ptr()) }.to_string_lossy().trim().to_owned();
-                Err(Error::Load { source_name, message })
+                let message = unsafe { CStr::from_ptr(error.as_ptr()) }
+                    .to_string_lossy()
+                    .trim()
+                    .to_owned();
+                Err(Error::Load {
+                    source_name,
+                    message,
+                })
             }
         }
     }
@@ -267,10 +312,14 @@ impl Model {
     pub fn gravity(&self) -> [f64; 3] {
         self.raw().opt.gravity
     }
+    pub fn set_gravity(&mut self, gravity: [f64; 3]) {
+        self.raw_mut().opt.gravity = gravity;
+    }
     /// Scales every geom's sliding friction coefficient (sensitivity studies).
     pub fn scale_friction(&mut self, factor: f64) {
         let n = self.ngeom();
-        let friction = unsafe { std::slice::from_raw_parts_mut(self.raw_mut().geom_friction, 3 * n) };
+        let friction =
+            unsafe { std::slice::from_raw_parts_mut(self.raw_mut().geom_friction, 3 * n) };
         for g in 0..n {
             friction[3 * g] *= factor;
         }
@@ -278,7 +327,10 @@ impl Model {
 
     /// Id of a named object, or `MissingName`.
     pub fn id(&self, kind: ObjType, name: &str) -> Result<usize> {
-        let missing = || Error::MissingName { kind: kind.label(), name: name.to_owned() };
+        let missing = || Error::MissingName {
+            kind: kind.label(),
+            name: name.to_owned(),
+        };
         let c_name = CString::new(name).map_err(|_| missing())?;
         let id = unsafe { ffi::mj_name2id(self.ptr.as_ptr(), kind.raw(), c_name.as_ptr()) };
         usize::try_from(id).map_err(|_| missing())
@@ -287,11 +339,21 @@ impl Model {
     /// Name of an object, empty if unnamed.
     pub fn name(&self, kind: ObjType, id: usize) -> String {
         let ptr = unsafe { ffi::mj_id2name(self.ptr.as_ptr(), kind.raw(), id as c_int) };
-        if ptr.is_null() { String::new() } else { unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned() }
+        if ptr.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(ptr) }
+                .to_string_lossy()
+                .into_owned()
+        }
     }
 
     fn slice<T>(&self, ptr: *const T, len: usize) -> &[T] {
-        if len == 0 { &[] } else { unsafe { std::slice::from_raw_parts(ptr, len) } }
+        if len == 0 {
+            &[]
+        } else {
+            unsafe { std::slice::from_raw_parts(ptr, len) }
+        }
     }
 
     pub fn body_mass(&self) -> &[f64] {
@@ -408,8 +470,13 @@ impl Data {
     pub fn new(model: Arc<Model>) -> Result<Data> {
         init()?;
         let raw = guard(|| unsafe { ffi::mj_makeData(model.ptr.as_ptr()) })?;
-        let ptr = NonNull::new(raw).ok_or_else(|| Error::Mujoco("mj_makeData returned no data".into()))?;
-        let mut data = Data { model, ptr, warnings_seen: [0; FATAL_WARNINGS.len()] };
+        let ptr = NonNull::new(raw)
+            .ok_or_else(|| Error::Mujoco("mj_makeData returned no data".into()))?;
+        let mut data = Data {
+            model,
+            ptr,
+            warnings_seen: [0; FATAL_WARNINGS.len()],
+        };
         data.forward()?;
         Ok(data)
     }
@@ -449,10 +516,14 @@ impl Data {
         self.check_divergence()
     }
 
-    /// Steps without our checks: the baseline the wrapper is benchmarked against.
-    pub fn step_unchecked(&mut self) -> Result<()> {
+    /// `n` bare `mj_step` calls in one loop: the raw baseline benchmarks compare against.
+    pub fn step_raw_loop(&mut self, n: usize) -> Result<()> {
         let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
-        let result = guard(|| unsafe { ffi::mj_step(m, d) });
+        let result = guard(|| {
+            for _ in 0..n {
+                unsafe { ffi::mj_step(m, d) }
+            }
+        });
         self.recover(result)
     }
 
@@ -469,12 +540,18 @@ impl Data {
             let count = self.raw().warning[*kind as usize].number;
             if count != self.warnings_seen[i] {
                 self.warnings_seen[i] = count;
-                return Err(Error::Diverged { time, reason: (*reason).to_owned() });
+                return Err(Error::Diverged {
+                    time,
+                    reason: (*reason).to_owned(),
+                });
             }
         }
         let finite = self.qpos().iter().chain(self.qvel()).all(|v| v.is_finite());
         if !finite {
-            return Err(Error::Diverged { time: self.time(), reason: "non-finite state".into() });
+            return Err(Error::Diverged {
+                time: self.time(),
+                reason: "non-finite state".into(),
+            });
         }
         Ok(())
     }
@@ -483,7 +560,12 @@ impl Data {
     pub fn snapshot_into(&self, snapshot: &mut Snapshot) {
         snapshot.values.resize(self.model.state_size(), 0.0);
         unsafe {
-            ffi::mj_getState(self.model.ptr.as_ptr(), self.ptr.as_ptr(), snapshot.values.as_mut_ptr(), SNAPSHOT_SIG as c_int)
+            ffi::mj_getState(
+                self.model.ptr.as_ptr(),
+                self.ptr.as_ptr(),
+                snapshot.values.as_mut_ptr(),
+                SNAPSHOT_SIG as c_int,
+            )
         }
     }
 
@@ -495,18 +577,32 @@ impl Data {
 
     /// Restores a snapshot taken from data of the same model.
     pub fn restore(&mut self, snapshot: &Snapshot) -> Result<()> {
-        assert_eq!(snapshot.values.len(), self.model.state_size(), "snapshot from another model");
+        assert_eq!(
+            snapshot.values.len(),
+            self.model.state_size(),
+            "snapshot from another model"
+        );
         let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
-        let result = guard(|| unsafe { ffi::mj_setState(m, d, snapshot.values.as_ptr(), SNAPSHOT_SIG as c_int) });
+        let result = guard(|| unsafe {
+            ffi::mj_setState(m, d, snapshot.values.as_ptr(), SNAPSHOT_SIG as c_int)
+        });
         self.recover(result)
     }
 
     fn slice(&self, ptr: *const f64, len: usize) -> &[f64] {
-        if len == 0 { &[] } else { unsafe { std::slice::from_raw_parts(ptr, len) } }
+        if len == 0 {
+            &[]
+        } else {
+            unsafe { std::slice::from_raw_parts(ptr, len) }
+        }
     }
 
     fn slice_mut(&mut self, ptr: *mut f64, len: usize) -> &mut [f64] {
-        if len == 0 { &mut [] } else { unsafe { std::slice::from_raw_parts_mut(ptr, len) } }
+        if len == 0 {
+            &mut []
+        } else {
+            unsafe { std::slice::from_raw_parts_mut(ptr, len) }
+        }
     }
 
     pub fn time(&self) -> f64 {
@@ -574,9 +670,16 @@ impl Data {
     pub fn contacts(&self) -> impl Iterator<Item = Contact> + '_ {
         let raw = self.raw();
         let n = raw.ncon.max(0) as usize;
-        let all: &[ffi::mjContact] =
-            if n == 0 { &[] } else { unsafe { std::slice::from_raw_parts(raw.contact, n) } };
-        all.iter().map(|c| Contact { geom: [c.geom[0] as usize, c.geom[1] as usize], dist: c.dist, pos: c.pos })
+        let all: &[ffi::mjContact] = if n == 0 {
+            &[]
+        } else {
+            unsafe { std::slice::from_raw_parts(raw.contact, n) }
+        };
+        all.iter().map(|c| Contact {
+            geom: [c.geom[0] as usize, c.geom[1] as usize],
+            dist: c.dist,
+            pos: c.pos,
+        })
     }
 }
 
@@ -592,20 +695,27 @@ mod tests {
 
     #[test]
     fn error_in_one_data_leaves_others_running() {
-        // A tiny arena: MuJoCo raises mju_error once the contacts no longer fit.
-        let tiny = Arc::new(
-            Model::from_xml_str(
-                r#"<mujoco><size memory="2K"/><worldbody><geom type="plane" size="1 1 .1"/>
-                   <body pos="0 0 .05"><freejoint/><geom type="box" size=".1 .1 .1"/></body>
-                   </worldbody></mujoco>"#,
-            )
-            .unwrap(),
+        // A tiny arena: the first forward inside Data::new overflows MuJoCo's stack, and
+        // mju_error is raised.
+        let boxes: String = (0..8)
+            .map(|i| {
+                format!(
+                    r#"<body pos="{} 0 .12"><freejoint/><geom type="box" size=".1 .1 .1"/></body>"#,
+                    0.21 * i as f64
+                )
+            })
+            .collect();
+        let xml = format!(
+            r#"<mujoco><size memory="16K"/><worldbody><geom type="plane" size="5 5 .1"/>{boxes}</worldbody></mujoco>"#
         );
+        let tiny = Arc::new(Model::from_xml_str(&xml).unwrap());
         let healthy = Arc::new(Model::from_xml_str(BALL).unwrap());
         let mut ok = Data::new(healthy).unwrap();
         for _ in 0..3 {
-            let err = Data::new(tiny.clone()).and_then(|mut d| (0..10).try_for_each(|_| d.step()));
-            assert!(matches!(err, Err(Error::Mujoco(_))), "{err:?}");
+            let Err(Error::Mujoco(message)) = Data::new(tiny.clone()) else {
+                panic!("tiny arena did not raise")
+            };
+            assert!(message.contains("out of memory"), "{message}");
             ok.step().unwrap();
         }
         assert!(ok.time() > 0.0);
@@ -631,14 +741,20 @@ mod tests {
 
     #[test]
     fn malformed_xml_carries_mujoco_message() {
-        let Err(Error::Load { message, .. }) = Model::from_xml_str("<mujoco><worldbody><body>") else {
+        let Err(Error::Load { message, .. }) = Model::from_xml_str("<mujoco><worldbody><body>")
+        else {
             panic!("malformed XML loaded");
         };
         assert!(!message.is_empty());
-        let Err(Error::Load { message, .. }) = Model::from_file(Path::new("/nonexistent/robot.xml")) else {
+        let Err(Error::Load { message, .. }) =
+            Model::from_file(Path::new("/nonexistent/robot.xml"))
+        else {
             panic!("missing file loaded");
         };
-        assert!(message.to_lowercase().contains("file") || message.contains("nonexistent"), "{message}");
+        assert!(
+            message.to_lowercase().contains("file") || message.contains("nonexistent"),
+            "{message}"
+        );
     }
 
     #[test]
@@ -651,15 +767,19 @@ mod tests {
         }
         let snap = data.snapshot();
         let run = |d: &mut Data| -> Vec<f64> {
-            (0..300).flat_map(|_| {
-                d.step().unwrap();
-                d.qpos().to_vec()
-            })
-            .collect()
+            (0..300)
+                .flat_map(|_| {
+                    d.step().unwrap();
+                    d.qpos().to_vec()
+                })
+                .collect()
         };
         let first = run(&mut data);
         data.restore(&snap).unwrap();
         let second = run(&mut data);
-        assert_eq!(first.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), second.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            first.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            second.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
     }
 }

@@ -37,11 +37,19 @@ pub struct GaitParams {
 impl GaitParams {
     /// The gait of `experiments/gait.yaml`, compiled in.
     pub fn builtin() -> GaitParams {
-        serde_saphyr::from_str(include_str!("../../experiments/gait.yaml")).expect("experiments/gait.yaml is valid")
+        serde_saphyr::from_str(include_str!("../../experiments/gait.yaml"))
+            .expect("experiments/gait.yaml is valid")
     }
 
     pub fn sinusoids(&self) -> [&Sinusoid; 6] {
-        [&self.front_left, &self.front_right, &self.hind_left, &self.hind_right, &self.bend, &self.twist]
+        [
+            &self.front_left,
+            &self.front_right,
+            &self.hind_left,
+            &self.hind_right,
+            &self.bend,
+            &self.twist,
+        ]
     }
 
     /// Motor targets at gait time `t` (s).
@@ -68,7 +76,11 @@ pub struct GaitReport {
 ///
 /// The robot first settles for [`SETTLE_S`] with motors at mid; then the gait starts at its own
 /// time zero. Distance is measured along the ground's projection of the initial heading.
-pub fn run_gait(robot: &mut super::Robot, gait: &GaitParams, seconds: f64) -> crate::mujoco::Result<GaitReport> {
+pub fn run_gait(
+    robot: &mut super::Robot,
+    gait: &GaitParams,
+    seconds: f64,
+) -> crate::mujoco::Result<GaitReport> {
     robot.advance(SETTLE_S)?;
     let heading = robot.torso_frame().column(0).into_owned();
     let normal = robot.model().ground.normal();

@@ -7,7 +7,9 @@ use std::str::FromStr;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 /// Which side of the robot is downhill.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum SlopeDirection {
     /// The robot faces uphill.
@@ -51,13 +53,19 @@ pub struct Ground {
 }
 
 impl Ground {
-    pub const FLAT: Ground = Ground { slope_deg: 0.0, direction: SlopeDirection::Up };
+    pub const FLAT: Ground = Ground {
+        slope_deg: 0.0,
+        direction: SlopeDirection::Up,
+    };
 
     /// The paper's nine configurations: flat, 22.5° and 30° in four directions.
     pub fn paper_set() -> Vec<Ground> {
         let mut all = vec![Ground::FLAT];
         for slope_deg in [22.5, 30.0] {
-            all.extend(SlopeDirection::ALL.map(|direction| Ground { slope_deg, direction }));
+            all.extend(SlopeDirection::ALL.map(|direction| Ground {
+                slope_deg,
+                direction,
+            }));
         }
         all
     }
@@ -96,13 +104,21 @@ impl Ground {
         if self.is_flat() {
             return "flat".into();
         }
-        let angle = if self.slope_deg == 22.5 { "22".to_owned() } else { format_angle(self.slope_deg) };
+        let angle = if self.slope_deg == 22.5 {
+            "22".to_owned()
+        } else {
+            format_angle(self.slope_deg)
+        };
         format!("{}{}", self.direction.name(), angle)
     }
 }
 
 fn format_angle(deg: f64) -> String {
-    if deg.fract() == 0.0 { format!("{deg:.0}") } else { format!("{deg}") }
+    if deg.fract() == 0.0 {
+        format!("{deg:.0}")
+    } else {
+        format!("{deg}")
+    }
 }
 
 pub const GROUND_HELP: &str = "valid grounds: flat, up22, down22, left22, right22, up30, down30, left30, right30 \
@@ -115,7 +131,10 @@ impl FromStr for Ground {
             return Ok(Ground::FLAT);
         }
         let err = || format!("unknown ground '{s}'; {GROUND_HELP}");
-        let direction = SlopeDirection::ALL.into_iter().find(|d| s.starts_with(d.name())).ok_or_else(err)?;
+        let direction = SlopeDirection::ALL
+            .into_iter()
+            .find(|d| s.starts_with(d.name()))
+            .ok_or_else(err)?;
         let angle = &s[direction.name().len()..];
         let slope_deg = match angle {
             "22" => 22.5,
@@ -124,7 +143,10 @@ impl FromStr for Ground {
         if !(slope_deg.is_finite() && slope_deg > 0.0 && slope_deg < 60.0) {
             return Err(err());
         }
-        Ok(Ground { slope_deg, direction })
+        Ok(Ground {
+            slope_deg,
+            direction,
+        })
     }
 }
 
@@ -154,11 +176,22 @@ mod tests {
     #[test]
     fn names_round_trip() {
         let names: Vec<String> = Ground::paper_set().iter().map(Ground::name).collect();
-        assert_eq!(names, ["flat", "up22", "down22", "left22", "right22", "up30", "down30", "left30", "right30"]);
+        assert_eq!(
+            names,
+            [
+                "flat", "up22", "down22", "left22", "right22", "up30", "down30", "left30",
+                "right30"
+            ]
+        );
         for n in &names {
             assert_eq!(&n.parse::<Ground>().unwrap().name(), n);
         }
-        assert!("sideways".parse::<Ground>().unwrap_err().contains("valid grounds"));
+        assert!(
+            "sideways"
+                .parse::<Ground>()
+                .unwrap_err()
+                .contains("valid grounds")
+        );
         assert!("up90".parse::<Ground>().is_err());
     }
 

@@ -3,7 +3,9 @@
 use std::fmt;
 use std::str::FromStr;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Head {
     Original,
@@ -32,8 +34,9 @@ impl fmt::Display for Head {
 impl FromStr for Head {
     type Err = String;
     fn from_str(s: &str) -> Result<Head, String> {
-        Head::ALL.into_iter().find(|h| h.name() == s).ok_or_else(|| {
-            format!("unknown head '{s}'; valid heads: original, vertical, round")
-        })
+        Head::ALL
+            .into_iter()
+            .find(|h| h.name() == s)
+            .ok_or_else(|| format!("unknown head '{s}'; valid heads: original, vertical, round"))
     }
 }

@@ -88,18 +88,30 @@ pub struct KnockdownOutcome {
 /// A per-trial seed from the base seed, so trials are independent of order and thread.
 pub fn trial_seed(seed: u64, trial: u64) -> u64 {
     // SplitMix64 finaliser over the pair.
-    let mut z = seed ^ trial.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
+    let mut z = seed
+        ^ trial
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0x632B_E59B_D9B4_E019);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
 }
 
 fn uniform(rng: &mut impl Rng, [lo, hi]: [f64; 2]) -> f64 {
-    if hi > lo { rng.random_range(lo..hi) } else { lo }
+    if hi > lo {
+        rng.random_range(lo..hi)
+    } else {
+        lo
+    }
 }
 
 /// Runs one knockdown trial on a freshly spawned robot.
-pub fn knock_down(robot: &mut Robot, gait: &GaitParams, params: &KnockdownParams, seed: u64) -> mujoco::Result<KnockdownOutcome> {
+pub fn knock_down(
+    robot: &mut Robot,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    seed: u64,
+) -> mujoco::Result<KnockdownOutcome> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let run_s = uniform(&mut rng, params.run_before_push_s);
     let magnitude_n = uniform(&mut rng, params.force_n);
@@ -120,9 +132,16 @@ pub fn knock_down(robot: &mut Robot, gait: &GaitParams, params: &KnockdownParams
     let forward = (heading - normal * heading.dot(&normal)).normalize();
     let left = normal.cross(&forward);
     let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
-    let direction: Vector3<f64> = (forward * az.cos() + left * az.sin()) * el.cos() + normal * el.sin();
+    let direction: Vector3<f64> =
+        (forward * az.cos() + left * az.sin()) * el.cos() + normal * el.sin();
     let force = direction * magnitude_n;
-    let push = Push { at_s: gait_time(robot), magnitude_n, azimuth_deg, elevation_deg, force: [force.x, force.y, force.z] };
+    let push = Push {
+        at_s: gait_time(robot),
+        magnitude_n,
+        azimuth_deg,
+        elevation_deg,
+        force: [force.x, force.y, force.z],
+    };
 
     let push_ticks = robot.ticks_for(params.push_duration_s);
     let cos_fall = params.fall_tilt_deg.to_radians().cos();
@@ -153,13 +172,22 @@ pub fn knock_down(robot: &mut Robot, gait: &GaitParams, params: &KnockdownParams
     for _ in 0..robot.ticks_for(params.max_settle_s) {
         robot.tick()?;
         let (v, w) = robot.root_speed();
-        still = if v < params.still_speed[0] && w < params.still_speed[1] { still + 1 } else { 0 };
+        still = if v < params.still_speed[0] && w < params.still_speed[1] {
+            still + 1
+        } else {
+            0
+        };
         if still >= still_ticks {
             settled = true;
             break;
         }
     }
-    Ok(KnockdownOutcome { posture: robot.posture(), push, held_targets, settled })
+    Ok(KnockdownOutcome {
+        posture: robot.posture(),
+        push,
+        held_targets,
+        settled,
+    })
 }
 
 /// Counts of resting postures over many trials.
@@ -182,7 +210,14 @@ impl Histogram {
 }
 
 /// Runs `trials` seeded trials, trial `i` with [`trial_seed`]`(seed, i)`.
-pub fn histogram(model: &Arc<RobotModel>, servo: ServoParams, gait: &GaitParams, params: &KnockdownParams, trials: u64, seed: u64) -> mujoco::Result<Histogram> {
+pub fn histogram(
+    model: &Arc<RobotModel>,
+    servo: ServoParams,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    trials: u64,
+    seed: u64,
+) -> mujoco::Result<Histogram> {
     let mut counts: BTreeMap<Posture, u64> = Posture::ALL.iter().map(|&p| (p, 0)).collect();
     let mut unsettled = 0;
     for trial in 0..trials {
@@ -191,5 +226,9 @@ pub fn histogram(model: &Arc<RobotModel>, servo: ServoParams, gait: &GaitParams,
         *counts.entry(outcome.posture).or_default() += 1;
         unsettled += u64::from(!outcome.settled);
     }
-    Ok(Histogram { trials, counts, unsettled })
+    Ok(Histogram {
+        trials,
+        counts,
+        unsettled,
+    })
 }

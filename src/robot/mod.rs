@@ -3,19 +3,19 @@
 //!
 //! Pure simulation: no file or terminal I/O happens here except reading MJCF sources.
 
+pub mod gait;
 pub mod ground;
 pub mod head;
+pub mod knockdown;
 pub mod model;
 pub mod motor;
 pub mod posture;
 pub mod servo;
 pub mod sim;
-pub mod gait;
-pub mod knockdown;
 
 pub use ground::{Ground, SlopeDirection};
 pub use head::Head;
 pub use model::{MjcfSource, RobotModel};
-pub use motor::{Motor, MOTORS, MotorTargets};
+pub use motor::{MOTORS, Motor, MotorTargets};
 pub use posture::Posture;
 pub use sim::Robot;

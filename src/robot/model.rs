@@ -13,11 +13,20 @@ use crate::mujoco::{self, Model, ObjType};
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     #[error("cannot read MJCF file {path}: {source}")]
-    Read { path: PathBuf, source: std::io::Error },
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{0}")]
     Mujoco(#[from] mujoco::Error),
-    #[error("the MJCF ({origin}) is incomplete: it has no {kind} named '{name}', which MiniDog6M needs")]
-    Incomplete { origin: String, kind: &'static str, name: String },
+    #[error(
+        "the MJCF ({origin}) is incomplete: it has no {kind} named '{name}', which MiniDog6M needs"
+    )]
+    Incomplete {
+        origin: String,
+        kind: &'static str,
+        name: String,
+    },
 }
 
 /// The MJCF texts: the robot body file and one file per head.
@@ -51,7 +60,11 @@ impl MjcfSource {
         Ok(MjcfSource {
             origin: dir.display().to_string(),
             robot: read("minidog6m.xml")?,
-            heads: [read("heads/original.xml")?, read("heads/vertical.xml")?, read("heads/round.xml")?],
+            heads: [
+                read("heads/original.xml")?,
+                read("heads/vertical.xml")?,
+                read("heads/round.xml")?,
+            ],
         })
     }
 
@@ -69,11 +82,17 @@ impl MjcfSource {
 pub struct PhysicsOverrides {
     pub timestep: Option<f64>,
     pub friction_scale: f64,
+    /// Replaces gravity (m/s²); zero gravity lets tests swing the motors freely.
+    pub gravity: Option<[f64; 3]>,
 }
 
 impl Default for PhysicsOverrides {
     fn default() -> Self {
-        PhysicsOverrides { timestep: None, friction_scale: 1.0 }
+        PhysicsOverrides {
+            timestep: None,
+            friction_scale: 1.0,
+            gravity: None,
+        }
     }
 }
 
@@ -103,7 +122,12 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
-    pub fn load(source: &MjcfSource, head: Head, ground: Ground, overrides: PhysicsOverrides) -> Result<RobotModel, ModelError> {
+    pub fn load(
+        source: &MjcfSource,
+        head: Head,
+        ground: Ground,
+        overrides: PhysicsOverrides,
+    ) -> Result<RobotModel, ModelError> {
         let ground_xml = ground.mjcf();
         let mut model = Model::from_buffers(
             "minidog6m.xml",
@@ -115,13 +139,19 @@ impl RobotModel {
         )
         .map_err(|e| match e {
             mujoco::Error::Load { message, .. } => mujoco::Error::Load {
-                source_name: format!("{} (head {head}, ground {ground})", source.origin),
+                source_name: format!(
+                    "{}: minidog6m.xml with heads/{head}.xml, ground {ground}",
+                    source.origin
+                ),
                 message,
             },
             other => other,
         })?;
         if let Some(dt) = overrides.timestep {
             model.set_timestep(dt);
+        }
+        if let Some(g) = overrides.gravity {
+            model.set_gravity(g);
         }
         if overrides.friction_scale != 1.0 {
             model.scale_friction(overrides.friction_scale);
@@ -152,9 +182,15 @@ impl RobotModel {
             motor_dof[i] = model.jnt_dofadr()[joint] as usize;
         }
         let body_head = id(ObjType::Body, "head")?;
-        let geom_head: Vec<usize> = (0..model.ngeom()).filter(|&g| model.geom_body()[g] as usize == body_head).collect();
+        let geom_head: Vec<usize> = (0..model.ngeom())
+            .filter(|&g| model.geom_body()[g] as usize == body_head)
+            .collect();
         if geom_head.is_empty() {
-            return Err(ModelError::Incomplete { origin: source.origin.clone(), kind: "geom on body", name: "head".into() });
+            return Err(ModelError::Incomplete {
+                origin: source.origin.clone(),
+                kind: "geom on body",
+                name: "head".into(),
+            });
         }
         let feet = ["fl_foot", "fr_foot", "hl_foot", "hr_foot"];
         let mut geom_feet = [0; 4];
@@ -178,7 +214,10 @@ impl RobotModel {
             model: Arc::new(model),
         };
         let body_length = robot.measure_length()?;
-        Ok(RobotModel { body_length, ..robot })
+        Ok(RobotModel {
+            body_length,
+            ..robot
+        })
     }
 
     /// Angle of a motor's −, 0 or + position.
@@ -202,11 +241,13 @@ impl RobotModel {
         let data = mujoco::Data::new(self.model.clone())?;
         let m = &self.model;
         let torso = |name: &str| -> Result<(f64, f64), ModelError> {
-            let g = m.id(ObjType::Geom, name).map_err(|_| ModelError::Incomplete {
-                origin: "MJCF".into(),
-                kind: "geom",
-                name: name.to_owned(),
-            })?;
+            let g = m
+                .id(ObjType::Geom, name)
+                .map_err(|_| ModelError::Incomplete {
+                    origin: "MJCF".into(),
+                    kind: "geom",
+                    name: name.to_owned(),
+                })?;
             Ok((data.geom_xpos()[g][0], m.geom_size()[g][0]))
         };
         let (hind_x, hind_half) = torso("hind_torso")?;

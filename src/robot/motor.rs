@@ -13,8 +13,14 @@ pub enum Motor {
     Twist,
 }
 
-pub const MOTORS: [Motor; 6] =
-    [Motor::FrontLeft, Motor::FrontRight, Motor::HindLeft, Motor::HindRight, Motor::Bend, Motor::Twist];
+pub const MOTORS: [Motor; 6] = [
+    Motor::FrontLeft,
+    Motor::FrontRight,
+    Motor::HindLeft,
+    Motor::HindRight,
+    Motor::Bend,
+    Motor::Twist,
+];
 
 /// Target angles (radians) for the six motors, indexed by `Motor as usize`.
 pub type MotorTargets = [f64; 6];

@@ -6,7 +6,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum Posture {
     /// On its feet: the belly faces the ground.
     Upright,
@@ -21,7 +23,13 @@ pub enum Posture {
 }
 
 impl Posture {
-    pub const ALL: [Posture; 5] = [Posture::Upright, Posture::Head, Posture::Left, Posture::Right, Posture::Back];
+    pub const ALL: [Posture; 5] = [
+        Posture::Upright,
+        Posture::Head,
+        Posture::Left,
+        Posture::Right,
+        Posture::Back,
+    ];
     /// The positions a stand-up sequence starts from.
     pub const FALLEN: [Posture; 4] = [Posture::Head, Posture::Left, Posture::Right, Posture::Back];
 
@@ -49,7 +57,12 @@ impl Posture {
             (Posture::Right, -down.y),
             (Posture::Head, down.x),
         ];
-        candidates.into_iter().fold((Posture::Upright, f64::NEG_INFINITY), |best, c| if c.1 > best.1 { c } else { best }).0
+        candidates
+            .into_iter()
+            .fold((Posture::Upright, f64::NEG_INFINITY), |best, c| {
+                if c.1 > best.1 { c } else { best }
+            })
+            .0
     }
 }
 
@@ -62,14 +75,22 @@ impl std::fmt::Display for Posture {
 impl std::str::FromStr for Posture {
     type Err = String;
     fn from_str(s: &str) -> Result<Posture, String> {
-        Posture::ALL.into_iter().find(|p| p.name().eq_ignore_ascii_case(s)).ok_or_else(|| {
-            format!("unknown initial position '{s}'; valid: Upright, Head, Left, Right, Back")
-        })
+        Posture::ALL
+            .into_iter()
+            .find(|p| p.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| {
+                format!("unknown initial position '{s}'; valid: Upright, Head, Left, Right, Back")
+            })
     }
 }
 
 /// The torso frame as a rotation matrix (columns x, y, z) from the two halves' poses.
-pub fn torso_frame(hind_pos: Vector3<f64>, hind_rot: &Matrix3<f64>, front_pos: Vector3<f64>, front_rot: &Matrix3<f64>) -> Matrix3<f64> {
+pub fn torso_frame(
+    hind_pos: Vector3<f64>,
+    hind_rot: &Matrix3<f64>,
+    front_pos: Vector3<f64>,
+    front_rot: &Matrix3<f64>,
+) -> Matrix3<f64> {
     let x = (front_pos - hind_pos).normalize();
     let up = hind_rot.column(2) + front_rot.column(2);
     let z = (up - x * x.dot(&up)).normalize();

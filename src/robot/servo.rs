@@ -16,7 +16,10 @@ pub struct ServoParams {
 
 impl Default for ServoParams {
     fn default() -> Self {
-        ServoParams { speed_rad_s: 60f64.to_radians() / 0.15, control_period_s: 0.01 }
+        ServoParams {
+            speed_rad_s: 60f64.to_radians() / 0.15,
+            control_period_s: 0.01,
+        }
     }
 }
 
@@ -29,7 +32,10 @@ pub struct Servos {
 
 impl Servos {
     pub fn at(angles: MotorTargets) -> Servos {
-        Servos { target: angles, setpoint: angles }
+        Servos {
+            target: angles,
+            setpoint: angles,
+        }
     }
 
     /// Advances the setpoints by one control period.
@@ -52,7 +58,10 @@ mod tests {
         s.target = [1.0, -1.0, 0.0, 0.05, 2.0, -0.3];
         s.tick(&params);
         let step = params.speed_rad_s * params.control_period_s;
-        assert_eq!(s.setpoint, [step, -step, 0.0, 0.05, step, (-0.3f64).max(-step)]);
+        assert_eq!(
+            s.setpoint,
+            [step, -step, 0.0, 0.05, step, (-0.3f64).max(-step)]
+        );
         for _ in 0..100 {
             s.tick(&params);
         }

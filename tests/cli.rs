@@ -1,0 +1,121 @@
+//! The `runner` binary as a user meets it: help, JSON shapes, errors and exit codes.
+
+use std::process::Command;
+
+fn runner(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_runner"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for args in [
+        &["--help"][..],
+        &["knockdown", "--help"],
+        &["gait", "--help"],
+        &["bench", "--help"],
+        &["bench", "step", "--help"],
+    ] {
+        let (code, stdout, _) = runner(args);
+        assert_eq!(code, 0, "{args:?}");
+        assert!(stdout.contains("Usage"), "{args:?}: {stdout}");
+    }
+}
+
+#[test]
+fn knockdown_json_has_the_documented_shape() {
+    let (code, stdout, stderr) = runner(&[
+        "knockdown",
+        "--head",
+        "vertical",
+        "--trials",
+        "4",
+        "--seed",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(v["head"], "vertical");
+    assert_eq!(v["ground"], "flat");
+    assert_eq!(v["trials"], 4);
+    let total: u64 = ["Upright", "Head", "Left", "Right", "Back"]
+        .iter()
+        .map(|k| v["counts"][k].as_u64().unwrap())
+        .sum();
+    assert_eq!(total, 4);
+}
+
+#[test]
+fn gait_json_has_the_documented_shape() {
+    let (code, stdout, stderr) = runner(&[
+        "gait",
+        "--head",
+        "round",
+        "--ground",
+        "left22",
+        "--seconds",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    for key in ["distance_m", "speed_mps", "body_lengths_per_s"] {
+        assert!(v[key].is_f64(), "{key}: {v}");
+    }
+    assert!(v["fell"].is_boolean());
+}
+
+#[test]
+fn unknown_names_list_the_valid_ones() {
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["knockdown", "--head", "square"],
+            "original, vertical, round",
+        ),
+        (
+            &["gait", "--ground", "cliff"],
+            "flat, up22, down22, left22, right22, up30, down30, left30, right30",
+        ),
+        (&["gait", "--ground", "up75"], "valid grounds"),
+    ];
+    for (args, valid) in cases {
+        let (code, stdout, stderr) = runner(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(stdout.is_empty(), "{args:?}: {stdout}");
+        assert!(stderr.contains(valid), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn bad_numbers_are_refused() {
+    for seconds in ["0", "-1", "NaN", "inf"] {
+        let (code, _, stderr) = runner(&["gait", "--seconds", seconds]);
+        assert_eq!(code, 2, "--seconds {seconds}: {stderr}");
+        assert!(stderr.contains("--seconds"), "{stderr}");
+    }
+}
+
+#[test]
+fn bench_step_json_reports_ratios() {
+    let (code, stdout, stderr) =
+        runner(&["bench", "step", "--blocks", "2", "--ticks", "100", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    for key in [
+        "raw_steps_per_s",
+        "wrapper_steps_per_s",
+        "ratio",
+        "snapshot_restore_over_step",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}: {v}");
+    }
+    assert_eq!(v["identical_trajectories"], true);
+}
