@@ -6,3 +6,4 @@
 pub mod bench;
 pub mod mujoco;
 pub mod robot;
+pub mod search;

@@ -6,12 +6,14 @@
 pub mod gait;
 pub mod ground;
 pub mod head;
+pub mod initial;
 pub mod knockdown;
 pub mod model;
 pub mod motor;
 pub mod posture;
 pub mod servo;
 pub mod sim;
+pub mod stand;
 
 pub use ground::{Ground, SlopeDirection};
 pub use head::Head;

@@ -1,0 +1,169 @@
+//! Full search for stand-up sequences (paper, Section 4): every sequence of primitives up to
+//! length L, from one initial state, as a depth-first walk of the prefix tree that restores state
+//! snapshots instead of replaying prefixes, and stops extending a sequence once it is a solution.
+//!
+//! The walk is generic over the action type and how it executes, so the same code serves the
+//! vocabulary search and its tests; the vocabulary search passes the one primitive-execution
+//! path of `primitives`.
+
+use crate::mujoco;
+use crate::robot::Robot;
+use crate::robot::gait::GaitParams;
+use crate::robot::sim::RobotSnapshot;
+use crate::robot::stand::{Achievement, StandCriteria};
+
+/// What one search from one initial state found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchOutcome {
+    /// Solutions as action-index sequences, in search order (depth first, actions in order).
+    pub solutions: Vec<Vec<usize>>,
+    /// Sequences executed (every tree node: prefixes count, extensions of solutions do not).
+    pub tried: u64,
+    /// mj_step calls spent.
+    pub steps: u64,
+    /// With `SearchSpec::record_end_states`: each executed sequence and the bits of qpos right
+    /// after its last primitive (before judging), in execution order. For equivalence tests.
+    pub end_states: Vec<(Vec<usize>, Vec<u64>)>,
+}
+
+/// Settings shared by tree search and naive replay.
+pub struct SearchSpec<'a, A, E> {
+    pub actions: &'a [A],
+    pub execute: E,
+    pub depth: usize,
+    pub criteria: StandCriteria,
+    pub gait: &'a GaitParams,
+    pub record_end_states: bool,
+}
+
+/// A sequence is a solution when, after its last primitive, the robot is standing and then runs.
+fn is_solution(
+    robot: &mut Robot,
+    criteria: &StandCriteria,
+    gait: &GaitParams,
+) -> mujoco::Result<bool> {
+    Ok(criteria.judge(robot, gait)? == Achievement::Running)
+}
+
+/// Depth-first search over the prefix tree. `robot` must be at the initial state; it is left in
+/// an unspecified state.
+pub fn tree_search<A, E>(
+    robot: &mut Robot,
+    spec: &SearchSpec<'_, A, E>,
+) -> mujoco::Result<SearchOutcome>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    let start_steps = robot.steps();
+    let mut out = SearchOutcome {
+        solutions: Vec::new(),
+        tried: 0,
+        steps: 0,
+        end_states: Vec::new(),
+    };
+    // One snapshot buffer per depth: the state at the prefix whose children are being tried.
+    let mut at_prefix: Vec<RobotSnapshot> = (0..=spec.depth).map(|_| robot.snapshot()).collect();
+    let mut after_action = robot.snapshot();
+    let mut prefix: Vec<usize> = Vec::with_capacity(spec.depth);
+    walk(
+        robot,
+        spec,
+        &mut prefix,
+        &mut at_prefix,
+        &mut after_action,
+        &mut out,
+    )?;
+    out.steps = robot.steps() - start_steps;
+    Ok(out)
+}
+
+fn walk<A, E>(
+    robot: &mut Robot,
+    spec: &SearchSpec<'_, A, E>,
+    prefix: &mut Vec<usize>,
+    at_prefix: &mut [RobotSnapshot],
+    after_action: &mut RobotSnapshot,
+    out: &mut SearchOutcome,
+) -> mujoco::Result<()>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    let level = prefix.len();
+    robot.snapshot_into(&mut at_prefix[level]);
+    for (index, action) in spec.actions.iter().enumerate() {
+        if index > 0 {
+            robot.restore(&at_prefix[level])?;
+        }
+        (spec.execute)(robot, action)?;
+        out.tried += 1;
+        prefix.push(index);
+        if spec.record_end_states {
+            out.end_states.push((prefix.clone(), qpos_bits(robot)));
+        }
+        let extend = level + 1 < spec.depth;
+        if extend {
+            robot.snapshot_into(after_action);
+        }
+        if is_solution(robot, &spec.criteria, spec.gait)? {
+            out.solutions.push(prefix.clone());
+        } else if extend {
+            robot.restore(after_action)?;
+            walk(robot, spec, prefix, at_prefix, after_action, out)?;
+        }
+        prefix.pop();
+    }
+    Ok(())
+}
+
+/// The reference: replays every sequence up to `depth` from the initial state and keeps those
+/// that are solutions and have no solution as a proper prefix.
+pub fn naive_search<A, E>(
+    robot: &mut Robot,
+    spec: &SearchSpec<'_, A, E>,
+) -> mujoco::Result<SearchOutcome>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    let start_steps = robot.steps();
+    let initial = robot.snapshot();
+    let n = spec.actions.len();
+    let mut out = SearchOutcome {
+        solutions: Vec::new(),
+        tried: 0,
+        steps: 0,
+        end_states: Vec::new(),
+    };
+    let mut solved: Vec<Vec<usize>> = Vec::new();
+    for length in 1..=spec.depth {
+        for code in 0..n.pow(length as u32) {
+            // Depth-first order: the most significant digit is the first action.
+            let sequence: Vec<usize> = (0..length)
+                .rev()
+                .map(|k| (code / n.pow(k as u32)) % n)
+                .collect();
+            if solved.iter().any(|s| sequence.starts_with(s)) {
+                continue;
+            }
+            robot.restore(&initial)?;
+            for &a in &sequence {
+                (spec.execute)(robot, &spec.actions[a])?;
+            }
+            out.tried += 1;
+            if spec.record_end_states {
+                out.end_states.push((sequence.clone(), qpos_bits(robot)));
+            }
+            if is_solution(robot, &spec.criteria, spec.gait)? {
+                solved.push(sequence);
+            }
+        }
+    }
+    // Report in depth-first order, as the tree search does.
+    solved.sort();
+    out.solutions = solved;
+    out.steps = robot.steps() - start_steps;
+    Ok(out)
+}
+
+fn qpos_bits(robot: &Robot) -> Vec<u64> {
+    robot.data().qpos().iter().map(|v| v.to_bits()).collect()
+}

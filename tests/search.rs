@@ -1,0 +1,80 @@
+//! The prefix-tree search with snapshots finds exactly what naive replay of every sequence finds.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use minidog::mujoco;
+use minidog::robot::gait::GaitParams;
+use minidog::robot::initial::canonical_initial_states;
+use minidog::robot::knockdown::KnockdownParams;
+use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
+use minidog::robot::servo::ServoParams;
+use minidog::robot::stand::StandCriteria;
+use minidog::robot::{Ground, Head, MOTORS, Robot};
+use minidog::search::{SearchSpec, naive_search, tree_search};
+
+/// Postures as levels (−1, 0, +1) of FL, FR, HL, HR, bend, twist.
+const POSTURES: [[i8; 6]; 4] = [
+    [0, 0, 0, 0, 0, 0],
+    [1, 1, -1, -1, 0, 1],
+    [1, 1, 1, 1, 0, 0],
+    [-1, -1, 1, 1, 0, -1],
+];
+
+fn execute(robot: &mut Robot, posture: &[i8; 6]) -> mujoco::Result<()> {
+    let targets = MOTORS.map(|m| robot.model().position(m, posture[m.index()]));
+    robot.set_targets(targets);
+    robot.advance(0.6)
+}
+
+#[test]
+fn tree_search_equals_naive_replay() {
+    let model = Arc::new(
+        RobotModel::load(
+            &MjcfSource::builtin(),
+            Head::Original,
+            Ground::FLAT,
+            PhysicsOverrides::default(),
+        )
+        .unwrap(),
+    );
+    let gait = GaitParams::builtin();
+    let servo = ServoParams::default();
+    let initial =
+        canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
+    assert!(!initial.is_empty());
+    let spec = SearchSpec {
+        actions: &POSTURES,
+        execute,
+        depth: 3,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: true,
+    };
+    let mut compared = 0;
+    for (posture, start) in initial.iter().take(2) {
+        let mut robot = Robot::new(model.clone(), servo).unwrap();
+        robot.restore(&start.state).unwrap();
+        let tree = tree_search(&mut robot, &spec).unwrap();
+        robot.restore(&start.state).unwrap();
+        let naive = naive_search(&mut robot, &spec).unwrap();
+        assert_eq!(tree.solutions, naive.solutions, "{posture}");
+        assert_eq!(tree.tried, naive.tried, "{posture}");
+        assert!(
+            tree.steps < naive.steps,
+            "{posture}: tree {} steps, naive {}",
+            tree.steps,
+            naive.steps
+        );
+        let naive_ends: BTreeMap<_, _> = naive.end_states.into_iter().collect();
+        for (sequence, bits) in &tree.end_states {
+            assert_eq!(
+                Some(bits),
+                naive_ends.get(sequence),
+                "{posture}: end state of {sequence:?}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 20);
+}
