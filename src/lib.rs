@@ -1,7 +1,10 @@
 //! MiniDog6M experiment runner: reproduces "Standing up with motor primitives".
 //!
 //! Layers, each using only those above it in this list: [`mujoco`] (FFI and safe types) ←
-//! [`robot`] (MiniDog6M, servos, grounds, gait, postures, knockdown). See ARCHITECTURE.md.
+//! [`robot`] (MiniDog6M, servos, grounds, gait, postures, knockdown) ← [`primitives`] (motor
+//! primitives, vocabularies, Co and Flx) ← [`diversity`] (the BDI). See ARCHITECTURE.md.
 
+pub mod diversity;
 pub mod mujoco;
+pub mod primitives;
 pub mod robot;

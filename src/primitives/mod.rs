@@ -1,0 +1,12 @@
+//! Motor primitives, vocabularies and the paper's classification indices (Section 2).
+//!
+//! Pure logic on the six motors' discrete levels: nothing here touches the simulator, so the
+//! indices and the vocabulary file are checked by fast unit tests.
+
+pub mod indices;
+pub mod primitive;
+pub mod vocabulary;
+
+pub use indices::{IndexTable, PrimitiveIndices, Ratio, VocabularyIndices};
+pub use primitive::{Level, NamedPrimitive, Primitive, PrimitiveError};
+pub use vocabulary::{Vocabularies, Vocabulary, VocabularyError};
