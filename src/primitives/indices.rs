@@ -287,6 +287,7 @@ impl fmt::Display for IndexTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::primitives::NamedPrimitive;
     use Level::*;
 
     fn legs(s: &str) -> [Level; 4] {
@@ -447,7 +448,7 @@ mod tests {
             ["000000", "++++00", "+-+-x+", "0000x-"]
                 .iter()
                 .enumerate()
-                .map(|(i, m)| super::super::NamedPrimitive {
+                .map(|(i, m)| NamedPrimitive {
                     name: format!("p{i}"),
                     motors: prim(m),
                 })

@@ -181,6 +181,7 @@ impl Vocabularies {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::primitives::Level;
 
     fn yaml(body: &str) -> String {
         format!("vocabularies:\n{body}")
@@ -196,11 +197,9 @@ mod tests {
         for voc in v.all() {
             // Every vocabulary can reach the home posture of the legs (needed to stand).
             assert!(
-                voc.primitives().iter().any(|p| p
-                    .motors
-                    .legs()
+                voc.primitives()
                     .iter()
-                    .all(|&l| l == super::super::Level::Mid)),
+                    .any(|p| p.motors.legs().iter().all(|&l| l == Level::Mid)),
                 "{} has no primitive with all legs mid",
                 voc.name()
             );
