@@ -6,8 +6,10 @@
 //! [`bench`]. See ARCHITECTURE.md.
 
 pub mod bench;
+pub mod cell;
 pub mod diversity;
 pub mod mujoco;
 pub mod primitives;
 pub mod robot;
+pub mod robustness;
 pub mod search;

@@ -5,6 +5,8 @@ use std::sync::Arc;
 
 use clap::{Args, Parser, Subcommand};
 use minidog::bench;
+use minidog::cell::{self, CellSettings};
+use minidog::primitives::{Vocabularies, indices};
 use minidog::robot::gait::{self, GaitParams};
 use minidog::robot::knockdown::{self, KnockdownParams};
 use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
@@ -31,6 +33,14 @@ enum Command {
     Knockdown(KnockdownArgs),
     /// Run the gait and report distance, speed and whether the robot fell.
     Gait(GaitArgs),
+    /// Full search for stand-up sequences in one (vocabulary, head, ground) cell.
+    Search(SearchArgs),
+    /// Print Co and Flx of every vocabulary and primitive.
+    Indices {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Benchmarks that print ratios measured in one run.
     #[command(subcommand)]
     Bench(BenchCommand),
@@ -69,6 +79,27 @@ struct GaitArgs {
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true, value_parser = positive_seconds)]
     seconds: f64,
     /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct SearchArgs {
+    /// Vocabulary name (V1..V6 in experiments/vocabularies.yaml).
+    #[arg(long)]
+    vocabulary: String,
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Longest sequence searched.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=6))]
+    depth: u64,
+    /// Hold time of each primitive, s.
+    #[arg(long, default_value_t = 0.75, value_parser = positive_seconds)]
+    hold: f64,
+    /// Experiment seed the initial states derive from.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print the cell's JSON document.
     #[arg(long)]
     json: bool,
 }
@@ -191,6 +222,86 @@ fn run_gait(args: &GaitArgs) -> Result<(), AnyError> {
     Ok(())
 }
 
+fn run_search(args: &SearchArgs) -> Result<(), AnyError> {
+    let vocabularies = Vocabularies::builtin();
+    let vocabulary = vocabularies.get(&args.vocabulary).ok_or_else(|| {
+        let valid: Vec<&str> = vocabularies.all().iter().map(|v| v.name()).collect();
+        format!(
+            "unknown vocabulary '{}'; valid vocabularies: {}",
+            args.vocabulary,
+            valid.join(", ")
+        )
+    })?;
+    let settings = CellSettings {
+        depth: args.depth as usize,
+        hold_s: args.hold,
+        ..CellSettings::default()
+    };
+    let gait = GaitParams::builtin();
+    let (model, half) = cell::load_models(
+        &MjcfSource::builtin(),
+        args.model.head,
+        args.model.ground,
+        settings.sensitivity,
+    )?;
+    let initial = cell::initial_states(&model, &gait, &settings, args.seed)?;
+    let quiet = args.json;
+    let doc = cell::search_cell(
+        vocabulary,
+        &model,
+        half.as_ref(),
+        &initial,
+        &gait,
+        &settings,
+        |phase| {
+            if !quiet {
+                eprintln!("  {phase} ...");
+            }
+        },
+    )?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+        return Ok(());
+    }
+    println!(
+        "search: vocabulary {}, head {}, ground {}, depth {}, hold {} s",
+        doc.vocabulary, doc.head, doc.ground, args.depth, args.hold
+    );
+    println!("  Flx {:.3}  Co {:.3}  BDI {:.2}", doc.flx, doc.co, doc.bdi);
+    for (posture, p) in &doc.initial_positions {
+        if !p.reachable {
+            println!("  {posture:<6} not reachable by this head on this ground (no initial state)");
+            continue;
+        }
+        let dt = p
+            .dt_stable
+            .map(|t| format!(", {}/{} keep it at half dt", t.succeeded, t.tried))
+            .unwrap_or_default();
+        println!(
+            "  {posture:<6} {} solutions of {} sequences tried{dt}",
+            p.solutions.len(),
+            p.tried
+        );
+        for s in &p.solutions {
+            println!("           {}", s.join(" → "));
+        }
+    }
+    if let Some(share) = doc.dt_stable_share {
+        println!("  dt_stable_share {share:.3}");
+    }
+    Ok(())
+}
+
+fn run_indices(json: bool) -> Result<(), AnyError> {
+    let table = indices::table(&Vocabularies::builtin());
+    if json {
+        println!("{}", serde_json::to_string_pretty(&table)?);
+    } else {
+        print!("{table}");
+    }
+    Ok(())
+}
+
 fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
     match *command {
         BenchCommand::Step {
@@ -255,6 +366,8 @@ fn main() -> ExitCode {
         (Some(Command::Knockdown(args)), _) => run_knockdown(args),
         (Some(Command::Gait(args)), _) => run_gait(args),
         (Some(Command::Bench(b)), _) => run_bench(b),
+        (Some(Command::Search(args)), _) => run_search(args),
+        (Some(Command::Indices { json }), _) => run_indices(*json),
         (None, Some(path)) => Err(format!(
             "{}: running experiment files is not implemented yet (it arrives with the [Runner] issue); \
              use the subcommands (runner --help)",

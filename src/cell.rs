@@ -1,0 +1,392 @@
+//! One cell of the paper's grid: a (vocabulary, head, ground). On flat ground the cell runs the
+//! full search from each canonical initial position, its BDI, and the timestep sensitivity of
+//! every solution; on a slope it replays the flat cell's solutions from that ground's own
+//! initial positions (robustness). See docs/search.md for why slopes replay instead of search.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::diversity::{self, SolutionSet, Weights};
+use crate::mujoco;
+use crate::primitives::{NamedPrimitive, Vocabulary, execute, indices};
+use crate::robot::gait::GaitParams;
+use crate::robot::initial::{InitialState, canonical_initial_states};
+use crate::robot::knockdown::{KnockdownParams, trial_seed};
+use crate::robot::model::{MjcfSource, ModelError, PhysicsOverrides, RobotModel};
+use crate::robot::servo::ServoParams;
+use crate::robot::stand::StandCriteria;
+use crate::robot::{Ground, Head, Posture, Robot};
+use crate::robustness::{Tally, replay};
+use crate::search::{SearchSpec, tree_search};
+
+/// Everything that fixes a cell's result besides its identity.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CellSettings {
+    /// Longest stand-up sequence searched.
+    pub depth: usize,
+    /// How long each primitive is held, s.
+    pub hold_s: f64,
+    pub criteria: StandCriteria,
+    pub servo: ServoParams,
+    pub knockdown: KnockdownParams,
+    /// Knockdown trials tried per (head, ground) to find each class's canonical initial state.
+    pub initial_trials: u64,
+    /// Also replay every flat solution at half the timestep.
+    pub sensitivity: bool,
+    pub bdi_weights: Weights,
+}
+
+impl Default for CellSettings {
+    fn default() -> Self {
+        CellSettings {
+            depth: 3,
+            hold_s: 0.75,
+            criteria: StandCriteria::default(),
+            servo: ServoParams::default(),
+            knockdown: KnockdownParams::default(),
+            initial_trials: 100,
+            sensitivity: true,
+            bdi_weights: Weights::Equal,
+        }
+    }
+}
+
+/// The search result from one initial position.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PositionResult {
+    /// The head reaches this position on this ground (a knockdown ended there).
+    pub reachable: bool,
+    /// Sequences executed: the tree search's nodes, or the flat solutions replayed on a slope.
+    pub tried: u64,
+    /// Solutions as primitive names, in search order.
+    pub solutions: Vec<Vec<String>>,
+    /// The knockdown trial that made the initial state, if reachable.
+    pub knockdown_trial: Option<u64>,
+    /// Flat cells: solutions that still succeed at half the timestep.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub dt_stable: Option<Tally>,
+}
+
+impl PositionResult {
+    fn unreachable() -> PositionResult {
+        PositionResult {
+            reachable: false,
+            tried: 0,
+            solutions: Vec::new(),
+            knockdown_trial: None,
+            dt_stable: None,
+        }
+    }
+}
+
+/// The JSON document of one cell (issue [Search], section 7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CellDocument {
+    pub vocabulary: String,
+    pub head: Head,
+    pub ground: Ground,
+    pub flx: f64,
+    pub co: f64,
+    /// Sum over initial positions of the per-position BDI (docs/indices.md).
+    pub bdi: f64,
+    pub bdi_per_position: BTreeMap<Posture, f64>,
+    pub initial_positions: BTreeMap<Posture, PositionResult>,
+    /// Flat cells: share of solutions that keep their outcome at half the timestep.
+    pub dt_stable_share: Option<f64>,
+    /// Slope cells: the flat solutions replayed here and how many still succeed.
+    pub robustness: Option<Tally>,
+    /// mj_step calls this cell spent.
+    pub steps: u64,
+}
+
+/// Errors of one cell.
+#[derive(Debug, thiserror::Error)]
+pub enum CellError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Simulation(#[from] mujoco::Error),
+    #[error("BDI: {0}")]
+    Bdi(#[from] diversity::BdiError),
+}
+
+impl CellError {
+    /// A diverged simulation, as opposed to any other failure.
+    pub fn is_divergence(&self) -> bool {
+        matches!(self, CellError::Simulation(mujoco::Error::Diverged { .. }))
+    }
+}
+
+/// Base seed of the knockdowns that make a (head, ground)'s initial states: the same for every
+/// vocabulary, so all vocabularies start from the same states.
+pub fn initial_seed(experiment_seed: u64, head: Head, ground: Ground) -> u64 {
+    let label = format!("initial/{head}/{ground}");
+    label
+        .bytes()
+        .fold(experiment_seed, |acc, b| trial_seed(acc, u64::from(b)))
+}
+
+/// The canonical initial states of (head, ground) for an experiment seed.
+pub fn initial_states(
+    model: &Arc<RobotModel>,
+    gait: &GaitParams,
+    settings: &CellSettings,
+    experiment_seed: u64,
+) -> mujoco::Result<BTreeMap<Posture, InitialState>> {
+    let seed = initial_seed(experiment_seed, model.head, model.ground);
+    canonical_initial_states(
+        model,
+        settings.servo,
+        gait,
+        &settings.knockdown,
+        seed,
+        settings.initial_trials,
+    )
+}
+
+fn names(vocabulary: &Vocabulary, sequence: &[usize]) -> Vec<String> {
+    sequence
+        .iter()
+        .map(|&i| vocabulary.primitives()[i].name.clone())
+        .collect()
+}
+
+fn indices_of(vocabulary: &Vocabulary, sequence: &[String]) -> Vec<usize> {
+    sequence
+        .iter()
+        .map(|n| {
+            vocabulary
+                .primitives()
+                .iter()
+                .position(|p| &p.name == n)
+                .expect("sequence from this vocabulary")
+        })
+        .collect()
+}
+
+/// A robot of `model` at `state`.
+fn robot_at(
+    model: &Arc<RobotModel>,
+    servo: ServoParams,
+    state: &InitialState,
+) -> mujoco::Result<Robot> {
+    let mut robot = Robot::new(model.clone(), servo)?;
+    robot.restore(&state.state)?;
+    Ok(robot)
+}
+
+/// The flat cell: full search from every reachable initial position, BDI, sensitivity.
+/// `half_dt` is the same (head, flat) model at half the timestep, for the sensitivity replays.
+pub fn search_cell(
+    vocabulary: &Vocabulary,
+    model: &Arc<RobotModel>,
+    half_dt: Option<&Arc<RobotModel>>,
+    initial: &BTreeMap<Posture, InitialState>,
+    gait: &GaitParams,
+    settings: &CellSettings,
+    mut phase: impl FnMut(&str),
+) -> Result<CellDocument, CellError> {
+    let hold = settings.hold_s;
+    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let spec = SearchSpec {
+        actions: vocabulary.primitives(),
+        execute: exec,
+        depth: settings.depth,
+        criteria: settings.criteria,
+        gait,
+        record_end_states: false,
+    };
+    let mut steps = 0;
+    let mut positions = BTreeMap::new();
+    for posture in Posture::FALLEN {
+        let Some(state) = initial.get(&posture) else {
+            positions.insert(posture, PositionResult::unreachable());
+            continue;
+        };
+        phase(&format!("search {posture}"));
+        let mut robot = robot_at(model, settings.servo, state)?;
+        let found = tree_search(&mut robot, &spec)?;
+        steps += found.steps;
+        let dt_stable = match (settings.sensitivity, half_dt) {
+            (true, Some(half)) => {
+                phase(&format!("half-dt {posture}"));
+                let mut tally = Tally::default();
+                for sequence in &found.solutions {
+                    let mut robot = robot_at(half, settings.servo, state)?;
+                    let ok = replay(
+                        &mut robot,
+                        spec.actions,
+                        &exec,
+                        sequence,
+                        &settings.criteria,
+                        gait,
+                    )?;
+                    steps += robot.steps();
+                    tally.add(ok);
+                }
+                Some(tally)
+            }
+            _ => None,
+        };
+        positions.insert(
+            posture,
+            PositionResult {
+                reachable: true,
+                tried: found.tried,
+                solutions: found
+                    .solutions
+                    .iter()
+                    .map(|s| names(vocabulary, s))
+                    .collect(),
+                knockdown_trial: Some(state.trial),
+                dt_stable,
+            },
+        );
+    }
+    let dt_stable_share = {
+        let mut total = Tally::default();
+        positions
+            .values()
+            .filter_map(|p| p.dt_stable)
+            .for_each(|t| total.merge(t));
+        total.share()
+    };
+    finish(
+        vocabulary,
+        model,
+        positions,
+        settings,
+        steps,
+        dt_stable_share,
+        None,
+    )
+}
+
+/// A slope cell: replays the flat cell's solutions from this ground's initial positions.
+pub fn replay_cell(
+    vocabulary: &Vocabulary,
+    model: &Arc<RobotModel>,
+    initial: &BTreeMap<Posture, InitialState>,
+    flat: &CellDocument,
+    gait: &GaitParams,
+    settings: &CellSettings,
+    mut phase: impl FnMut(&str),
+) -> Result<CellDocument, CellError> {
+    let hold = settings.hold_s;
+    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let mut steps = 0;
+    let mut positions = BTreeMap::new();
+    let mut robustness = Tally::default();
+    for posture in Posture::FALLEN {
+        let Some(state) = initial.get(&posture) else {
+            positions.insert(posture, PositionResult::unreachable());
+            continue;
+        };
+        phase(&format!("replay {posture}"));
+        let flat_solutions = flat
+            .initial_positions
+            .get(&posture)
+            .map(|p| p.solutions.as_slice())
+            .unwrap_or(&[]);
+        let mut valid = Vec::new();
+        for sequence in flat_solutions {
+            let mut robot = robot_at(model, settings.servo, state)?;
+            let ok = replay(
+                &mut robot,
+                vocabulary.primitives(),
+                &exec,
+                &indices_of(vocabulary, sequence),
+                &settings.criteria,
+                gait,
+            )?;
+            steps += robot.steps();
+            robustness.add(ok);
+            if ok {
+                valid.push(sequence.clone());
+            }
+        }
+        positions.insert(
+            posture,
+            PositionResult {
+                reachable: true,
+                tried: flat_solutions.len() as u64,
+                solutions: valid,
+                knockdown_trial: Some(state.trial),
+                dt_stable: None,
+            },
+        );
+    }
+    finish(
+        vocabulary,
+        model,
+        positions,
+        settings,
+        steps,
+        None,
+        Some(robustness),
+    )
+}
+
+fn finish(
+    vocabulary: &Vocabulary,
+    model: &RobotModel,
+    positions: BTreeMap<Posture, PositionResult>,
+    settings: &CellSettings,
+    steps: u64,
+    dt_stable_share: Option<f64>,
+    robustness: Option<Tally>,
+) -> Result<CellDocument, CellError> {
+    let set: SolutionSet = positions
+        .iter()
+        .filter(|(_, p)| p.reachable)
+        .map(|(k, p)| (*k, p.solutions.clone()))
+        .collect();
+    let bdi = diversity::cell_bdi(&set, settings.bdi_weights)?;
+    Ok(CellDocument {
+        vocabulary: vocabulary.name().to_owned(),
+        head: model.head,
+        ground: model.ground,
+        flx: indices::vocabulary_flx(vocabulary).value(),
+        co: indices::vocabulary_co(vocabulary).value(),
+        bdi: bdi.total,
+        bdi_per_position: bdi.per_position.iter().map(|(k, b)| (*k, b.bdi)).collect(),
+        initial_positions: positions,
+        dt_stable_share,
+        robustness,
+        steps,
+    })
+}
+
+/// Loads the (head, ground) model and, if asked, its half-timestep twin for the sensitivity
+/// replays.
+pub fn load_models(
+    source: &MjcfSource,
+    head: Head,
+    ground: Ground,
+    with_half_dt: bool,
+) -> Result<(Arc<RobotModel>, Option<Arc<RobotModel>>), ModelError> {
+    let model = Arc::new(RobotModel::load(
+        source,
+        head,
+        ground,
+        PhysicsOverrides::default(),
+    )?);
+    let half = if with_half_dt {
+        let dt = model.model.timestep() / 2.0;
+        Some(Arc::new(RobotModel::load(
+            source,
+            head,
+            ground,
+            PhysicsOverrides {
+                timestep: Some(dt),
+                ..PhysicsOverrides::default()
+            },
+        )?))
+    } else {
+        None
+    };
+    Ok((model, half))
+}
