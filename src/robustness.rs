@@ -124,13 +124,11 @@ mod tests {
 
     #[test]
     fn stability_classes_on_a_hand_made_set() {
-        use Head::*;
-        use Posture::*;
         // Original reaches Left and Back, vertical reaches Left only.
         let solutions = BTreeMap::from([
-            ((Original, Left), vec![seq("a b"), seq("c")]),
-            ((Original, Back), vec![seq("a b"), seq("d")]),
-            ((Vertical, Left), vec![seq("a b"), seq("d")]),
+            ((Head::Original, Posture::Left), vec![seq("a b"), seq("c")]),
+            ((Head::Original, Posture::Back), vec![seq("a b"), seq("d")]),
+            ((Head::Vertical, Posture::Left), vec![seq("a b"), seq("d")]),
         ]);
         let st = stability(&solutions);
         // "a b" solves everything: all three.
