@@ -106,3 +106,78 @@ pub fn step(blocks: u32, ticks: u64) -> Result<StepBench, Box<dyn std::error::Er
         identical_trajectories: identical,
     })
 }
+
+/// `runner bench search`: the prefix-tree search against naive replay of every sequence.
+#[derive(Debug, Clone, Serialize)]
+pub struct SearchBench {
+    pub vocabulary: String,
+    pub head: Head,
+    pub depth: usize,
+    pub tree_steps: u64,
+    pub naive_steps: u64,
+    /// tree / naive mj_step calls (target ≤ 0.4).
+    pub step_ratio: f64,
+    /// tree / naive wall time.
+    pub wall_ratio: f64,
+    /// Same solutions, in the same order, from every initial position.
+    pub identical: bool,
+}
+
+/// Runs both searches from every reachable initial position of (vocabulary, head, flat).
+pub fn search(
+    vocabulary: &str,
+    head: Head,
+    depth: usize,
+) -> Result<SearchBench, Box<dyn std::error::Error>> {
+    use crate::cell::{self, CellSettings};
+    use crate::primitives::{NamedPrimitive, Vocabularies, execute};
+    use crate::search::{SearchSpec, naive_search, tree_search};
+
+    let vocabularies = Vocabularies::builtin();
+    let vocab = vocabularies
+        .get(vocabulary)
+        .ok_or_else(|| format!("unknown vocabulary '{vocabulary}'"))?;
+    let settings = CellSettings {
+        depth,
+        ..CellSettings::default()
+    };
+    let gait = GaitParams::builtin();
+    let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
+    let initial = cell::initial_states(&model, &gait, &settings, 1)?;
+    let hold = settings.hold_s;
+    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let spec = SearchSpec {
+        actions: vocab.primitives(),
+        execute: exec,
+        depth,
+        criteria: settings.criteria,
+        gait: &gait,
+        record_end_states: false,
+    };
+    let (mut tree_steps, mut naive_steps, mut tree_s, mut naive_s, mut identical) =
+        (0, 0, 0.0, 0.0, true);
+    for state in initial.values() {
+        let mut robot = Robot::new(model.clone(), settings.servo)?;
+        robot.restore(&state.state)?;
+        let start = Instant::now();
+        let tree = tree_search(&mut robot, &spec)?;
+        tree_s += start.elapsed().as_secs_f64();
+        robot.restore(&state.state)?;
+        let start = Instant::now();
+        let naive = naive_search(&mut robot, &spec)?;
+        naive_s += start.elapsed().as_secs_f64();
+        tree_steps += tree.steps;
+        naive_steps += naive.steps;
+        identical &= tree.solutions == naive.solutions;
+    }
+    Ok(SearchBench {
+        vocabulary: vocabulary.to_owned(),
+        head,
+        depth,
+        tree_steps,
+        naive_steps,
+        step_ratio: tree_steps as f64 / naive_steps.max(1) as f64,
+        wall_ratio: tree_s / naive_s.max(f64::MIN_POSITIVE),
+        identical,
+    })
+}

@@ -106,6 +106,17 @@ struct SearchArgs {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// The prefix-tree search against naive replay of every sequence.
+    Search {
+        #[arg(long, default_value = "V5")]
+        vocabulary: String,
+        #[arg(long, default_value = "original")]
+        head: Head,
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=5))]
+        depth: u64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Stepping through our wrapper (checks, servo model) against a raw mj_step loop.
     Step {
         /// Alternating measurement rounds; each side keeps its best.
@@ -303,8 +314,30 @@ fn run_indices(json: bool) -> Result<(), AnyError> {
 }
 
 fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
-    match *command {
-        BenchCommand::Step {
+    match command {
+        BenchCommand::Search {
+            vocabulary,
+            head,
+            depth,
+            json,
+        } => {
+            let b = bench::search(vocabulary, *head, *depth as usize)?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench search: {} on the {} head, flat, depth {}",
+                    b.vocabulary, b.head, b.depth
+                );
+                println!(
+                    "  mj_step calls  tree {}  naive {}  ratio {:.3} (target <= 0.4)",
+                    b.tree_steps, b.naive_steps, b.step_ratio
+                );
+                println!("  wall time ratio {:.3}", b.wall_ratio);
+                println!("  identical solutions {}", b.identical);
+            }
+        }
+        &BenchCommand::Step {
             blocks,
             ticks,
             json,

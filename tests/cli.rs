@@ -119,3 +119,56 @@ fn bench_step_json_reports_ratios() {
     }
     assert_eq!(v["identical_trajectories"], true);
 }
+
+#[test]
+fn search_json_is_the_cell_document() {
+    let (code, stdout, stderr) = runner(&[
+        "search",
+        "--vocabulary",
+        "V4",
+        "--head",
+        "round",
+        "--depth",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["vocabulary"], "V4");
+    assert_eq!(v["head"], "round");
+    assert_eq!(v["ground"], "flat");
+    assert_eq!(v["flx"], 0.0);
+    assert!(v["co"].as_f64().unwrap() > 0.0 && v["bdi"].as_f64().unwrap() >= 0.0);
+    for class in ["Head", "Left", "Right", "Back"] {
+        let p = &v["initial_positions"][class];
+        let reachable = p["reachable"].as_bool().unwrap();
+        let tried = p["tried"].as_u64().unwrap();
+        // Depth 1 tries each of V4's six primitives once, and nothing from an unreachable class.
+        assert_eq!(tried, if reachable { 6 } else { 0 }, "{class}: {p}");
+        assert!(
+            p["solutions"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|s| s.as_array().unwrap().len() == 1)
+        );
+    }
+}
+
+#[test]
+fn indices_json_lists_every_vocabulary() {
+    let (code, stdout, stderr) = runner(&["indices", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let text = v.to_string();
+    for name in ["V1", "V2", "V3", "V4", "V5", "V6"] {
+        assert!(text.contains(&format!("\"{name}\"")), "{name} missing");
+    }
+}
+
+#[test]
+fn unknown_vocabulary_lists_the_valid_ones() {
+    let (code, _, stderr) = runner(&["search", "--vocabulary", "V9"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("V1, V2, V3, V4, V5, V6"), "{stderr}");
+}
