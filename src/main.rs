@@ -1,10 +1,15 @@
 //! `runner`: the command line. Parses arguments, calls the library, prints results.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 use minidog::bench;
+use minidog::experiment::fake::FakeCells;
+use minidog::experiment::grid::{self, RunOptions};
+use minidog::experiment::{CellComputer, Experiment, NotImplementedCells, Status};
 use minidog::robot::gait::{self, GaitParams};
 use minidog::robot::knockdown::{self, KnockdownParams};
 use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
@@ -21,8 +26,26 @@ use minidog::robot::{Ground, Head, Posture, Robot};
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
-    /// An experiment file (YAML) to run: the grid runner arrives with the [Runner] issue.
-    experiment: Option<std::path::PathBuf>,
+    /// An experiment file (YAML) to run, e.g. experiments/full_grid.yaml.
+    experiment: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Worker threads (default: the file's `jobs`, else 2).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=512))]
+    jobs: Option<u64>,
+    /// Results folder (default: results/<experiment name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Discard earlier results in the results folder and compute every cell.
+    #[arg(long)]
+    fresh: bool,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -34,6 +57,20 @@ enum Command {
     /// Benchmarks that print ratios measured in one run.
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Validate an experiment file and its models; print cells, simulations and an estimated
+    /// time. Runs nothing.
+    Check(CheckArgs),
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    experiment: PathBuf,
+    /// Worker threads the estimate assumes (default: the file's `jobs`, else 2).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=512))]
+    jobs: Option<u64>,
+    /// Results folder to look for complete cells (default: results/<experiment name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -223,6 +260,164 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
     Ok(())
 }
 
+/// The seam between the runner and the analyses: which computer fills the cells.
+/// `RUNNER_FAKE_CELLS` (test-only) selects the fake computer with the given spec.
+fn cell_computer() -> Result<Box<dyn CellComputer>, AnyError> {
+    if let Some(spec) = std::env::var_os("RUNNER_FAKE_CELLS") {
+        return Ok(Box::new(FakeCells::from_spec(&spec.to_string_lossy())?));
+    }
+    Ok(Box::new(NotImplementedCells))
+}
+
+fn default_out(exp: &Experiment, out: &Option<PathBuf>) -> PathBuf {
+    out.clone()
+        .unwrap_or_else(|| Path::new("results").join(&exp.name))
+}
+
+fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
+    let exp = Experiment::load(&args.experiment)?;
+    let computer = cell_computer()?;
+    let jobs = args.jobs.map_or(exp.jobs, |j| j as usize);
+    let out = default_out(&exp, &args.out);
+    let r = grid::check(&exp, computer.as_ref(), jobs, &out)?;
+    let g = &exp.grid;
+    println!("{}: valid", args.experiment.display());
+    println!(
+        "  experiment   {}, seed {}, config hash {}",
+        exp.name,
+        exp.seed,
+        &r.config_hash[..12]
+    );
+    println!(
+        "  cells        {} = {} vocabularies x {} heads x {} grounds",
+        r.cells,
+        g.vocabularies.len(),
+        g.heads.len(),
+        g.grounds.len()
+    );
+    println!("  models       {} compiled", r.models);
+    if r.sim_seconds > 0.0 {
+        println!(
+            "  simulations  {} ({:.0} s simulated, as estimated by the cell computer)",
+            r.simulations, r.sim_seconds
+        );
+        println!(
+            "  time         about {} with {} jobs (simulation runs {:.0}x real time per thread here)",
+            human(r.wall_seconds),
+            r.jobs,
+            r.speed
+        );
+    } else {
+        println!("  simulations  not estimated by this build's cell computer");
+    }
+    println!(
+        "  results      {} ({} of {} cells complete for this configuration)",
+        out.display(),
+        r.done,
+        r.cells
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn human(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    match s {
+        0..60 => format!("{s} s"),
+        60..3600 => format!("{} min", (s + 30) / 60),
+        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
+    }
+}
+
+/// The command that resumes this run: the same, without --fresh.
+fn resume_command(path: &Path, args: &RunArgs) -> String {
+    let mut cmd = format!("runner {}", path.display());
+    if let Some(j) = args.jobs {
+        cmd += &format!(" --jobs {j}");
+    }
+    if let Some(out) = &args.out {
+        cmd += &format!(" --out {}", out.display());
+    }
+    cmd
+}
+
+fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
+    let exp = Experiment::load(path)?;
+    let computer = cell_computer()?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = cancel.clone();
+        ctrlc::set_handler(move || {
+            if cancel.swap(true, Ordering::SeqCst) {
+                eprintln!("\nsecond interrupt: exiting now (unfinished cells are not counted)");
+                std::process::exit(130);
+            }
+            eprintln!(
+                "\ninterrupt: no new cells start; finishing or abandoning the running ones \
+                 (Ctrl-C again exits at once)"
+            );
+        })?;
+    }
+    let opts = RunOptions {
+        jobs: args.jobs.map_or(exp.jobs, |j| j as usize),
+        out: default_out(&exp, &args.out),
+        fresh: args.fresh,
+        quiet: args.quiet,
+        cancel,
+    };
+    let report = grid::run(&exp, computer.as_ref(), &opts)?;
+    let diverged = report
+        .problems
+        .iter()
+        .filter(|p| p.status == Status::Diverged)
+        .count();
+    println!(
+        "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier runs, \
+         {} computed now); results in {}",
+        exp.name,
+        report.ok,
+        report.total,
+        report.failed(),
+        diverged,
+        report.missing,
+        report.reused,
+        report.computed,
+        report.out.display()
+    );
+    if !report.problems.is_empty() {
+        let w = report
+            .problems
+            .iter()
+            .map(|p| p.cell.key().len())
+            .max()
+            .unwrap_or(4)
+            .max(4);
+        println!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
+        for p in &report.problems {
+            println!(
+                "  {:<w$}  {:<8}  {}, {}",
+                p.cell.key(),
+                p.status.name(),
+                p.reason,
+                p.file.display()
+            );
+        }
+    }
+    if report.interrupted {
+        eprintln!(
+            "interrupted: {} of {} cells not done; resume with: {}",
+            report.missing,
+            report.total,
+            resume_command(path, args)
+        );
+        return Ok(ExitCode::from(130));
+    }
+    Ok(if report.problems.is_empty() && report.missing == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
 /// Sends `log` records (MuJoCo's warnings among them) to stderr.
 struct StderrLogger;
 
@@ -251,20 +446,17 @@ fn main() -> ExitCode {
         log::LevelFilter::Warn
     });
     let cli = Cli::parse();
+    let done = |r: Result<(), AnyError>| r.map(|()| ExitCode::SUCCESS);
     let result = match (&cli.command, &cli.experiment) {
-        (Some(Command::Knockdown(args)), _) => run_knockdown(args),
-        (Some(Command::Gait(args)), _) => run_gait(args),
-        (Some(Command::Bench(b)), _) => run_bench(b),
-        (None, Some(path)) => Err(format!(
-            "{}: running experiment files is not implemented yet (it arrives with the [Runner] issue); \
-             use the subcommands (runner --help)",
-            path.display()
-        )
-        .into()),
+        (Some(Command::Knockdown(args)), _) => done(run_knockdown(args)),
+        (Some(Command::Gait(args)), _) => done(run_gait(args)),
+        (Some(Command::Bench(b)), _) => done(run_bench(b)),
+        (Some(Command::Check(args)), _) => run_check(args),
+        (None, Some(path)) => run_experiment(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

@@ -72,6 +72,11 @@ impl MjcfSource {
         &self.origin
     }
 
+    /// Every MJCF text, for fingerprints of what results were computed with.
+    pub fn texts(&self) -> impl Iterator<Item = &str> {
+        std::iter::once(self.robot.as_str()).chain(self.heads.iter().map(String::as_str))
+    }
+
     fn head(&self, head: Head) -> &str {
         &self.heads[head as usize]
     }

@@ -1,0 +1,40 @@
+# The paper's grid: 6 vocabularies x 3 heads x 9 grounds = 162 cells.
+#   runner experiments/full_grid.yaml [--jobs N] [--out DIR] [--fresh] [--quiet]
+#   runner check experiments/full_grid.yaml     (validates, estimates; runs nothing)
+# Paths are relative to this file. Results go to results/full_grid/ unless --out says otherwise.
+name: full_grid
+seed: 1
+jobs: 2
+
+grid:
+  vocabularies: [V1, V2, V3, V4, V5, V6]
+  heads: [original, vertical, round]
+  # Slope cells replay the flat cell's solutions (robustness), so flat must be listed.
+  grounds: [flat, up22, down22, left22, right22, up30, down30, left30, right30]
+
+# Full search: every sequence of up to `depth` primitives, each held `hold_s` seconds.
+search:
+  depth: 3
+  hold_s: 1.0
+
+gait: gait.yaml
+vocabularies: vocabularies.yaml
+
+# Q(lambda) with the paper's settings (Section 5).
+learning:
+  enabled: true
+  epsilon: 0.3
+  alpha: 0.4
+  gamma: 0.95
+  lambda: 0.9
+  seeds: 10
+  episodes: 300
+  grounds: [flat]
+
+# MCAP logs of the solutions: none | solutions | all (all is large).
+logging: solutions
+
+# Optional field-by-field overrides of the built-in parameters, e.g.
+# knockdown: { force_n: [20, 80] }
+# servo: { speed_rad_s: 6.98 }
+# criteria: { run_s: 2.0 }

@@ -1,0 +1,811 @@
+//! Experiment files (YAML): parsing, validation and the resolved [`Experiment`].
+//!
+//! Every error names the file, line and column, the offending value and what would be valid.
+//! Values are range-checked while they are deserialised (the newtypes below), so serde-saphyr
+//! attaches the location of the value itself; checks across values use [`Spanned`] locations.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::de::{DeserializeOwned, Error as _};
+use serde::{Deserialize, Deserializer, Serialize};
+use serde_saphyr::{Location, Spanned};
+
+use crate::robot::gait::GaitParams;
+use crate::robot::knockdown::KnockdownParams;
+use crate::robot::servo::ServoParams;
+use crate::robot::stand::StandCriteria;
+use crate::robot::{Ground, Head};
+
+/// A bad experiment file (or a file it includes).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{}:{line}:{column}: {message}", path.display())]
+    At {
+        path: PathBuf,
+        line: u64,
+        column: u64,
+        message: String,
+    },
+    #[error("{}: {message}", path.display())]
+    File { path: PathBuf, message: String },
+}
+
+impl ConfigError {
+    fn at(path: &Path, location: Location, message: impl Into<String>) -> ConfigError {
+        if location.line() == 0 {
+            return ConfigError::File {
+                path: path.to_owned(),
+                message: message.into(),
+            };
+        }
+        ConfigError::At {
+            path: path.to_owned(),
+            line: location.line(),
+            column: location.column(),
+            message: message.into(),
+        }
+    }
+
+    fn yaml(path: &Path, err: &serde_saphyr::Error) -> ConfigError {
+        let options = serde_saphyr::render_options! { snippets: serde_saphyr::SnippetMode::Off };
+        // The plain rendering includes " at line L, column C"; we put the location in front.
+        let message = strip_location(&err.render_with_options(options));
+        ConfigError::at(path, err.location().unwrap_or(Location::UNKNOWN), message)
+    }
+}
+
+/// Parses YAML text into `T`, with errors located in `path`.
+pub fn parse_yaml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
+    serde_saphyr::from_str(text).map_err(|e| ConfigError::yaml(path, &e))
+}
+
+// ---- validated scalars: the error is raised where the value is, naming it and the range ----
+
+/// A YAML scalar read as a number, or an error that shows what was there instead.
+enum Num {
+    Float(f64),
+    Int(i128),
+}
+
+struct NumVisitor;
+
+impl serde::de::Visitor<'_> for NumVisitor {
+    type Value = Num;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number")
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Num, E> {
+        Ok(Num::Float(v))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Num, E> {
+        Ok(Num::Int(v as i128))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Num, E> {
+        Ok(Num::Int(v as i128))
+    }
+    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Num, E> {
+        Err(E::custom(format!("'{v}' is not a number")))
+    }
+    fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Num, E> {
+        Err(E::custom(format!("{v} is not a number")))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<Num, E> {
+        Err(E::custom("an empty value is not a number"))
+    }
+}
+
+fn number<'de, D: Deserializer<'de>>(d: D, what: &str) -> Result<Num, D::Error> {
+    d.deserialize_any(NumVisitor)
+        .map_err(|e| D::Error::custom(format!("{}; {what}", strip_location(&e.to_string()))))
+}
+
+fn finite_number<'de, D: Deserializer<'de>>(d: D, what: &str) -> Result<f64, D::Error> {
+    let v = match number(d, what)? {
+        Num::Float(v) => v,
+        Num::Int(i) => i as f64,
+    };
+    if !v.is_finite() {
+        return Err(D::Error::custom(format!("{v} is not finite; {what}")));
+    }
+    Ok(v)
+}
+
+/// Removes serde-saphyr's " at line L, column C" from a message (we print the location first).
+fn strip_location(message: &str) -> String {
+    fn digits(s: &str) -> usize {
+        s.find(|c: char| !c.is_ascii_digit()).unwrap_or(s.len())
+    }
+    let mut out = message.to_owned();
+    let mut from = 0;
+    while let Some(found) = out[from..].find(" at line ") {
+        let at = from + found;
+        let mut end = at + " at line ".len();
+        let n = digits(&out[end..]);
+        end += n;
+        let rest = &out[end..];
+        let sep = [", column ", " column "]
+            .into_iter()
+            .find(|p| rest.starts_with(p));
+        match sep {
+            Some(p) if n > 0 && digits(&rest[p.len()..]) > 0 => {
+                end += p.len() + digits(&rest[p.len()..]);
+                out.replace_range(at..end, "");
+            }
+            _ => from = at + 1,
+        }
+    }
+    out.trim_end().to_owned()
+}
+
+/// A positive, finite duration in seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+struct Seconds(f64);
+
+impl<'de> Deserialize<'de> for Seconds {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let what = "valid: a positive, finite number of seconds";
+        let v = finite_number(d, what)?;
+        if v <= 0.0 {
+            return Err(D::Error::custom(format!("{v} s is not positive; {what}")));
+        }
+        Ok(Seconds(v))
+    }
+}
+
+/// A probability or rate in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+struct Unit(f64);
+
+impl<'de> Deserialize<'de> for Unit {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let what = "valid: a number from 0 to 1";
+        let v = finite_number(d, what)?;
+        if !(0.0..=1.0).contains(&v) {
+            return Err(D::Error::custom(format!("{v} is outside [0, 1]; {what}")));
+        }
+        Ok(Unit(v))
+    }
+}
+
+/// An integer within an inclusive range, named for the message.
+fn bounded<'de, D: Deserializer<'de>>(d: D, lo: u64, hi: u64, what: &str) -> Result<u64, D::Error> {
+    let valid = format!("valid: a whole number of {what} from {lo} to {hi}");
+    let v = match number(d, &valid)? {
+        Num::Int(i) => i,
+        Num::Float(f) => {
+            return Err(D::Error::custom(format!(
+                "{f} is not a whole number; {valid}"
+            )));
+        }
+    };
+    if v < lo as i128 || v > hi as i128 {
+        return Err(D::Error::custom(format!("{v} is out of range; {valid}")));
+    }
+    Ok(v as u64)
+}
+
+macro_rules! bounded_int {
+    ($name:ident, $lo:expr, $hi:expr, $what:expr) => {
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+        #[serde(transparent)]
+        struct $name(u64);
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                bounded(d, $lo, $hi, $what).map($name)
+            }
+        }
+    };
+}
+
+bounded_int!(Jobs, 1, 512, "worker threads");
+bounded_int!(Depth, 1, 12, "primitives per sequence");
+bounded_int!(Count, 1, 1_000_000_000, "repetitions");
+
+/// A name that is safe as a file-name component: letters, digits, `_`, `-`, `.`.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(transparent)]
+struct Name(String);
+
+const NAME_RULE: &str = "valid: letters, digits, '_', '-' and '.', not starting with '.'";
+
+fn check_name(s: &str) -> Result<(), String> {
+    let ok = !s.is_empty()
+        && !s.starts_with('.')
+        && s.len() <= 100
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("'{s}' is not a usable name; {NAME_RULE}"))
+    }
+}
+
+impl<'de> Deserialize<'de> for Name {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        check_name(&s).map_err(D::Error::custom)?;
+        Ok(Name(s))
+    }
+}
+
+// ---- the file as written ----
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExperimentFile {
+    name: Name,
+    seed: u64,
+    #[serde(default)]
+    jobs: Option<Jobs>,
+    grid: GridFile,
+    search: SearchFile,
+    #[serde(default)]
+    gait: Option<Spanned<PathBuf>>,
+    #[serde(default)]
+    knockdown: Option<Overrides>,
+    #[serde(default)]
+    servo: Option<Overrides>,
+    #[serde(default)]
+    criteria: Option<Overrides>,
+    #[serde(default)]
+    learning: Option<Spanned<LearningFile>>,
+    #[serde(default)]
+    logging: LogLevel,
+    vocabularies: Spanned<serde_json::Value>,
+}
+
+/// Field-by-field replacements of a parameter struct's defaults.
+type Overrides = BTreeMap<String, Spanned<serde_json::Value>>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GridFile {
+    vocabularies: Spanned<Vec<Spanned<Name>>>,
+    heads: Spanned<Vec<Spanned<Head>>>,
+    grounds: Spanned<Vec<Spanned<Ground>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SearchFile {
+    depth: Depth,
+    hold_s: Seconds,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LearningFile {
+    #[serde(default = "yes")]
+    enabled: bool,
+    #[serde(default)]
+    epsilon: Option<Unit>,
+    #[serde(default)]
+    alpha: Option<Unit>,
+    #[serde(default)]
+    gamma: Option<Unit>,
+    #[serde(default)]
+    lambda: Option<Unit>,
+    #[serde(default)]
+    seeds: Option<Count>,
+    #[serde(default)]
+    episodes: Option<Count>,
+    #[serde(default)]
+    grounds: Option<Vec<Spanned<Ground>>>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+// ---- the resolved experiment ----
+
+/// How much of a cell's simulation goes into its MCAP log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LogLevel {
+    /// No logs.
+    None,
+    /// The sequences that solve the task (what a person wants to watch).
+    #[default]
+    Solutions,
+    /// Everything the cell simulates (large).
+    All,
+}
+
+impl fmt::Display for LogLevel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            LogLevel::None => "none",
+            LogLevel::Solutions => "solutions",
+            LogLevel::All => "all",
+        })
+    }
+}
+
+/// The grid's axes, in file order (which is also the order of cells in summaries).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GridAxes {
+    pub vocabularies: Vec<String>,
+    pub heads: Vec<Head>,
+    pub grounds: Vec<Ground>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SearchConfig {
+    /// Longest sequence searched (the paper's L).
+    pub depth: usize,
+    /// How long each primitive is held before the next starts, s.
+    pub hold_s: f64,
+}
+
+/// Q(λ) settings; the defaults are the paper's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LearningConfig {
+    pub enabled: bool,
+    pub epsilon: f64,
+    pub alpha: f64,
+    pub gamma: f64,
+    pub lambda: f64,
+    /// Independent learning runs per cell.
+    pub seeds: u64,
+    pub episodes: u64,
+    /// The grounds whose cells learn (default: flat only).
+    pub grounds: Vec<Ground>,
+}
+
+impl LearningConfig {
+    pub const PAPER_EPSILON: f64 = 0.3;
+    pub const PAPER_ALPHA: f64 = 0.4;
+    pub const PAPER_GAMMA: f64 = 0.95;
+    pub const PAPER_LAMBDA: f64 = 0.9;
+
+    /// Whether cells on `ground` run the learner.
+    pub fn applies_to(&self, ground: &Ground) -> bool {
+        self.enabled && self.grounds.contains(ground)
+    }
+}
+
+/// The vocabularies document: kept as data here; `primitives` parses it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VocabularyDoc {
+    /// The included file, or `None` when written inline in the experiment file.
+    #[serde(skip)]
+    pub source: Option<PathBuf>,
+    /// YAML text of the whole document (`vocabularies: [...]`), for a YAML parser.
+    #[serde(skip)]
+    pub yaml: String,
+    /// The document as data (what the config hash covers: comments and layout do not count).
+    pub document: serde_json::Value,
+}
+
+impl VocabularyDoc {
+    /// Names and primitive counts, if the document has the shape
+    /// `vocabularies: [{name, primitives: [...]}, ...]`; `None` for any other shape.
+    pub fn outline(&self) -> Option<Vec<(String, usize)>> {
+        self.document
+            .get("vocabularies")?
+            .as_array()?
+            .iter()
+            .map(|v| {
+                let name = v.get("name")?.as_str()?.to_owned();
+                let n = v.get("primitives")?.as_array()?.len();
+                Some((name, n))
+            })
+            .collect()
+    }
+}
+
+/// A validated experiment with its included files resolved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Experiment {
+    pub name: String,
+    pub seed: u64,
+    /// Worker threads; not part of the configuration's identity.
+    #[serde(skip)]
+    pub jobs: usize,
+    /// The experiment file it was read from.
+    #[serde(skip)]
+    pub file: PathBuf,
+    pub grid: GridAxes,
+    pub search: SearchConfig,
+    pub gait: GaitParams,
+    pub knockdown: KnockdownParams,
+    pub servo: ServoParams,
+    pub criteria: StandCriteria,
+    pub learning: LearningConfig,
+    pub logging: LogLevel,
+    pub vocabularies: VocabularyDoc,
+}
+
+/// Default worker threads when neither the file nor the command line says.
+pub const DEFAULT_JOBS: usize = 2;
+
+impl Experiment {
+    /// Reads and validates an experiment file and the files it names.
+    pub fn load(path: &Path) -> Result<Experiment, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::File {
+            path: path.to_owned(),
+            message: format!("cannot read the experiment file: {e}"),
+        })?;
+        Experiment::from_yaml(path, &text)
+    }
+
+    /// Validates experiment text as if read from `path` (included files are relative to it).
+    pub fn from_yaml(path: &Path, text: &str) -> Result<Experiment, ConfigError> {
+        let file: ExperimentFile = parse_yaml(path, text)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let grid = resolve_grid(path, &file.grid)?;
+        let vocabularies = resolve_vocabularies(path, base, &file.vocabularies)?;
+        if let Some(outline) = vocabularies.outline() {
+            let defined: Vec<&str> = outline.iter().map(|(n, _)| n.as_str()).collect();
+            for v in &file.grid.vocabularies.value {
+                if !defined.contains(&v.value.0.as_str()) {
+                    let origin = vocabularies
+                        .source
+                        .as_ref()
+                        .map_or("the inline vocabularies".to_owned(), |p| {
+                            p.display().to_string()
+                        });
+                    return Err(ConfigError::at(
+                        path,
+                        v.referenced,
+                        format!(
+                            "grid.vocabularies: '{}' is not defined in {origin}; defined: {}",
+                            v.value.0,
+                            defined.join(", ")
+                        ),
+                    ));
+                }
+            }
+        }
+        let gait = match &file.gait {
+            None => GaitParams::builtin(),
+            Some(p) => {
+                let gait_path = base.join(&p.value);
+                let text = std::fs::read_to_string(&gait_path).map_err(|e| {
+                    ConfigError::at(
+                        path,
+                        p.referenced,
+                        format!("gait: cannot read '{}': {e}", gait_path.display()),
+                    )
+                })?;
+                parse_yaml(&gait_path, &text)?
+            }
+        };
+        let learning = resolve_learning(path, file.learning.as_ref(), &grid)?;
+        Ok(Experiment {
+            name: file.name.0,
+            seed: file.seed,
+            jobs: file.jobs.map_or(DEFAULT_JOBS, |j| j.0 as usize),
+            file: path.to_owned(),
+            grid,
+            search: SearchConfig {
+                depth: file.search.depth.0 as usize,
+                hold_s: file.search.hold_s.0,
+            },
+            gait,
+            knockdown: overridden(path, "knockdown", file.knockdown.as_ref())?,
+            servo: overridden(path, "servo", file.servo.as_ref())?,
+            criteria: overridden(path, "criteria", file.criteria.as_ref())?,
+            learning,
+            logging: file.logging,
+            vocabularies,
+        })
+    }
+
+    /// The configuration as canonical JSON (sorted keys, no layout): what the hash covers and
+    /// what logs and `experiment.json` record.
+    pub fn canonical_json(&self) -> String {
+        let value = serde_json::to_value(self).expect("an experiment serialises");
+        canonical(&value)
+    }
+}
+
+/// JSON text with object keys sorted at every level, whatever map type serde_json was built with.
+pub fn canonical(value: &serde_json::Value) -> String {
+    fn sorted(v: &serde_json::Value) -> serde_json::Value {
+        match v {
+            serde_json::Value::Object(map) => {
+                let ordered: BTreeMap<&String, serde_json::Value> =
+                    map.iter().map(|(k, v)| (k, sorted(v))).collect();
+                serde_json::Value::Object(
+                    ordered.into_iter().map(|(k, v)| (k.clone(), v)).collect(),
+                )
+            }
+            serde_json::Value::Array(items) => {
+                serde_json::Value::Array(items.iter().map(sorted).collect())
+            }
+            other => other.clone(),
+        }
+    }
+    serde_json::to_string(&sorted(value)).expect("JSON values serialise")
+}
+
+fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
+    fn axis<T: Clone, K: Ord + fmt::Display>(
+        path: &Path,
+        name: &str,
+        list: &Spanned<Vec<Spanned<T>>>,
+        key: impl Fn(&T) -> K,
+        valid: &str,
+    ) -> Result<Vec<T>, ConfigError> {
+        if list.value.is_empty() {
+            return Err(ConfigError::at(
+                path,
+                list.referenced,
+                format!("grid.{name} is empty; list at least one ({valid})"),
+            ));
+        }
+        let mut seen = BTreeSet::new();
+        for item in &list.value {
+            let k = key(&item.value);
+            let text = k.to_string();
+            if !seen.insert(k) {
+                return Err(ConfigError::at(
+                    path,
+                    item.referenced,
+                    format!(
+                        "grid.{name}: '{text}' is listed twice; each cell must be unique, so \
+                         list each {} once",
+                        name.trim_end_matches('s')
+                    ),
+                ));
+            }
+        }
+        Ok(list.value.iter().map(|s| s.value.clone()).collect())
+    }
+    Ok(GridAxes {
+        vocabularies: axis(
+            path,
+            "vocabularies",
+            &grid.vocabularies,
+            |n: &Name| n.0.clone(),
+            "vocabulary names",
+        )?
+        .into_iter()
+        .map(|n| n.0)
+        .collect(),
+        heads: axis(
+            path,
+            "heads",
+            &grid.heads,
+            |h: &Head| h.name(),
+            "original, vertical, round",
+        )?,
+        // Ground names are canonical, so "up22" and "up22.5" are the same ground.
+        grounds: axis(
+            path,
+            "grounds",
+            &grid.grounds,
+            |g: &Ground| g.name(),
+            crate::robot::ground::GROUND_HELP,
+        )?,
+    })
+}
+
+fn resolve_vocabularies(
+    path: &Path,
+    base: &Path,
+    value: &Spanned<serde_json::Value>,
+) -> Result<VocabularyDoc, ConfigError> {
+    match &value.value {
+        serde_json::Value::String(include) => {
+            let file = base.join(include);
+            let yaml = std::fs::read_to_string(&file).map_err(|e| {
+                ConfigError::at(
+                    path,
+                    value.referenced,
+                    format!(
+                        "vocabularies: cannot read '{}': {e}; valid: a path relative to this \
+                         file, or the vocabularies written inline",
+                        file.display()
+                    ),
+                )
+            })?;
+            let document: serde_json::Value = parse_yaml(&file, &yaml)?;
+            Ok(VocabularyDoc {
+                source: Some(file),
+                yaml,
+                document,
+            })
+        }
+        serde_json::Value::Array(_) | serde_json::Value::Object(_) => {
+            let document = serde_json::json!({ "vocabularies": value.value });
+            let yaml = serde_saphyr::to_string(&document).map_err(|e| {
+                ConfigError::at(path, value.referenced, format!("vocabularies: {e}"))
+            })?;
+            Ok(VocabularyDoc {
+                source: None,
+                yaml,
+                document,
+            })
+        }
+        other => Err(ConfigError::at(
+            path,
+            value.referenced,
+            format!(
+                "vocabularies: {other} is neither a file name nor a list; valid: a path such as \
+                 vocabularies.yaml (relative to this file), or the vocabularies inline"
+            ),
+        )),
+    }
+}
+
+fn resolve_learning(
+    path: &Path,
+    learning: Option<&Spanned<LearningFile>>,
+    grid: &GridAxes,
+) -> Result<LearningConfig, ConfigError> {
+    let Some(spanned) = learning else {
+        return Ok(LearningConfig {
+            enabled: false,
+            epsilon: LearningConfig::PAPER_EPSILON,
+            alpha: LearningConfig::PAPER_ALPHA,
+            gamma: LearningConfig::PAPER_GAMMA,
+            lambda: LearningConfig::PAPER_LAMBDA,
+            seeds: 0,
+            episodes: 0,
+            grounds: Vec::new(),
+        });
+    };
+    let l = &spanned.value;
+    let need = |field: &str, v: Option<Count>| -> Result<u64, ConfigError> {
+        match (v, l.enabled) {
+            (Some(c), _) => Ok(c.0),
+            (None, false) => Ok(0),
+            (None, true) => Err(ConfigError::at(
+                path,
+                spanned.referenced,
+                format!(
+                    "learning.{field} is missing; learning is enabled, so give a whole number of \
+                     at least 1 (or set enabled: false)"
+                ),
+            )),
+        }
+    };
+    let grounds = match &l.grounds {
+        None => vec![Ground::FLAT],
+        Some(list) => {
+            let mut out = Vec::new();
+            for g in list {
+                if !grid.grounds.contains(&g.value) {
+                    return Err(ConfigError::at(
+                        path,
+                        g.referenced,
+                        format!(
+                            "learning.grounds: '{}' is not one of grid.grounds ({})",
+                            g.value,
+                            grid.grounds
+                                .iter()
+                                .map(Ground::name)
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    ));
+                }
+                if !out.contains(&g.value) {
+                    out.push(g.value);
+                }
+            }
+            out
+        }
+    };
+    Ok(LearningConfig {
+        enabled: l.enabled,
+        epsilon: l.epsilon.map_or(LearningConfig::PAPER_EPSILON, |u| u.0),
+        alpha: l.alpha.map_or(LearningConfig::PAPER_ALPHA, |u| u.0),
+        gamma: l.gamma.map_or(LearningConfig::PAPER_GAMMA, |u| u.0),
+        lambda: l.lambda.map_or(LearningConfig::PAPER_LAMBDA, |u| u.0),
+        seeds: need("seeds", l.seeds)?,
+        episodes: need("episodes", l.episodes)?,
+        grounds,
+    })
+}
+
+/// `T::default()` with the fields given in the file replaced; each replaced field is checked
+/// alone so an error points at it.
+fn overridden<T>(
+    path: &Path,
+    section: &str,
+    overrides: Option<&Overrides>,
+) -> Result<T, ConfigError>
+where
+    T: Default + Serialize + DeserializeOwned,
+{
+    let defaults = serde_json::to_value(T::default()).expect("parameters serialise");
+    let Some(overrides) = overrides else {
+        return Ok(T::default());
+    };
+    let serde_json::Value::Object(fields) = &defaults else {
+        unreachable!("parameter structs serialise to objects")
+    };
+    let valid: Vec<&str> = fields.keys().map(String::as_str).collect();
+    let mut merged = fields.clone();
+    for (key, value) in overrides {
+        let at = |message: String| ConfigError::at(path, value.referenced, message);
+        if !fields.contains_key(key) {
+            return Err(at(format!(
+                "{section}: unknown field '{key}'; valid fields: {}",
+                valid.join(", ")
+            )));
+        }
+        let mut one = fields.clone();
+        one.insert(key.clone(), value.value.clone());
+        if let Err(e) = serde_json::from_value::<T>(serde_json::Value::Object(one)) {
+            return Err(at(format!(
+                "{section}.{key}: {} is not valid here ({e}); the default is {}",
+                value.value, fields[key]
+            )));
+        }
+        check_ranges(key, &value.value).map_err(|m| at(format!("{section}.{key}: {m}")))?;
+        merged.insert(key.clone(), value.value.clone());
+    }
+    Ok(serde_json::from_value(serde_json::Value::Object(merged))
+        .expect("each field was checked alone"))
+}
+
+/// Generic rules for parameter fields: numbers finite, `*_s` durations positive (a `[lo, hi]`
+/// range of durations non-negative), and every `[lo, hi]` range ordered.
+fn check_ranges(key: &str, value: &serde_json::Value) -> Result<(), String> {
+    let duration = key.ends_with("_s");
+    match value {
+        serde_json::Value::Number(n) => {
+            let v = n.as_f64().unwrap_or(f64::NAN);
+            if duration && !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{v} is not a positive, finite number of seconds"));
+            }
+        }
+        serde_json::Value::Array(items) if items.len() == 2 => {
+            let lo = items[0].as_f64().unwrap_or(f64::NAN);
+            let hi = items[1].as_f64().unwrap_or(f64::NAN);
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return Err(format!(
+                    "[{lo}, {hi}] is not a range; valid: [low, high] with low <= high"
+                ));
+            }
+            if duration && lo < 0.0 {
+                return Err(format!("[{lo}, {hi}]: durations cannot be negative"));
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locations_are_cut_out_of_messages() {
+        for (raw, clean) in [
+            (
+                "invalid value at line 9, column 11; valid: x",
+                "invalid value; valid: x",
+            ),
+            ("unknown field `a` at line 3 column 1", "unknown field `a`"),
+            ("no location here", "no location here"),
+            (
+                "at line without numbers at line x",
+                "at line without numbers at line x",
+            ),
+        ] {
+            assert_eq!(strip_location(raw), clean);
+        }
+    }
+
+    #[test]
+    fn names_are_safe_as_file_names() {
+        for ok in ["V1", "full_grid", "a-b.c"] {
+            assert!(check_name(ok).is_ok(), "{ok}");
+        }
+        for bad in ["", ".hidden", "a/b", "a b", "é", &"x".repeat(101)] {
+            assert!(check_name(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,693 @@
+//! The grid and its scheduler.
+//!
+//! Cells are vocabulary × head × ground in file order. A cell may name a prerequisite (slope
+//! cells need their flat cell): it becomes ready once the prerequisite's record is stored, and
+//! receives that record as read back from disk. Ready cells go out costliest critical path first
+//! (own estimate plus the costliest chain waiting on it), ties in grid order, to a rayon pool of
+//! `jobs` workers. Since a cell's inputs never depend on what ran when, results are identical
+//! for any worker count and completion order.
+
+use std::cmp::Ordering as CmpOrdering;
+use std::collections::{BTreeMap, BinaryHeap};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+use super::progress::{Progress, WorkerHandle};
+use super::store::{CellRecord, ExperimentRecord, FORMAT, Status, Store, StoreError};
+use super::{
+    CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, CellStatus, LogSlot,
+    ModelCache, cell_seed, config_hash,
+};
+use crate::experiment::config::Experiment;
+use crate::robot::Robot;
+
+/// A cell with what the scheduler needs to know about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedCell {
+    pub id: CellId,
+    pub seed: u64,
+    /// Index (in [`Plan::cells`]) of the cell this one needs.
+    pub prerequisite: Option<usize>,
+    pub estimate: CellEstimate,
+    /// Own cost plus the costliest chain of cells waiting on this one.
+    pub priority: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// In grid order: vocabularies, then heads, then grounds, each in file order.
+    pub cells: Vec<PlannedCell>,
+}
+
+impl Plan {
+    pub fn ids(&self) -> Vec<CellId> {
+        self.cells.iter().map(|c| c.id.clone()).collect()
+    }
+    pub fn simulations(&self) -> u64 {
+        self.cells.iter().map(|c| c.estimate.simulations).sum()
+    }
+    pub fn sim_seconds(&self) -> f64 {
+        self.cells.iter().map(|c| c.estimate.sim_seconds).sum()
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{}: {message}", file.display())]
+    Plan { file: PathBuf, message: String },
+    #[error("{0}")]
+    Store(#[from] StoreError),
+    #[error("{0}")]
+    Setup(String),
+}
+
+/// The cells of an experiment, in grid order.
+pub fn cells(exp: &Experiment) -> Vec<CellId> {
+    let g = &exp.grid;
+    g.vocabularies
+        .iter()
+        .flat_map(|v| {
+            g.heads.iter().flat_map(move |&h| {
+                g.grounds
+                    .iter()
+                    .map(move |&gr| CellId::new(v.clone(), h, gr))
+            })
+        })
+        .collect()
+}
+
+/// Cells with their seeds, prerequisites, estimates and priorities.
+pub fn plan(exp: &Experiment, computer: &dyn CellComputer) -> Result<Plan, RunError> {
+    let ids = cells(exp);
+    let index: BTreeMap<String, usize> =
+        ids.iter().enumerate().map(|(i, c)| (c.key(), i)).collect();
+    let mut prerequisite = Vec::with_capacity(ids.len());
+    for id in &ids {
+        prerequisite.push(match computer.prerequisite(id) {
+            None => None,
+            Some(p) => Some(*index.get(&p.key()).ok_or_else(|| RunError::Plan {
+                file: exp.file.clone(),
+                message: format!(
+                    "cell {id} needs cell {p} (slope cells replay the flat cell's solutions), \
+                     which is not in the grid; add {} to grid.grounds",
+                    p.ground
+                ),
+            })?),
+        });
+    }
+    let estimates: Vec<CellEstimate> = ids.iter().map(|c| computer.estimate(c, exp)).collect();
+    let known = estimates.iter().any(|e| e.sim_seconds > 0.0);
+    let cost = |i: usize| if known { estimates[i].sim_seconds } else { 1.0 };
+    // Priority = own cost + the costliest dependent's priority (chains are short; any cycle is
+    // reported rather than looped on).
+    let mut dependents = vec![Vec::new(); ids.len()];
+    for (i, p) in prerequisite.iter().enumerate() {
+        if let Some(p) = p {
+            dependents[*p].push(i);
+        }
+    }
+    let mut priority: Vec<Option<f64>> = vec![None; ids.len()];
+    fn prio(
+        i: usize,
+        depth: usize,
+        dependents: &[Vec<usize>],
+        cost: &dyn Fn(usize) -> f64,
+        memo: &mut [Option<f64>],
+    ) -> Option<f64> {
+        if depth > dependents.len() {
+            return None;
+        }
+        if let Some(p) = memo[i] {
+            return Some(p);
+        }
+        let mut best: f64 = 0.0;
+        for &j in &dependents[i] {
+            best = best.max(prio(j, depth + 1, dependents, cost, memo)?);
+        }
+        let p = cost(i) + best;
+        memo[i] = Some(p);
+        Some(p)
+    }
+    for (i, id) in ids.iter().enumerate() {
+        if prio(i, 0, &dependents, &cost, &mut priority).is_none() {
+            return Err(RunError::Plan {
+                file: exp.file.clone(),
+                message: format!("cell {id} depends on itself through its prerequisites"),
+            });
+        }
+    }
+    Ok(Plan {
+        cells: ids
+            .into_iter()
+            .enumerate()
+            .map(|(i, id)| PlannedCell {
+                seed: cell_seed(exp.seed, &id),
+                prerequisite: prerequisite[i],
+                estimate: estimates[i],
+                priority: priority[i].expect("computed above"),
+                id,
+            })
+            .collect(),
+    })
+}
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub jobs: usize,
+    pub out: PathBuf,
+    /// Discard earlier results in `out`.
+    pub fresh: bool,
+    /// No progress output (the default of [`RunOptions::new`], for tests).
+    pub quiet: bool,
+    /// Set (by Ctrl-C) to stop handing out cells.
+    pub cancel: Arc<AtomicBool>,
+}
+
+impl RunOptions {
+    pub fn new(out: impl Into<PathBuf>, jobs: usize) -> RunOptions {
+        RunOptions {
+            jobs,
+            out: out.into(),
+            fresh: false,
+            quiet: true,
+            cancel: Arc::new(AtomicBool::new(false)),
+        }
+    }
+}
+
+/// A cell that did not end well, for the final table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub cell: CellId,
+    pub status: Status,
+    pub reason: String,
+    pub file: PathBuf,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunReport {
+    pub out: PathBuf,
+    pub config_hash: String,
+    pub total: usize,
+    /// Complete cells found from an earlier run and kept.
+    pub reused: usize,
+    /// Cells computed (or failed) in this run.
+    pub computed: usize,
+    pub ok: usize,
+    /// Failed and diverged cells, in grid order.
+    pub problems: Vec<Problem>,
+    /// Cells without a result (interrupted).
+    pub missing: usize,
+    pub interrupted: bool,
+}
+
+impl RunReport {
+    pub fn failed(&self) -> usize {
+        self.problems
+            .iter()
+            .filter(|p| p.status == Status::Failed)
+            .count()
+    }
+}
+
+/// The record written to `experiment.json`.
+pub fn experiment_record(
+    exp: &Experiment,
+    hash: &str,
+    computer: &dyn CellComputer,
+) -> ExperimentRecord {
+    ExperimentRecord {
+        format: FORMAT,
+        experiment: exp.name.clone(),
+        config_hash: hash.to_owned(),
+        mujoco: crate::mujoco::version_string(),
+        computer: computer.fingerprint(),
+        config: serde_json::from_str(&exp.canonical_json()).expect("canonical JSON parses"),
+    }
+}
+
+/// Priority-queue entry: higher priority first, then lower grid index.
+#[derive(PartialEq)]
+struct Ready(f64, usize);
+impl Eq for Ready {}
+impl PartialOrd for Ready {
+    fn partial_cmp(&self, other: &Self) -> Option<CmpOrdering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Ready {
+    fn cmp(&self, other: &Self) -> CmpOrdering {
+        self.0.total_cmp(&other.0).then(other.1.cmp(&self.1))
+    }
+}
+
+struct Sched {
+    ready: BinaryHeap<Ready>,
+    records: Vec<Option<Arc<CellRecord>>>,
+    running: usize,
+}
+
+enum Outcome {
+    Stored(CellRecord),
+    /// Could not be stored (I/O): reported, not counted as done.
+    Unstored,
+    Cancelled,
+}
+
+/// Runs the grid; returns when every cell has a result or after a cancellation.
+pub fn run(
+    exp: &Experiment,
+    computer: &dyn CellComputer,
+    opts: &RunOptions,
+) -> Result<RunReport, RunError> {
+    crate::mujoco::init().map_err(|e| RunError::Setup(e.to_string()))?;
+    let models = ModelCache::for_experiment(exp);
+    let hash = config_hash(exp, &models, computer);
+    let plan = plan(exp, computer)?;
+    let store = Store::open(
+        &opts.out,
+        &experiment_record(exp, &hash, computer),
+        opts.fresh,
+    )?;
+    let n = plan.cells.len();
+
+    let mut records: Vec<Option<Arc<CellRecord>>> = plan
+        .cells
+        .iter()
+        .map(|c| store.load(&c.id).filter(CellRecord::is_final).map(Arc::new))
+        .collect();
+    let reused = records.iter().filter(|r| r.is_some()).count();
+    let todo: Vec<usize> = (0..n).filter(|&i| records[i].is_none()).collect();
+    let cost = |i: usize| plan.cells[i].estimate.sim_seconds.max(1e-9);
+    let todo_cost: f64 = todo.iter().map(|&i| cost(i)).sum();
+    let mut dependents = vec![Vec::new(); n];
+    let mut ready = BinaryHeap::new();
+    for &i in &todo {
+        match plan.cells[i].prerequisite {
+            Some(p) if records[p].is_none() => dependents[p].push(i),
+            _ => ready.push(Ready(plan.cells[i].priority, i)),
+        }
+    }
+    let jobs = opts.jobs.clamp(1, 512).min(todo.len().max(1));
+    let progress = Progress::new(opts.quiet, jobs, n, reused, todo_cost);
+    let shared = (
+        Mutex::new(Sched {
+            ready,
+            records: std::mem::take(&mut records),
+            running: 0,
+        }),
+        Condvar::new(),
+    );
+    let problems_io: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
+    let metadata_base: BTreeMap<String, String> = [
+        ("experiment", exp.name.clone()),
+        ("config_hash", hash.clone()),
+        ("config", exp.canonical_json()),
+        ("logging", exp.logging.to_string()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_owned(), v))
+    .collect();
+
+    let run_cell = |i: usize, worker: usize, prerequisite: Option<Arc<CellRecord>>| -> Outcome {
+        let cell = &plan.cells[i];
+        let key = cell.id.key();
+        progress.start_cell(worker, &key);
+        let record =
+            |status: Status, reason: Option<String>, result: serde_json::Value| CellRecord {
+                format: FORMAT,
+                experiment: exp.name.clone(),
+                config_hash: hash.clone(),
+                cell: cell.id.clone(),
+                seed: cell.seed,
+                status,
+                reason,
+                result,
+            };
+        let mut rec = if let Some(p) = prerequisite.as_ref().filter(|p| p.status == Status::Failed)
+        {
+            record(
+                Status::Failed,
+                Some(format!(
+                    "prerequisite {} failed: {}",
+                    p.cell,
+                    p.reason.as_deref().unwrap_or("no reason given")
+                )),
+                serde_json::Value::Null,
+            )
+        } else {
+            let mut metadata = metadata_base.clone();
+            for (k, v) in [
+                ("cell", key.clone()),
+                ("vocabulary", cell.id.vocabulary.clone()),
+                ("head", cell.id.head.name().to_owned()),
+                ("ground", cell.id.ground.name()),
+                ("seed", cell.seed.to_string()),
+            ] {
+                metadata.insert(k.to_owned(), v);
+            }
+            let mut ctx = CellContext {
+                cell: &cell.id,
+                experiment: exp,
+                seed: cell.seed,
+                models: &models,
+                prerequisite: prerequisite.as_deref(),
+                progress: WorkerHandle {
+                    progress: &progress,
+                    worker,
+                },
+                cancel: &opts.cancel,
+                log: LogSlot {
+                    level: exp.logging,
+                    dir: store.logs_dir(),
+                    key: key.clone(),
+                    metadata,
+                    log: None,
+                },
+            };
+            let result = catch_unwind(AssertUnwindSafe(|| computer.compute(&cell.id, &mut ctx)));
+            let log = ctx.log.log.take();
+            let mut rec = match result {
+                Ok(Ok(out)) => match out.status {
+                    CellStatus::Ok => record(Status::Ok, None, out.result),
+                    CellStatus::Failed { reason } => {
+                        record(Status::Failed, Some(reason), out.result)
+                    }
+                    CellStatus::Diverged { reason } => {
+                        record(Status::Diverged, Some(reason), out.result)
+                    }
+                },
+                Ok(Err(CellError::Cancelled)) => {
+                    if let Some(log) = log {
+                        log.abandon();
+                    }
+                    progress.abandon_cell(worker);
+                    return Outcome::Cancelled;
+                }
+                Ok(Err(CellError::Failed(r))) => {
+                    record(Status::Failed, Some(r), serde_json::Value::Null)
+                }
+                Ok(Err(CellError::Diverged(r))) => {
+                    record(Status::Diverged, Some(r), serde_json::Value::Null)
+                }
+                Err(panic) => {
+                    let msg = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_else(|| "unknown panic".into());
+                    if let Some(log) = log {
+                        log.abandon();
+                    }
+                    let r = record(
+                        Status::Failed,
+                        Some(format!("panicked: {msg}")),
+                        serde_json::Value::Null,
+                    );
+                    return finish(&store, &progress, worker, i, r, cost(i), &problems_io);
+                }
+            };
+            // The log is complete before the record exists: a stored record never points at an
+            // unfinished log.
+            if let Some(log) = log
+                && let Err(e) = log.finish()
+            {
+                rec = record(
+                    Status::Failed,
+                    Some(format!("MCAP log could not be finished: {e}")),
+                    serde_json::Value::Null,
+                );
+            }
+            rec
+        };
+        if rec.reason.as_deref() == Some("") {
+            rec.reason = Some("no reason given".into());
+        }
+        finish(&store, &progress, worker, i, rec, cost(i), &problems_io)
+    };
+
+    let worker_loop = |worker: usize| {
+        loop {
+            let (i, prerequisite) = {
+                let mut s = shared.0.lock().unwrap();
+                loop {
+                    if opts.cancel.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    if let Some(Ready(_, i)) = s.ready.pop() {
+                        s.running += 1;
+                        let p = plan.cells[i]
+                            .prerequisite
+                            .and_then(|p| s.records[p].clone());
+                        break (i, p);
+                    }
+                    if s.running == 0 {
+                        return;
+                    }
+                    // Timed, so a Ctrl-C (which cannot notify) is noticed.
+                    s = shared
+                        .1
+                        .wait_timeout(s, Duration::from_millis(100))
+                        .unwrap()
+                        .0;
+                }
+            };
+            let outcome = run_cell(i, worker, prerequisite);
+            let mut s = shared.0.lock().unwrap();
+            s.running -= 1;
+            if let Outcome::Stored(rec) = outcome {
+                s.records[i] = Some(Arc::new(rec));
+                for &j in &dependents[i] {
+                    s.ready.push(Ready(plan.cells[j].priority, j));
+                }
+            }
+            drop(s);
+            shared.1.notify_all();
+        }
+    };
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("cell-worker-{}", i + 1))
+        .build()
+        .map_err(|e| RunError::Setup(format!("cannot start {jobs} worker threads: {e}")))?;
+    let finished = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !finished.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(200));
+                progress.tick();
+            }
+        });
+        pool.scope(|s| {
+            for w in 0..jobs {
+                let worker_loop = &worker_loop;
+                s.spawn(move |_| worker_loop(w));
+            }
+        });
+        finished.store(true, Ordering::Relaxed);
+    });
+    progress.close();
+
+    let records: Vec<Option<CellRecord>> = shared
+        .0
+        .into_inner()
+        .unwrap()
+        .records
+        .into_iter()
+        .map(|r| r.map(|r| (*r).clone()))
+        .collect();
+    store.write_summary(&plan.ids(), &records)?;
+    let unstored = problems_io.into_inner().unwrap();
+    let mut problems = Vec::new();
+    for (i, r) in records.iter().enumerate() {
+        if let Some(r) = r
+            && r.status != Status::Ok
+        {
+            problems.push(Problem {
+                cell: r.cell.clone(),
+                status: r.status,
+                reason: r.reason.clone().unwrap_or_default(),
+                file: store.cell_path(&plan.cells[i].id),
+            });
+        }
+    }
+    for (i, reason) in &unstored {
+        problems.push(Problem {
+            cell: plan.cells[*i].id.clone(),
+            status: Status::Failed,
+            reason: reason.clone(),
+            file: store.cell_path(&plan.cells[*i].id),
+        });
+    }
+    let done = records.iter().filter(|r| r.is_some()).count();
+    let missing = n - done;
+    Ok(RunReport {
+        out: opts.out.clone(),
+        config_hash: hash,
+        total: n,
+        reused,
+        computed: done - reused,
+        ok: records
+            .iter()
+            .filter(|r| r.as_ref().is_some_and(|r| r.status == Status::Ok))
+            .count(),
+        problems,
+        missing,
+        interrupted: missing > 0 && opts.cancel.load(Ordering::Relaxed),
+    })
+}
+
+fn finish(
+    store: &Store,
+    progress: &Progress,
+    worker: usize,
+    i: usize,
+    rec: CellRecord,
+    cost: f64,
+    unstored: &Mutex<Vec<(usize, String)>>,
+) -> Outcome {
+    match store.write_cell(&rec) {
+        Ok(stored) => {
+            progress.finish_cell(
+                worker,
+                &rec.cell.key(),
+                rec.status.name(),
+                rec.reason.as_deref(),
+                cost,
+            );
+            Outcome::Stored(stored)
+        }
+        Err(e) => {
+            let reason = format!("result could not be stored: {e}");
+            progress.finish_cell(worker, &rec.cell.key(), "failed", Some(&reason), cost);
+            unstored.lock().unwrap().push((i, reason.clone()));
+            Outcome::Unstored
+        }
+    }
+}
+
+/// What `runner check` reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckReport {
+    pub cells: usize,
+    pub models: usize,
+    pub config_hash: String,
+    pub simulations: u64,
+    pub sim_seconds: f64,
+    /// Simulated seconds per wall-clock second on one thread, measured here.
+    pub speed: f64,
+    /// Estimated wall time with `jobs` workers, s (0 if the computer gives no estimate).
+    pub wall_seconds: f64,
+    pub jobs: usize,
+    /// Cells already complete in `out` for this configuration.
+    pub done: usize,
+}
+
+/// Simulated seconds the speed measurement runs.
+const SPEED_PROBE_S: f64 = 1.0;
+
+/// Validates everything a run needs without running cells: the plan, every model, and the
+/// simulation speed (measured on one model) for the time estimate.
+pub fn check(
+    exp: &Experiment,
+    computer: &dyn CellComputer,
+    jobs: usize,
+    out: &Path,
+) -> Result<CheckReport, RunError> {
+    crate::mujoco::init().map_err(|e| RunError::Setup(e.to_string()))?;
+    let models = ModelCache::for_experiment(exp);
+    let hash = config_hash(exp, &models, computer);
+    let plan = plan(exp, computer)?;
+    let mut first = None;
+    let mut count = 0;
+    for &h in &exp.grid.heads {
+        for &g in &exp.grid.grounds {
+            let m = models
+                .get(h, g)
+                .map_err(|e| RunError::Setup(e.to_string()))?;
+            first.get_or_insert(m);
+            count += 1;
+        }
+    }
+    let model = first.expect("the grid has at least one head and ground");
+    let mut robot = Robot::new(model, exp.servo).map_err(|e| RunError::Setup(e.to_string()))?;
+    let t0 = Instant::now();
+    robot
+        .advance(SPEED_PROBE_S)
+        .map_err(|e| RunError::Setup(e.to_string()))?;
+    let speed = robot.time() / t0.elapsed().as_secs_f64().max(1e-9);
+    let jobs = jobs.clamp(1, 512).min(plan.cells.len());
+    // Cells cannot be split, so the costliest cell bounds the time from below.
+    let longest = plan
+        .cells
+        .iter()
+        .map(|c| c.estimate.sim_seconds)
+        .fold(0.0, f64::max);
+    let wall_seconds = (plan.sim_seconds() / jobs as f64).max(longest) / speed;
+    let done = Store::count_complete(out, &hash, &plan.ids());
+    Ok(CheckReport {
+        cells: plan.cells.len(),
+        models: count,
+        config_hash: hash,
+        simulations: plan.simulations(),
+        sim_seconds: plan.sim_seconds(),
+        speed,
+        wall_seconds,
+        jobs,
+        done,
+    })
+}
+
+/// Computes one cell outside the scheduler (for a computer's own tests and for debugging):
+/// quiet, never cancelled, logging into `log_dir` if given (else not at all). `prerequisite` is
+/// what the cell would receive as its prerequisite's record.
+pub fn compute_cell(
+    exp: &Experiment,
+    computer: &dyn CellComputer,
+    cell: &CellId,
+    prerequisite: Option<&CellRecord>,
+    log_dir: Option<&Path>,
+) -> Result<CellOutput, CellError> {
+    crate::mujoco::init()?;
+    let models = ModelCache::for_experiment(exp);
+    let progress = Progress::new(true, 1, 1, 0, 0.0);
+    let cancel = AtomicBool::new(false);
+    let mut ctx = CellContext {
+        cell,
+        experiment: exp,
+        seed: cell_seed(exp.seed, cell),
+        models: &models,
+        prerequisite,
+        progress: WorkerHandle {
+            progress: &progress,
+            worker: 0,
+        },
+        cancel: &cancel,
+        log: LogSlot {
+            level: if log_dir.is_some() {
+                exp.logging
+            } else {
+                crate::experiment::LogLevel::None
+            },
+            dir: log_dir.map(Path::to_path_buf).unwrap_or_default(),
+            key: cell.key(),
+            metadata: [("cell".to_owned(), cell.key())].into_iter().collect(),
+            log: None,
+        },
+    };
+    progress.start_cell(0, &cell.key());
+    let out = computer.compute(cell, &mut ctx);
+    if let Some(log) = ctx.log.log.take() {
+        if out.is_ok() {
+            log.finish()?;
+        } else {
+            log.abandon();
+        }
+    }
+    out
+}

@@ -1,0 +1,430 @@
+//! The grid runner: experiment files, the cell scheduler, the results store and MCAP logs.
+//!
+//! A *cell* is one (vocabulary, head, ground) combination. What a cell computes is behind
+//! [`CellComputer`], so the scheduling, storage, resume and logging here are independent of the
+//! analyses; the CLI picks the computer (`src/main.rs`, `cell_computer`).
+//!
+//! Determinism: a cell's inputs are the experiment, its identity, a seed derived from (experiment
+//! seed, cell identity) alone, and — for a cell with a prerequisite — the prerequisite's record
+//! exactly as stored on disk. Thread count, completion order and interruptions cannot change them.
+
+pub mod config;
+pub mod fake;
+pub mod grid;
+pub mod log;
+mod progress;
+pub mod store;
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+pub use config::{ConfigError, Experiment, LogLevel};
+pub use grid::{RunError, RunOptions, RunReport, check, compute_cell, plan, run};
+pub use log::{CellLog, FrameScalars, LogError};
+pub use store::{CellRecord, Status};
+
+use crate::mujoco;
+use crate::robot::model::{MjcfSource, ModelError, PhysicsOverrides};
+use crate::robot::{Ground, Head, RobotModel};
+
+/// One cell of the grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CellId {
+    pub vocabulary: String,
+    pub head: Head,
+    pub ground: Ground,
+}
+
+impl CellId {
+    pub fn new(vocabulary: impl Into<String>, head: Head, ground: Ground) -> CellId {
+        CellId {
+            vocabulary: vocabulary.into(),
+            head,
+            ground,
+        }
+    }
+
+    /// `<vocabulary>_<head>_<ground>`: file names and display. Unique because head and ground
+    /// names contain no `_`.
+    pub fn key(&self) -> String {
+        format!("{}_{}_{}", self.vocabulary, self.head, self.ground)
+    }
+
+    /// The flat-ground cell of the same (vocabulary, head).
+    pub fn flat(&self) -> CellId {
+        CellId::new(self.vocabulary.clone(), self.head, Ground::FLAT)
+    }
+}
+
+impl fmt::Display for CellId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.key())
+    }
+}
+
+/// The cell's seed: a function of the experiment seed and the cell's identity only.
+pub fn cell_seed(experiment_seed: u64, cell: &CellId) -> u64 {
+    let mut h = Sha256::new();
+    h.update(b"minidog cell seed v1\0");
+    h.update(experiment_seed.to_le_bytes());
+    for part in [
+        cell.vocabulary.as_str(),
+        cell.head.name(),
+        &cell.ground.name(),
+    ] {
+        h.update((part.len() as u64).to_le_bytes());
+        h.update(part.as_bytes());
+    }
+    let d = h.finalize();
+    u64::from_le_bytes(d[..8].try_into().expect("8 bytes"))
+}
+
+/// A sub-seed of a cell seed for an independent stream (e.g. learning run `i`).
+pub fn sub_seed(seed: u64, stream: u64) -> u64 {
+    crate::robot::knockdown::trial_seed(seed, stream)
+}
+
+/// How a cell ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CellStatus {
+    Ok,
+    /// The computation could not be done (an error, not a result); redone on re-run.
+    Failed {
+        reason: String,
+    },
+    /// The simulation became unstable, so the result is unusable; deterministic, so kept.
+    Diverged {
+        reason: String,
+    },
+}
+
+/// What a cell computed: its JSON document and how it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellOutput {
+    pub status: CellStatus,
+    pub result: serde_json::Value,
+}
+
+impl CellOutput {
+    pub fn ok(result: impl Serialize) -> Result<CellOutput, CellError> {
+        Ok(CellOutput {
+            status: CellStatus::Ok,
+            result: to_json(result)?,
+        })
+    }
+
+    /// A diverged cell with whatever partial result it has.
+    pub fn diverged(
+        reason: impl Into<String>,
+        result: impl Serialize,
+    ) -> Result<CellOutput, CellError> {
+        Ok(CellOutput {
+            status: CellStatus::Diverged {
+                reason: reason.into(),
+            },
+            result: to_json(result)?,
+        })
+    }
+}
+
+fn to_json(result: impl Serialize) -> Result<serde_json::Value, CellError> {
+    serde_json::to_value(result)
+        .map_err(|e| CellError::failed(format!("the cell result does not serialise: {e}")))
+}
+
+/// Why `compute` returned no output. `?` converts MuJoCo and model errors.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CellError {
+    /// Ctrl-C: the cell stopped early; nothing is stored and it runs again on resume.
+    #[error("cancelled")]
+    Cancelled,
+    #[error("{0}")]
+    Failed(String),
+    #[error("{0}")]
+    Diverged(String),
+}
+
+impl CellError {
+    pub fn failed(reason: impl fmt::Display) -> CellError {
+        CellError::Failed(reason.to_string())
+    }
+}
+
+impl From<mujoco::Error> for CellError {
+    fn from(e: mujoco::Error) -> CellError {
+        match e {
+            mujoco::Error::Diverged { .. } => CellError::Diverged(e.to_string()),
+            other => CellError::Failed(other.to_string()),
+        }
+    }
+}
+
+impl From<ModelError> for CellError {
+    fn from(e: ModelError) -> CellError {
+        match e {
+            ModelError::Mujoco(m) => m.into(),
+            other => CellError::Failed(other.to_string()),
+        }
+    }
+}
+
+impl From<LogError> for CellError {
+    fn from(e: LogError) -> CellError {
+        CellError::Failed(format!("MCAP log: {e}"))
+    }
+}
+
+/// What a cell is expected to cost, for scheduling (costliest first) and `runner check`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CellEstimate {
+    /// Separate simulations (sequences, episodes) the cell runs; 0 if unknown.
+    pub simulations: u64,
+    /// Simulated time the cell covers, s; 0 if unknown (then every cell counts the same).
+    pub sim_seconds: f64,
+}
+
+/// Which log level a piece of simulation belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogKind {
+    /// Worth watching: logged at `solutions` and `all`.
+    Solution,
+    /// Everything else: logged at `all` only.
+    Exploration,
+}
+
+/// Computes cells. Called from worker threads, so it must be `Sync`; each call owns the
+/// simulation data it creates (models are shared through [`CellContext::model`]).
+pub trait CellComputer: Sync {
+    fn compute(&self, cell: &CellId, ctx: &mut CellContext<'_>) -> Result<CellOutput, CellError>;
+
+    /// Identifies the computation's code: part of the config hash, so changing it (e.g. a
+    /// version string) makes old results count as another configuration's.
+    fn fingerprint(&self) -> String {
+        String::new()
+    }
+
+    /// The cell whose stored record this cell needs (via [`CellContext::prerequisite`]) and
+    /// runs after. Default: slope cells need their (vocabulary, head)'s flat cell, whose
+    /// solutions robustness replays.
+    fn prerequisite(&self, cell: &CellId) -> Option<CellId> {
+        (!cell.ground.is_flat()).then(|| cell.flat())
+    }
+
+    fn estimate(&self, _cell: &CellId, _experiment: &Experiment) -> CellEstimate {
+        CellEstimate::default()
+    }
+}
+
+/// The stand-in until the analyses exist: every cell fails with a clear reason.
+pub struct NotImplementedCells;
+
+impl CellComputer for NotImplementedCells {
+    fn compute(&self, _cell: &CellId, _ctx: &mut CellContext<'_>) -> Result<CellOutput, CellError> {
+        Err(CellError::failed(
+            "cell computation is not implemented yet (full search, robustness and learning \
+             arrive with their issues); this build schedules, stores and resumes cells only",
+        ))
+    }
+
+    fn fingerprint(&self) -> String {
+        "not-implemented".into()
+    }
+
+    fn prerequisite(&self, _cell: &CellId) -> Option<CellId> {
+        None
+    }
+
+    /// An upper bound from the file alone, so `runner check` says something: every sequence up
+    /// to the search depth from each of the four fallen postures, each held `hold_s` per
+    /// primitive and then judged; plus the learning episodes.
+    fn estimate(&self, cell: &CellId, exp: &Experiment) -> CellEstimate {
+        let primitives = exp
+            .vocabularies
+            .outline()
+            .and_then(|o| o.into_iter().find(|(n, _)| *n == cell.vocabulary))
+            .map_or(0, |(_, n)| n as u64);
+        let mut sequences = 0u64;
+        let mut sim_seconds = 0.0;
+        let judge_s = exp.criteria.settle_s + exp.criteria.run_s;
+        for d in 1..=exp.search.depth as u32 {
+            let n = primitives.saturating_pow(d).saturating_mul(4);
+            sequences = sequences.saturating_add(n);
+            sim_seconds += n as f64 * (d as f64 * exp.search.hold_s + judge_s);
+        }
+        let mut simulations = sequences;
+        if exp.learning.applies_to(&cell.ground) {
+            let episodes = exp.learning.seeds * exp.learning.episodes;
+            simulations = simulations.saturating_add(episodes);
+            sim_seconds += episodes as f64 * exp.search.depth as f64 * exp.search.hold_s;
+        }
+        CellEstimate {
+            simulations,
+            sim_seconds,
+        }
+    }
+}
+
+/// The robot models of the grid, compiled once per (head, ground) on first use and shared.
+pub struct ModelCache {
+    source: MjcfSource,
+    slots: Vec<(Head, Ground, ModelSlot)>,
+}
+
+/// A model compiled on first use; a load error is kept (as text) to report it per cell.
+type ModelSlot = OnceLock<Result<Arc<RobotModel>, String>>;
+
+impl ModelCache {
+    pub fn new(source: MjcfSource, heads: &[Head], grounds: &[Ground]) -> ModelCache {
+        let slots = heads
+            .iter()
+            .flat_map(|&h| grounds.iter().map(move |&g| (h, g, OnceLock::new())))
+            .collect();
+        ModelCache { source, slots }
+    }
+
+    pub fn for_experiment(exp: &Experiment) -> ModelCache {
+        ModelCache::new(MjcfSource::builtin(), &exp.grid.heads, &exp.grid.grounds)
+    }
+
+    /// The model of a (head, ground) of the grid.
+    pub fn get(&self, head: Head, ground: Ground) -> Result<Arc<RobotModel>, CellError> {
+        let (_, _, slot) = self
+            .slots
+            .iter()
+            .find(|(h, g, _)| *h == head && *g == ground)
+            .ok_or_else(|| {
+                CellError::failed(format!(
+                    "no model for head {head}, ground {ground} in the grid"
+                ))
+            })?;
+        slot.get_or_init(|| {
+            RobotModel::load(&self.source, head, ground, PhysicsOverrides::default())
+                .map(Arc::new)
+                .map_err(|e| e.to_string())
+        })
+        .clone()
+        .map_err(CellError::Failed)
+    }
+
+    /// The MJCF texts and generated ground files: part of the config hash.
+    pub fn fingerprint_texts(&self) -> Vec<String> {
+        let mut texts: Vec<String> = self.source.texts().map(str::to_owned).collect();
+        let mut grounds: Vec<(String, String)> = self
+            .slots
+            .iter()
+            .map(|(_, g, _)| (g.name(), g.mjcf()))
+            .collect();
+        grounds.sort();
+        grounds.dedup();
+        texts.extend(grounds.into_iter().map(|(_, xml)| xml));
+        texts
+    }
+}
+
+/// The config hash: the canonical configuration, the model sources, MuJoCo's version and the
+/// cell computer's fingerprint. Worker count is not part of it.
+pub fn config_hash(exp: &Experiment, models: &ModelCache, computer: &dyn CellComputer) -> String {
+    let mut h = Sha256::new();
+    let mut part = |bytes: &[u8]| {
+        h.update((bytes.len() as u64).to_le_bytes());
+        h.update(bytes);
+    };
+    part(b"minidog experiment v1");
+    part(exp.canonical_json().as_bytes());
+    for text in models.fingerprint_texts() {
+        part(text.as_bytes());
+    }
+    part(crate::mujoco::version_string().as_bytes());
+    part(computer.fingerprint().as_bytes());
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// What a running cell may use; handed to [`CellComputer::compute`].
+pub struct CellContext<'a> {
+    pub(crate) cell: &'a CellId,
+    pub(crate) experiment: &'a Experiment,
+    pub(crate) seed: u64,
+    pub(crate) models: &'a ModelCache,
+    pub(crate) prerequisite: Option<&'a CellRecord>,
+    pub(crate) progress: progress::WorkerHandle<'a>,
+    pub(crate) cancel: &'a AtomicBool,
+    pub(crate) log: LogSlot,
+}
+
+/// A cell's log, opened on first use (a cell that logs nothing leaves no file).
+pub(crate) struct LogSlot {
+    pub(crate) level: LogLevel,
+    pub(crate) dir: PathBuf,
+    pub(crate) key: String,
+    pub(crate) metadata: BTreeMap<String, String>,
+    pub(crate) log: Option<CellLog>,
+}
+
+impl<'a> CellContext<'a> {
+    pub fn cell(&self) -> &CellId {
+        self.cell
+    }
+    pub fn experiment(&self) -> &Experiment {
+        self.experiment
+    }
+    /// The cell's seed (see [`cell_seed`]); use [`sub_seed`] for independent streams.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// This cell's robot model, shared read-only with other workers.
+    pub fn model(&self) -> Result<Arc<RobotModel>, CellError> {
+        self.models.get(self.cell.head, self.cell.ground)
+    }
+    /// Another (head, ground) of the grid.
+    pub fn model_for(&self, head: Head, ground: Ground) -> Result<Arc<RobotModel>, CellError> {
+        self.models.get(head, ground)
+    }
+    /// The stored record of [`CellComputer::prerequisite`]'s cell (any status but failed: a
+    /// failed prerequisite fails this cell before it starts).
+    pub fn prerequisite(&self) -> Option<&CellRecord> {
+        self.prerequisite
+    }
+    /// What the cell is doing now, for its worker's progress line ("search depth 3", ...).
+    pub fn phase(&self, phase: impl Into<String>) {
+        self.progress.phase(phase.into());
+    }
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+    /// `Err(Cancelled)` after Ctrl-C; call it between simulations to stop promptly.
+    pub fn check_cancelled(&self) -> Result<(), CellError> {
+        if self.is_cancelled() {
+            Err(CellError::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+    /// The cell's MCAP log if the logging level includes `kind`; the file is created on the
+    /// first call that returns it.
+    pub fn log(&mut self, kind: LogKind) -> Result<Option<&mut CellLog>, CellError> {
+        let wanted = match (self.log.level, kind) {
+            (LogLevel::None, _) => false,
+            (LogLevel::Solutions, LogKind::Exploration) => false,
+            (LogLevel::Solutions, LogKind::Solution) | (LogLevel::All, _) => true,
+        };
+        if !wanted {
+            return Ok(None);
+        }
+        if self.log.log.is_none() {
+            let path = log_path(&self.log.dir, &self.log.key);
+            self.log.log = Some(CellLog::create(&path, &self.log.metadata)?);
+        }
+        Ok(self.log.log.as_mut())
+    }
+}
+
+/// Where a cell's finished log goes.
+pub fn log_path(dir: &Path, key: &str) -> PathBuf {
+    dir.join(format!("{key}.mcap"))
+}
