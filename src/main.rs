@@ -64,6 +64,7 @@ enum Command {
 
 #[derive(Args)]
 struct CheckArgs {
+    /// The experiment file (YAML), e.g. experiments/full_grid.yaml.
     experiment: PathBuf,
     /// Worker threads the estimate assumes (default: the file's `jobs`, else 2).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=512))]

@@ -107,13 +107,14 @@ impl CellComputer for FakeCells {
         if self.log_ticks > 0 {
             let model = ctx.model()?;
             let exp = ctx.experiment().clone();
-            if let Some(log) = ctx.log(LogKind::Solution)? {
+            if let Some(mut log) = ctx.log(LogKind::Solution)? {
                 let mut robot = Robot::new(model, exp.servo)?;
                 let start = robot.snapshot();
                 for (id, label) in [(0, "gait"), (1, "gait again")] {
                     robot.restore(&start)?;
                     log.begin_sequence(id, label)?;
                     for t in 0..self.log_ticks {
+                        ctx.check_cancelled()?;
                         robot.set_targets(exp.gait.targets(robot.time()));
                         robot.tick()?;
                         log.frame(

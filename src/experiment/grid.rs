@@ -366,7 +366,7 @@ pub fn run(
                     dir: store.logs_dir(),
                     key: key.clone(),
                     metadata,
-                    log: None,
+                    log: Default::default(),
                 },
             };
             let result = catch_unwind(AssertUnwindSafe(|| computer.compute(&cell.id, &mut ctx)));
@@ -677,7 +677,7 @@ pub fn compute_cell(
             dir: log_dir.map(Path::to_path_buf).unwrap_or_default(),
             key: cell.key(),
             metadata: [("cell".to_owned(), cell.key())].into_iter().collect(),
-            log: None,
+            log: Default::default(),
         },
     };
     progress.start_cell(0, &cell.key());

@@ -15,6 +15,7 @@ pub mod log;
 mod progress;
 pub mod store;
 
+use std::cell::{RefCell, RefMut};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -363,7 +364,7 @@ pub(crate) struct LogSlot {
     pub(crate) dir: PathBuf,
     pub(crate) key: String,
     pub(crate) metadata: BTreeMap<String, String>,
-    pub(crate) log: Option<CellLog>,
+    pub(crate) log: RefCell<Option<CellLog>>,
 }
 
 impl<'a> CellContext<'a> {
@@ -405,22 +406,29 @@ impl<'a> CellContext<'a> {
             Ok(())
         }
     }
-    /// The cell's MCAP log if the logging level includes `kind`; the file is created on the
-    /// first call that returns it.
-    pub fn log(&mut self, kind: LogKind) -> Result<Option<&mut CellLog>, CellError> {
-        let wanted = match (self.log.level, kind) {
-            (LogLevel::None, _) => false,
-            (LogLevel::Solutions, LogKind::Exploration) => false,
+    /// Whether the logging level includes `kind` (to skip preparing what would not be logged).
+    pub fn logs(&self, kind: LogKind) -> bool {
+        match (self.log.level, kind) {
+            (LogLevel::None, _) | (LogLevel::Solutions, LogKind::Exploration) => false,
             (LogLevel::Solutions, LogKind::Solution) | (LogLevel::All, _) => true,
-        };
-        if !wanted {
+        }
+    }
+
+    /// The cell's MCAP log if the logging level includes `kind`; the file is created on the
+    /// first call that returns it. A borrow of `self` only, so [`CellContext::phase`] and
+    /// [`CellContext::check_cancelled`] stay usable while logging; hold one at a time.
+    pub fn log(&self, kind: LogKind) -> Result<Option<RefMut<'_, CellLog>>, CellError> {
+        if !self.logs(kind) {
             return Ok(None);
         }
-        if self.log.log.is_none() {
+        let mut slot = self.log.log.borrow_mut();
+        if slot.is_none() {
             let path = log_path(&self.log.dir, &self.log.key);
-            self.log.log = Some(CellLog::create(&path, &self.log.metadata)?);
+            *slot = Some(CellLog::create(&path, &self.log.metadata)?);
         }
-        Ok(self.log.log.as_mut())
+        Ok(Some(RefMut::map(slot, |l| {
+            l.as_mut().expect("created above")
+        })))
     }
 }
 
