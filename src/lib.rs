@@ -4,6 +4,7 @@
 //! [`robot`] (MiniDog6M, servos, grounds, gait, postures, knockdown). See ARCHITECTURE.md.
 
 pub mod bench;
+pub mod learning;
 pub mod mujoco;
 pub mod robot;
 pub mod search;

@@ -1,0 +1,388 @@
+//! The stand-up task as an episodic environment (docs/learning.md, "Environment"): episodes start
+//! from knocked-over states, one decision step executes one action (a primitive) through the
+//! caller's `execute`, and the stand/run judgement of [`StandCriteria`] pays the rewards.
+//!
+//! Generic over the action type and its execution exactly like [`crate::search`], so a sequence
+//! the search reports as a solution is a successful episode here and vice versa.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::qlambda::{Environment, Transition};
+use super::rbf::Dimension;
+use crate::mujoco;
+use crate::robot::gait::GaitParams;
+use crate::robot::initial::InitialState;
+use crate::robot::knockdown::{KnockdownParams, knock_down, trial_seed};
+use crate::robot::model::RobotModel;
+use crate::robot::servo::ServoParams;
+use crate::robot::sim::RobotSnapshot;
+use crate::robot::stand::{Achievement, StandCriteria};
+use crate::robot::{Motor, Posture, Robot};
+
+/// A motor by name, for state specifications in experiment files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotorName {
+    FrontLeft,
+    FrontRight,
+    HindLeft,
+    HindRight,
+    Bend,
+    Twist,
+}
+
+impl MotorName {
+    pub fn motor(self) -> Motor {
+        match self {
+            MotorName::FrontLeft => Motor::FrontLeft,
+            MotorName::FrontRight => Motor::FrontRight,
+            MotorName::HindLeft => Motor::HindLeft,
+            MotorName::HindRight => Motor::HindRight,
+            MotorName::Bend => Motor::Bend,
+            MotorName::Twist => Motor::Twist,
+        }
+    }
+}
+
+/// One state variable the learner sees. Orientation comes from the ground normal in the torso
+/// frame n (a unit vector: upright n = +z).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StateVar {
+    /// Roll about the torso's long axis, atan2(n_y, n_z): 0 upright, −90° on the left side,
+    /// +90° on the right, ±180° on the back. Periodic; centres on those four when the
+    /// partition count is a multiple of 4.
+    Roll,
+    /// asin(n_x): −90° standing on the head, +90° on the tail.
+    Pitch,
+    NormalX,
+    NormalY,
+    NormalZ,
+    /// The commanded target of a motor; centres on its −, 0, + positions with 3 partitions.
+    Target(MotorName),
+    /// The measured joint angle of a motor, same range as its target.
+    Angle(MotorName),
+}
+
+/// A state variable and its number of RBF partitions.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateDim {
+    pub var: StateVar,
+    pub partitions: usize,
+}
+
+/// The default state: orientation as roll (8, periodic) and pitch (5), plus the bend and twist
+/// targets (3 each) — what decides how the next primitive acts (docs/learning.md).
+pub fn default_state() -> Vec<StateDim> {
+    let d = |var, partitions| StateDim { var, partitions };
+    vec![
+        d(StateVar::Roll, 8),
+        d(StateVar::Pitch, 5),
+        d(StateVar::Target(MotorName::Bend), 3),
+        d(StateVar::Target(MotorName::Twist), 3),
+    ]
+}
+
+impl StateDim {
+    /// The RBF dimension: levels that mean something (classes, motor positions) sit on centres.
+    pub fn dimension(&self, model: &RobotModel) -> Dimension {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let p = self.partitions;
+        match self.var {
+            StateVar::Roll => Dimension::centred_on(-PI, PI, p, true),
+            StateVar::Pitch => Dimension::centred_on(-FRAC_PI_2, FRAC_PI_2, p, false),
+            StateVar::NormalX | StateVar::NormalY | StateVar::NormalZ => {
+                Dimension::centred_on(-1.0, 1.0, p, false)
+            }
+            StateVar::Target(m) | StateVar::Angle(m) => {
+                let [lo, hi] = model.range[m.motor().index()];
+                Dimension::centred_on(lo, hi, p, false)
+            }
+        }
+    }
+
+    pub fn read(&self, robot: &Robot) -> f64 {
+        let n = || robot.normal_in_torso();
+        match self.var {
+            StateVar::Roll => {
+                let n = n();
+                n.y.atan2(n.z)
+            }
+            StateVar::Pitch => n().x.clamp(-1.0, 1.0).asin(),
+            StateVar::NormalX => n().x,
+            StateVar::NormalY => n().y,
+            StateVar::NormalZ => n().z,
+            StateVar::Target(m) => robot.targets()[m.motor().index()],
+            StateVar::Angle(m) => robot.motor_angles()[m.motor().index()],
+        }
+    }
+}
+
+/// A knocked-over state an episode can start from.
+#[derive(Debug, Clone)]
+pub struct StartState {
+    /// Knockdown trial index (seed = `trial_seed(bank seed, trial)`).
+    pub trial: u64,
+    pub posture: Posture,
+    pub state: RobotSnapshot,
+}
+
+/// How an episode picks its start from the bank.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StartSampling {
+    /// Uniform over the bank: the knockdown's own distribution of resting postures.
+    #[default]
+    Knockdown,
+    /// Uniform over the postures in the bank, then uniform within the posture.
+    ByPosture,
+}
+
+/// Pre-simulated knocked-over states of one (head, ground): the toppled, settled outcomes of
+/// knockdown trials `0..trials`, plus the canonical initial states (so every posture the
+/// evaluation asks for also occurs in training), without duplicates, in trial order.
+#[derive(Debug, Clone)]
+pub struct StartBank {
+    pub states: Vec<StartState>,
+    /// The bank's states grouped by posture (indices into `states`).
+    by_posture: BTreeMap<Posture, Vec<usize>>,
+}
+
+impl StartBank {
+    pub fn build(
+        model: &Arc<RobotModel>,
+        servo: ServoParams,
+        gait: &GaitParams,
+        knockdown: &KnockdownParams,
+        seed: u64,
+        trials: u64,
+        canonical: &BTreeMap<Posture, InitialState>,
+    ) -> mujoco::Result<StartBank> {
+        let mut states = Vec::new();
+        for trial in 0..trials {
+            let mut robot = Robot::new(model.clone(), servo)?;
+            let outcome = knock_down(&mut robot, gait, knockdown, trial_seed(seed, trial))?;
+            if outcome.settled && outcome.posture != Posture::Upright {
+                states.push(StartState {
+                    trial,
+                    posture: outcome.posture,
+                    state: robot.snapshot(),
+                });
+            }
+        }
+        for (&posture, initial) in canonical {
+            if initial.trial >= trials {
+                states.push(StartState {
+                    trial: initial.trial,
+                    posture,
+                    state: initial.state.clone(),
+                });
+            }
+        }
+        Ok(StartBank::from_states(states))
+    }
+
+    /// A bank of given states, sorted by trial.
+    pub fn from_states(mut states: Vec<StartState>) -> StartBank {
+        states.sort_by_key(|s| s.trial);
+        let mut by_posture: BTreeMap<Posture, Vec<usize>> = BTreeMap::new();
+        for (i, s) in states.iter().enumerate() {
+            by_posture.entry(s.posture).or_default().push(i);
+        }
+        StartBank { states, by_posture }
+    }
+
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// Number of bank states per posture.
+    pub fn counts(&self) -> BTreeMap<Posture, usize> {
+        self.by_posture.iter().map(|(&p, v)| (p, v.len())).collect()
+    }
+
+    /// Picks a start; panics on an empty bank.
+    pub fn sample(&self, sampling: StartSampling, rng: &mut ChaCha8Rng) -> &StartState {
+        assert!(!self.is_empty(), "empty start bank");
+        match sampling {
+            StartSampling::Knockdown => &self.states[rng.random_range(0..self.states.len())],
+            StartSampling::ByPosture => {
+                let group = self
+                    .by_posture
+                    .values()
+                    .nth(rng.random_range(0..self.by_posture.len()))
+                    .expect("non-empty");
+                &self.states[group[rng.random_range(0..group.len())]]
+            }
+        }
+    }
+}
+
+/// The paper's rewards.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Rewards {
+    pub running: f64,
+    pub standing: f64,
+    pub failure: f64,
+    pub otherwise: f64,
+}
+
+impl Default for Rewards {
+    fn default() -> Self {
+        Rewards {
+            running: 150.0,
+            standing: 100.0,
+            failure: -1.0,
+            otherwise: 0.0,
+        }
+    }
+}
+
+/// How an episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ending {
+    /// Stood and ran: success.
+    Running,
+    /// Stood, then fell while running.
+    Standing,
+    /// `max_steps` actions without standing.
+    StepLimit,
+    /// MuJoCo diverged or raised an error.
+    SimFailure,
+}
+
+/// What the environment needs besides the robot. `execute` has the search's signature.
+pub struct TaskSpec<'a, A, E> {
+    pub actions: &'a [A],
+    pub execute: E,
+    pub criteria: StandCriteria,
+    pub gait: &'a GaitParams,
+    pub state: &'a [StateDim],
+    pub rewards: Rewards,
+    /// Actions per episode before it fails.
+    pub max_steps: usize,
+}
+
+/// One robot running stand-up episodes.
+pub struct StandUpEnv<'s, 'a, A, E> {
+    pub robot: Robot,
+    spec: &'s TaskSpec<'a, A, E>,
+    steps: usize,
+    before_judge: RobotSnapshot,
+    ending: Option<Ending>,
+    /// With `Some`, each step records its start state and the mj_step calls it made (benchmark).
+    pub(crate) record: Option<Vec<(RobotSnapshot, u64)>>,
+}
+
+impl<'s, 'a, A, E> StandUpEnv<'s, 'a, A, E>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    pub fn new(robot: Robot, spec: &'s TaskSpec<'a, A, E>) -> StandUpEnv<'s, 'a, A, E> {
+        StandUpEnv {
+            before_judge: robot.snapshot(),
+            robot,
+            spec,
+            steps: 0,
+            ending: None,
+            record: None,
+        }
+    }
+
+    /// Starts an episode at `start`.
+    pub fn reset(&mut self, start: &RobotSnapshot) -> mujoco::Result<()> {
+        self.steps = 0;
+        self.ending = None;
+        self.robot.restore(start)
+    }
+
+    /// How the last episode ended (None while it runs).
+    pub fn ending(&self) -> Option<Ending> {
+        self.ending
+    }
+
+    fn end(&mut self, ending: Ending, reward: f64) -> Transition {
+        self.ending = Some(ending);
+        Transition {
+            reward,
+            terminal: true,
+            success: ending == Ending::Running,
+        }
+    }
+
+    /// Executes the action and judges; errors are MuJoCo's.
+    fn act(&mut self, action: usize) -> mujoco::Result<Achievement> {
+        (self.spec.execute)(&mut self.robot, &self.spec.actions[action])?;
+        // judge() only mutates when the posture is upright; only then is a restore needed.
+        if self.robot.posture() != Posture::Upright {
+            return Ok(Achievement::Fallen);
+        }
+        self.robot.snapshot_into(&mut self.before_judge);
+        let achieved = self.spec.criteria.judge(&mut self.robot, self.spec.gait)?;
+        if achieved == Achievement::Fallen {
+            self.robot.restore(&self.before_judge)?;
+        }
+        Ok(achieved)
+    }
+}
+
+impl<'s, 'a, A, E> Environment for StandUpEnv<'s, 'a, A, E>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    type Error = mujoco::Error;
+
+    fn num_actions(&self) -> usize {
+        self.spec.actions.len()
+    }
+
+    fn observe(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.spec.state.iter().map(|d| d.read(&self.robot)));
+    }
+
+    /// Rewards and endings (docs/learning.md): Running → `running`, ends (success); Standing
+    /// but not running → `standing`, ends; a MuJoCo failure → `failure`, ends; otherwise the
+    /// `max_steps`-th action → `failure`, ends; else `otherwise`, and the next action starts
+    /// from the state right after this one (before the judge's settling).
+    fn step(&mut self, action: usize) -> mujoco::Result<Transition> {
+        let r = self.spec.rewards;
+        let steps_before = self.robot.steps();
+        let start = self.record.is_some().then(|| self.robot.snapshot());
+        let result = self.act(action);
+        if let (Some(record), Some(start)) = (&mut self.record, start) {
+            record.push((start, self.robot.steps() - steps_before));
+        }
+        self.steps += 1;
+        let achieved = match result {
+            Ok(a) => a,
+            Err(mujoco::Error::Diverged { .. } | mujoco::Error::Mujoco(_)) => {
+                return Ok(self.end(Ending::SimFailure, r.failure));
+            }
+            Err(e) => return Err(e),
+        };
+        Ok(match achieved {
+            Achievement::Running => self.end(Ending::Running, r.running),
+            Achievement::Standing => self.end(Ending::Standing, r.standing),
+            Achievement::Fallen if self.steps >= self.spec.max_steps => {
+                self.end(Ending::StepLimit, r.failure)
+            }
+            Achievement::Fallen => Transition {
+                reward: r.otherwise,
+                terminal: false,
+                success: false,
+            },
+        })
+    }
+}

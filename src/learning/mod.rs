@@ -1,0 +1,481 @@
+//! Learning progress (paper, Section 4): Watkins Q(λ) over a normalized RBF network learns which
+//! primitive to execute next, from knocked-over starts; a greedy evaluation over the canonical
+//! initial positions says when a run reached 100% success. docs/learning.md has the protocol.
+//!
+//! Generic over the action type and its execution like [`crate::search`]: the vocabulary code
+//! passes its primitives and its one execution path.
+
+pub mod env;
+pub mod qlambda;
+pub mod rbf;
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::mujoco;
+use crate::robot::gait::GaitParams;
+use crate::robot::initial::InitialState;
+use crate::robot::knockdown::trial_seed;
+use crate::robot::model::RobotModel;
+use crate::robot::servo::ServoParams;
+use crate::robot::stand::StandCriteria;
+use crate::robot::{Head, Posture, Robot};
+pub use env::{
+    Ending, MotorName, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim,
+    StateVar, TaskSpec, default_state,
+};
+pub use qlambda::{Environment, EpisodeStats, Mode, QLambda, QLambdaParams, Transition};
+pub use rbf::{Dimension, RbfError, RbfNetwork, SparseFeatures};
+
+/// The experiment's settings; defaults are the paper's where it gives them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearningParams {
+    /// Independent learning runs.
+    pub seeds: usize,
+    /// Training episodes per run.
+    pub episodes: usize,
+    /// A greedy evaluation after every this many episodes (and before the first, and after the
+    /// last); 0 = none.
+    pub eval_every: usize,
+    /// Actions per episode before it fails.
+    pub max_steps: usize,
+    /// Base seed; run r uses `trial_seed(seed, r)`.
+    pub seed: u64,
+    pub qlambda: QLambdaParams,
+    pub state: Vec<StateDim>,
+    pub rewards: Rewards,
+    pub sampling: StartSampling,
+    /// Run the seeds on rayon's pool. Results do not depend on it.
+    pub parallel: bool,
+}
+
+impl Default for LearningParams {
+    fn default() -> Self {
+        LearningParams {
+            seeds: 10,
+            episodes: 150,
+            eval_every: 5,
+            max_steps: 10,
+            seed: 1,
+            qlambda: QLambdaParams::default(),
+            state: default_state(),
+            rewards: Rewards::default(),
+            sampling: StartSampling::default(),
+            parallel: true,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum LearningError {
+    #[error(transparent)]
+    Mujoco(#[from] mujoco::Error),
+    #[error("state features: {0}")]
+    Rbf(#[from] RbfError),
+    #[error("learning needs {0}")]
+    Empty(&'static str),
+}
+
+/// One (action set, head, ground) to learn on. The bank and the evaluation states are built
+/// once per (head, ground) and shared by every action set.
+pub struct LearningTask<'a, A, E> {
+    pub model: &'a Arc<RobotModel>,
+    pub servo: ServoParams,
+    pub gait: &'a GaitParams,
+    pub criteria: StandCriteria,
+    pub actions: &'a [A],
+    pub execute: E,
+    /// Where training episodes start.
+    pub bank: &'a StartBank,
+    /// The reachable initial positions: the greedy evaluation's starts.
+    pub evaluation: &'a BTreeMap<Posture, InitialState>,
+}
+
+/// The greedy policy from one initial position.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GreedyRun {
+    pub posture: Posture,
+    pub actions: Vec<usize>,
+    pub ending: Ending,
+}
+
+/// One greedy evaluation over all initial positions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Training episodes done before it.
+    pub after_episodes: usize,
+    /// Share of initial positions from which the greedy policy runs.
+    pub success: f64,
+    pub runs: Vec<GreedyRun>,
+}
+
+/// One seed's learning run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeedRun {
+    pub seed_index: usize,
+    /// Per training episode.
+    pub success: Vec<bool>,
+    pub start: Vec<Posture>,
+    pub ending: Vec<Ending>,
+    pub actions: Vec<usize>,
+    pub evaluations: Vec<Evaluation>,
+    /// Training episodes before the first evaluation with 100% success.
+    pub episodes_to_full_success: Option<usize>,
+    pub mj_steps: u64,
+}
+
+/// What `learn` reports for one (vocabulary, head, ground).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LearningResult {
+    pub vocabulary: String,
+    pub head: Head,
+    pub ground: String,
+    pub seeds: usize,
+    pub episodes: usize,
+    pub eval_every: usize,
+    pub initial_positions: Vec<Posture>,
+    /// Training starts in the bank, per posture.
+    pub bank: BTreeMap<Posture, usize>,
+    pub episodes_to_full_success: Vec<Option<usize>>,
+    /// Mean over seeds, a seed that never got there counting `episodes + 1`.
+    pub mean_episodes_to_full_success: f64,
+    /// Share of seeds whose training episode i succeeded (ε-greedy, learning).
+    pub success_curve: Vec<f64>,
+    /// Standard deviation over seeds of that success (population, i.e. √(p(1−p))).
+    pub success_std: Vec<f64>,
+    /// Mean of `success_curve`.
+    pub auc: f64,
+    /// Training episodes before each greedy evaluation.
+    pub eval_episodes: Vec<usize>,
+    /// Mean, min and max over seeds of the greedy success share at each evaluation.
+    pub eval_curve: Vec<f64>,
+    pub eval_min: Vec<f64>,
+    pub eval_max: Vec<f64>,
+    /// Training episodes that ended in each way, over all seeds.
+    pub endings: BTreeMap<String, usize>,
+    pub mj_steps: u64,
+    pub runs: Vec<SeedRun>,
+}
+
+impl LearningResult {
+    /// Table 2's Learning Progress orders by this, smaller first: mean episodes to full
+    /// success (never = episodes + 1), then the larger success-curve AUC.
+    pub fn rank_key(&self) -> (f64, f64) {
+        (self.mean_episodes_to_full_success, -self.auc)
+    }
+}
+
+/// Ranks (1 = best) for Learning Progress; equal keys share a rank ("1224").
+pub fn rank_learning_progress(results: &[LearningResult]) -> Vec<usize> {
+    let keys: Vec<(f64, f64)> = results.iter().map(LearningResult::rank_key).collect();
+    keys.iter()
+        .map(|k| 1 + keys.iter().filter(|o| o < &k).count())
+        .collect()
+}
+
+/// The generators of run `r`: exploration, and the (independent) choice of start states, so
+/// that every action set learning with the same seed meets the same sequence of starts.
+fn generators(base: u64, r: usize) -> (ChaCha8Rng, ChaCha8Rng) {
+    let seed = trial_seed(base, r as u64);
+    let explore = ChaCha8Rng::seed_from_u64(seed);
+    let mut starts = ChaCha8Rng::seed_from_u64(seed);
+    starts.set_stream(1);
+    (explore, starts)
+}
+
+fn check<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+) -> Result<(), LearningError> {
+    if task.actions.is_empty() {
+        return Err(LearningError::Empty("at least one action"));
+    }
+    if task.bank.is_empty() {
+        return Err(LearningError::Empty("a non-empty start bank"));
+    }
+    if params.eval_every > 0 && task.evaluation.is_empty() {
+        return Err(LearningError::Empty(
+            "at least one initial position to evaluate on",
+        ));
+    }
+    if params.max_steps == 0 {
+        return Err(LearningError::Empty("max_steps ≥ 1"));
+    }
+    Ok(())
+}
+
+type Record = Vec<(crate::robot::sim::RobotSnapshot, u64)>;
+
+fn run_seed_inner<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    r: usize,
+    record: bool,
+) -> Result<(SeedRun, Option<Record>), LearningError>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    check(task, params)?;
+    let dims = params.state.iter().map(|d| d.dimension(task.model));
+    let rbf = RbfNetwork::new(dims.collect())?;
+    let spec = TaskSpec {
+        actions: task.actions,
+        execute: &task.execute,
+        criteria: task.criteria,
+        gait: task.gait,
+        state: &params.state,
+        rewards: params.rewards,
+        max_steps: params.max_steps,
+    };
+    let robot = Robot::new(task.model.clone(), task.servo)?;
+    let steps0 = robot.steps();
+    let mut env = StandUpEnv::new(robot, &spec);
+    if record {
+        env.record = Some(Vec::new());
+    }
+    let mut q = QLambda::new(rbf, task.actions.len(), params.qlambda);
+    let (mut explore, mut starts) = generators(params.seed, r);
+    let n = params.episodes;
+    let mut run = SeedRun {
+        seed_index: r,
+        success: Vec::with_capacity(n),
+        start: Vec::with_capacity(n),
+        ending: Vec::with_capacity(n),
+        actions: Vec::with_capacity(n),
+        evaluations: Vec::new(),
+        episodes_to_full_success: None,
+        mj_steps: 0,
+    };
+    let evaluate_after = |done: usize| {
+        params.eval_every > 0 && (done.is_multiple_of(params.eval_every) || done == n)
+    };
+    for done in 0..=n {
+        if evaluate_after(done) {
+            let mut runs = Vec::with_capacity(task.evaluation.len());
+            for (&posture, initial) in task.evaluation {
+                env.reset(&initial.state)?;
+                let stats = q.run_episode(&mut env, Mode::Greedy, &mut explore)?;
+                runs.push(GreedyRun {
+                    posture,
+                    actions: stats.actions,
+                    ending: env.ending().expect("episode ended"),
+                });
+            }
+            let solved = runs.iter().filter(|g| g.ending == Ending::Running).count();
+            if solved == runs.len() && run.episodes_to_full_success.is_none() {
+                run.episodes_to_full_success = Some(done);
+            }
+            run.evaluations.push(Evaluation {
+                after_episodes: done,
+                success: solved as f64 / runs.len() as f64,
+                runs,
+            });
+        }
+        if done == n {
+            break;
+        }
+        let start = task.bank.sample(params.sampling, &mut starts);
+        env.reset(&start.state)?;
+        let stats = q.run_episode(&mut env, Mode::Learn, &mut explore)?;
+        run.success.push(stats.success);
+        run.start.push(start.posture);
+        run.ending.push(env.ending().expect("episode ended"));
+        run.actions.push(stats.steps);
+    }
+    run.mj_steps = env.robot.steps() - steps0;
+    Ok((run, env.record.take()))
+}
+
+/// One seed's run: its generators derive from (params.seed, r) alone.
+pub fn run_seed<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    r: usize,
+) -> Result<SeedRun, LearningError>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    run_seed_inner(task, params, r, false).map(|(run, _)| run)
+}
+
+/// `params.seeds` independent runs and their summary.
+pub fn learn<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    vocabulary: &str,
+) -> Result<LearningResult, LearningError>
+where
+    A: Sync,
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
+{
+    check(task, params)?;
+    if params.seeds == 0 {
+        return Err(LearningError::Empty("at least one seed"));
+    }
+    let runs: Vec<SeedRun> = if params.parallel {
+        (0..params.seeds)
+            .into_par_iter()
+            .map(|r| run_seed(task, params, r))
+            .collect::<Result<_, _>>()?
+    } else {
+        (0..params.seeds)
+            .map(|r| run_seed(task, params, r))
+            .collect::<Result<_, _>>()?
+    };
+    Ok(summarise(task, params, vocabulary, runs))
+}
+
+fn summarise<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    vocabulary: &str,
+    runs: Vec<SeedRun>,
+) -> LearningResult {
+    let seeds = runs.len() as f64;
+    let n = params.episodes;
+    let mut success_curve = Vec::with_capacity(n);
+    let mut success_std = Vec::with_capacity(n);
+    for i in 0..n {
+        let p = runs.iter().filter(|r| r.success[i]).count() as f64 / seeds;
+        success_curve.push(p);
+        success_std.push((p * (1.0 - p)).sqrt());
+    }
+    let auc = if n == 0 {
+        0.0
+    } else {
+        success_curve.iter().sum::<f64>() / n as f64
+    };
+    let evals = runs[0].evaluations.len();
+    let eval_episodes = runs[0]
+        .evaluations
+        .iter()
+        .map(|e| e.after_episodes)
+        .collect();
+    let at = |k: usize| runs.iter().map(move |r| r.evaluations[k].success);
+    let eval_curve = (0..evals).map(|k| at(k).sum::<f64>() / seeds).collect();
+    let eval_min = (0..evals).map(|k| at(k).fold(1.0, f64::min)).collect();
+    let eval_max = (0..evals).map(|k| at(k).fold(0.0, f64::max)).collect();
+    let episodes_to_full_success: Vec<Option<usize>> =
+        runs.iter().map(|r| r.episodes_to_full_success).collect();
+    let mean_episodes_to_full_success = episodes_to_full_success
+        .iter()
+        .map(|e| e.unwrap_or(n + 1) as f64)
+        .sum::<f64>()
+        / seeds;
+    let mut endings = BTreeMap::new();
+    for e in runs.iter().flat_map(|r| &r.ending) {
+        let name = serde_json::to_value(e)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_owned))
+            .unwrap_or_default();
+        *endings.entry(name).or_insert(0) += 1;
+    }
+    LearningResult {
+        vocabulary: vocabulary.to_owned(),
+        head: task.model.head,
+        ground: task.model.ground.name(),
+        seeds: runs.len(),
+        episodes: n,
+        eval_every: params.eval_every,
+        initial_positions: task.evaluation.keys().copied().collect(),
+        bank: task.bank.counts(),
+        episodes_to_full_success,
+        mean_episodes_to_full_success,
+        success_curve,
+        success_std,
+        auc,
+        eval_episodes,
+        eval_curve,
+        eval_min,
+        eval_max,
+        endings,
+        mj_steps: runs.iter().map(|r| r.mj_steps).sum(),
+        runs,
+    }
+}
+
+/// `runner bench learn`: learning speed, and how much of its time is not physics.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnBench {
+    /// Training episodes per second of wall time (one seed, one thread, no evaluations).
+    pub episodes_per_s: f64,
+    /// 1 − (time of a raw mj_step loop making the same steps from the same states) / (run
+    /// time). Target ≤ 0.05.
+    pub share_outside_mj_step: f64,
+    pub episodes: usize,
+    pub mj_steps: u64,
+    pub run_s: f64,
+    pub raw_step_s: f64,
+    pub repeats: u32,
+    /// Every repeat learned exactly the same (the comparison is of the same work).
+    pub identical_runs: bool,
+}
+
+/// Times `episodes` training episodes of seed 0 (best of `repeats`, alternating with the raw
+/// baseline). The baseline replays, with bare `mj_step` calls, as many steps as each decision
+/// step made, from the state it started in and with the controls held there: the same contact
+/// situations, without the servo model, judging, snapshots, features and Q(λ).
+pub fn bench<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    episodes: usize,
+    repeats: u32,
+) -> Result<LearnBench, LearningError>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    let params = LearningParams {
+        episodes,
+        eval_every: 0,
+        ..params.clone()
+    };
+    let mut scratch = Robot::new(task.model.clone(), task.servo)?;
+    let mut raw = mujoco::Data::new(task.model.model.clone())?;
+    let (mut best_run, mut best_raw) = (f64::INFINITY, f64::INFINITY);
+    let mut first: Option<SeedRun> = None;
+    let mut identical = true;
+    let mut mj_steps = 0;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        let (run, record) = run_seed_inner(task, &params, 0, true)?;
+        best_run = best_run.min(t.elapsed().as_secs_f64());
+        mj_steps = run.mj_steps;
+        match &first {
+            None => first = Some(run),
+            Some(f) => identical &= *f == run,
+        }
+        // Physics-only snapshots of the recorded states, prepared outside the timing.
+        let mut starts = Vec::new();
+        for (state, steps) in record.unwrap_or_default() {
+            scratch.restore(&state)?;
+            starts.push((scratch.data().snapshot(), steps));
+        }
+        let t = Instant::now();
+        for (state, steps) in &starts {
+            raw.restore(state)?;
+            // A replay that diverges under held controls just ends early: still all physics.
+            let _ = raw.step_raw_loop(*steps as usize);
+        }
+        best_raw = best_raw.min(t.elapsed().as_secs_f64());
+    }
+    Ok(LearnBench {
+        episodes_per_s: episodes as f64 / best_run,
+        share_outside_mj_step: 1.0 - best_raw / best_run,
+        episodes,
+        mj_steps,
+        run_s: best_run,
+        raw_step_s: best_raw,
+        repeats: repeats.max(1),
+        identical_runs: identical,
+    })
+}
+
+#[cfg(test)]
+mod tests;
