@@ -102,7 +102,7 @@ fn main() {
         );
     }
     if std::env::var("BENCH").is_ok() {
-        let b = bench(&task, &params, 20, 2).unwrap();
+        let b = bench(&task, &params, 40, 3).unwrap();
         println!("{}", serde_json::to_string_pretty(&b).unwrap());
     }
 }

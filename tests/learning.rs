@@ -205,5 +205,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
 
     let b = bench(&task, &params, 2, 1).unwrap();
     assert!(b.episodes_per_s > 0.0 && b.mj_steps > 0);
-    assert!(b.share_outside_mj_step < 1.0 && b.raw_step_s > 0.0);
+    assert!(b.identical_runs);
+    assert!(b.robot_replay_s > 0.0 && b.robot_step_ratio > 0.0);
+    assert!(b.share_outside_mj_step < 1.0 && b.share_learner < 1.0);
 }

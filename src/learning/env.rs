@@ -274,6 +274,13 @@ pub struct TaskSpec<'a, A, E> {
     pub max_steps: usize,
 }
 
+/// One decision step as the benchmark replays it.
+#[derive(Debug, Clone)]
+pub(crate) struct Recorded {
+    pub start: RobotSnapshot,
+    pub action: usize,
+}
+
 /// One robot running stand-up episodes.
 pub struct StandUpEnv<'s, 'a, A, E> {
     pub robot: Robot,
@@ -281,8 +288,8 @@ pub struct StandUpEnv<'s, 'a, A, E> {
     steps: usize,
     before_judge: RobotSnapshot,
     ending: Option<Ending>,
-    /// With `Some`, each step records its start state and the mj_step calls it made (benchmark).
-    pub(crate) record: Option<Vec<(RobotSnapshot, u64)>>,
+    /// With `Some`, each step records what it did (benchmark).
+    pub(crate) record: Option<Vec<Recorded>>,
 }
 
 impl<'s, 'a, A, E> StandUpEnv<'s, 'a, A, E>
@@ -358,11 +365,10 @@ where
     /// from the state right after this one (before the judge's settling).
     fn step(&mut self, action: usize) -> mujoco::Result<Transition> {
         let r = self.spec.rewards;
-        let steps_before = self.robot.steps();
         let start = self.record.is_some().then(|| self.robot.snapshot());
         let result = self.act(action);
         if let (Some(record), Some(start)) = (&mut self.record, start) {
-            record.push((start, self.robot.steps() - steps_before));
+            record.push(Recorded { start, action });
         }
         self.steps += 1;
         let achieved = match result {

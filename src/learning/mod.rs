@@ -211,14 +211,15 @@ fn check<A, E>(
     Ok(())
 }
 
-type Record = Vec<(crate::robot::sim::RobotSnapshot, u64)>;
+/// Called after each training episode with its wall time and its recorded decision steps.
+type EpisodeHook<'h> = &'h mut dyn FnMut(f64, Vec<env::Recorded>) -> Result<(), LearningError>;
 
 fn run_seed_inner<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
     r: usize,
-    record: bool,
-) -> Result<(SeedRun, Option<Record>), LearningError>
+    mut hook: Option<EpisodeHook<'_>>,
+) -> Result<SeedRun, LearningError>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
@@ -237,7 +238,7 @@ where
     let robot = Robot::new(task.model.clone(), task.servo)?;
     let steps0 = robot.steps();
     let mut env = StandUpEnv::new(robot, &spec);
-    if record {
+    if hook.is_some() {
         env.record = Some(Vec::new());
     }
     let mut q = QLambda::new(rbf, task.actions.len(), params.qlambda);
@@ -281,16 +282,21 @@ where
         if done == n {
             break;
         }
+        let clock = Instant::now();
         let start = task.bank.sample(params.sampling, &mut starts);
         env.reset(&start.state)?;
         let stats = q.run_episode(&mut env, Mode::Learn, &mut explore)?;
+        if let Some(hook) = &mut hook {
+            let seconds = clock.elapsed().as_secs_f64();
+            hook(seconds, env.record.replace(Vec::new()).unwrap_or_default())?;
+        }
         run.success.push(stats.success);
         run.start.push(start.posture);
         run.ending.push(env.ending().expect("episode ended"));
         run.actions.push(stats.steps);
     }
     run.mj_steps = env.robot.steps() - steps0;
-    Ok((run, env.record.take()))
+    Ok(run)
 }
 
 /// One seed's run: its generators derive from (params.seed, r) alone.
@@ -302,7 +308,7 @@ pub fn run_seed<A, E>(
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
-    run_seed_inner(task, params, r, false).map(|(run, _)| run)
+    run_seed_inner(task, params, r, None)
 }
 
 /// `params.seeds` independent runs and their summary.
@@ -406,22 +412,30 @@ fn summarise<A, E>(
 pub struct LearnBench {
     /// Training episodes per second of wall time (one seed, one thread, no evaluations).
     pub episodes_per_s: f64,
-    /// 1 − (time of a raw mj_step loop making the same steps from the same states) / (run
-    /// time). Target ≤ 0.05.
+    /// 1 − (1 − share_learner) · robot_step_ratio: all time outside mj_step. Target ≤ 0.05.
     pub share_outside_mj_step: f64,
+    /// 1 − robot_replay_s / run_s: features, Q(λ) and the episode logic, against exactly the
+    /// same physics driven through `Robot` and the environment without learning.
+    pub share_learner: f64,
+    /// Raw `mj_step` time / `Robot` time for the same trajectory (the gait, controls recorded
+    /// from the servo model and replayed bare), as `bench::step` measures it.
+    pub robot_step_ratio: f64,
     pub episodes: usize,
     pub mj_steps: u64,
+    /// The learning run (sum over episodes of the best of `repeats`).
     pub run_s: f64,
-    pub raw_step_s: f64,
+    /// The run's decision steps replayed through the environment, without learning.
+    pub robot_replay_s: f64,
     pub repeats: u32,
     /// Every repeat learned exactly the same (the comparison is of the same work).
     pub identical_runs: bool,
 }
 
-/// Times `episodes` training episodes of seed 0 (best of `repeats`, alternating with the raw
-/// baseline). The baseline replays, with bare `mj_step` calls, as many steps as each decision
-/// step made, from the state it started in and with the controls held there: the same contact
-/// situations, without the servo model, judging, snapshots, features and Q(λ).
+/// Times `episodes` training episodes of seed 0 against exactly the same physics without the
+/// learner: each episode's decision steps are recorded (start state, action) and replayed
+/// through the environment right after it ran, so load from other processes hits both alike;
+/// per episode the best of `repeats` counts. The `Robot` layer's own cost (servo model, ctrl,
+/// divergence checks) is measured apart, against a bare `mj_step` replay of recorded controls.
 pub fn bench<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
@@ -436,45 +450,98 @@ where
         eval_every: 0,
         ..params.clone()
     };
-    let mut scratch = Robot::new(task.model.clone(), task.servo)?;
-    let mut raw = mujoco::Data::new(task.model.model.clone())?;
-    let (mut best_run, mut best_raw) = (f64::INFINITY, f64::INFINITY);
+    let spec = TaskSpec {
+        actions: task.actions,
+        execute: &task.execute,
+        criteria: task.criteria,
+        gait: task.gait,
+        state: &params.state,
+        rewards: params.rewards,
+        max_steps: usize::MAX,
+    };
+    let mut replay = StandUpEnv::new(Robot::new(task.model.clone(), task.servo)?, &spec);
+    // Per episode: best run and replay times.
+    let mut best = vec![[f64::INFINITY; 2]; episodes];
     let mut first: Option<SeedRun> = None;
     let mut identical = true;
     let mut mj_steps = 0;
     for _ in 0..repeats.max(1) {
-        let t = Instant::now();
-        let (run, record) = run_seed_inner(task, &params, 0, true)?;
-        best_run = best_run.min(t.elapsed().as_secs_f64());
+        let mut episode = 0;
+        let mut hook = |run_s: f64, record: Vec<env::Recorded>| -> Result<(), LearningError> {
+            let t = Instant::now();
+            for step in &record {
+                replay.reset(&step.start)?;
+                replay.step(step.action)?;
+            }
+            let replay_s = t.elapsed().as_secs_f64();
+            let b = &mut best[episode];
+            b[0] = b[0].min(run_s);
+            b[1] = b[1].min(replay_s);
+            episode += 1;
+            Ok(())
+        };
+        let run = run_seed_inner(task, &params, 0, Some(&mut hook))?;
         mj_steps = run.mj_steps;
         match &first {
             None => first = Some(run),
             Some(f) => identical &= *f == run,
         }
-        // Physics-only snapshots of the recorded states, prepared outside the timing.
-        let mut starts = Vec::new();
-        for (state, steps) in record.unwrap_or_default() {
-            scratch.restore(&state)?;
-            starts.push((scratch.data().snapshot(), steps));
-        }
-        let t = Instant::now();
-        for (state, steps) in &starts {
-            raw.restore(state)?;
-            // A replay that diverges under held controls just ends early: still all physics.
-            let _ = raw.step_raw_loop(*steps as usize);
-        }
-        best_raw = best_raw.min(t.elapsed().as_secs_f64());
     }
+    let run_s: f64 = best.iter().map(|b| b[0]).sum();
+    let robot_replay_s: f64 = best.iter().map(|b| b[1]).sum();
+    let share_learner = 1.0 - robot_replay_s / run_s;
+    let robot_step_ratio = robot_step_ratio(task, 500, 5 * repeats.max(1))?;
     Ok(LearnBench {
-        episodes_per_s: episodes as f64 / best_run,
-        share_outside_mj_step: 1.0 - best_raw / best_run,
+        episodes_per_s: episodes as f64 / run_s,
+        share_outside_mj_step: 1.0 - (1.0 - share_learner) * robot_step_ratio,
+        share_learner,
+        robot_step_ratio,
         episodes,
         mj_steps,
-        run_s: best_run,
-        raw_step_s: best_raw,
+        run_s,
+        robot_replay_s,
         repeats: repeats.max(1),
         identical_runs: identical,
     })
+}
+
+/// Bare `mj_step` time over `Robot::tick` time for `ticks` ticks of the gait, best of `blocks`
+/// alternating blocks each; both sides replay the same controls from the same state.
+fn robot_step_ratio<A, E>(
+    task: &LearningTask<'_, A, E>,
+    ticks: usize,
+    blocks: u32,
+) -> Result<f64, LearningError> {
+    let mut robot = Robot::new(task.model.clone(), task.servo)?;
+    robot.advance(0.5)?;
+    let start = robot.snapshot();
+    let t0 = robot.time();
+    let mut ctrl = Vec::with_capacity(ticks);
+    for _ in 0..ticks {
+        robot.set_targets(task.gait.targets(robot.time() - t0));
+        robot.tick()?;
+        ctrl.push(robot.data().ctrl().to_vec());
+    }
+    let steps_per_tick = (robot.tick_seconds() / task.model.model.timestep()).round() as usize;
+    let mut raw = mujoco::Data::new(task.model.model.clone())?;
+    let (mut best_raw, mut best_robot) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..blocks {
+        robot.restore(&start)?;
+        raw.restore(&robot.data().snapshot())?;
+        let t = Instant::now();
+        for c in &ctrl {
+            raw.ctrl_mut().copy_from_slice(c);
+            raw.step_raw_loop(steps_per_tick)?;
+        }
+        best_raw = best_raw.min(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        for _ in 0..ticks {
+            robot.set_targets(task.gait.targets(robot.time() - t0));
+            robot.tick()?;
+        }
+        best_robot = best_robot.min(t.elapsed().as_secs_f64());
+    }
+    Ok(best_raw / best_robot)
 }
 
 #[cfg(test)]
