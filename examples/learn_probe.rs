@@ -63,9 +63,33 @@ fn main() {
         bank: &bank,
         evaluation: &canonical,
     };
+    // Variants by environment: SAMPLING=by_posture, ROLL=<partitions>, LEGS=1 (leg targets).
+    let mut state = default_state();
+    if let Ok(p) = std::env::var("ROLL") {
+        state[0].partitions = p.parse().unwrap();
+    }
+    if std::env::var("LEGS").is_ok() {
+        for m in [
+            MotorName::FrontLeft,
+            MotorName::FrontRight,
+            MotorName::HindLeft,
+            MotorName::HindRight,
+        ] {
+            state.push(StateDim {
+                var: StateVar::Target(m),
+                partitions: 3,
+            });
+        }
+    }
+    let sampling = match std::env::var("SAMPLING").as_deref() {
+        Ok("by_posture") => StartSampling::ByPosture,
+        _ => StartSampling::Knockdown,
+    };
     let params = LearningParams {
         seeds,
         episodes,
+        state,
+        sampling,
         ..LearningParams::default()
     };
     let t = Instant::now();

@@ -203,3 +203,18 @@ fn same_seed_same_curve_bitwise_in_parallel_too() {
     // Different seeds learn differently (the test could tell runs apart).
     assert_ne!(sequential[0].1, sequential[1].1);
 }
+
+#[test]
+fn params_parse_from_the_documented_yaml() {
+    use super::{LearningParams, MotorName, StartSampling, StateVar};
+    let yaml = "seeds: 3\nsampling: by_posture\nqlambda: { epsilon: 0.1 }\nstate:\n  \
+                - { var: roll, partitions: 8 }\n  - { var: pitch, partitions: 5 }\n  \
+                - { var: { target: twist }, partitions: 3 }\n";
+    let p: LearningParams = serde_saphyr::from_str(yaml).unwrap();
+    assert_eq!((p.seeds, p.episodes), (3, 150));
+    assert_eq!(p.sampling, StartSampling::ByPosture);
+    assert_eq!(p.state.len(), 3);
+    assert_eq!(p.state[2].var, StateVar::Target(MotorName::Twist));
+    assert_eq!((p.qlambda.epsilon, p.qlambda.alpha), (0.1, 0.4));
+    assert!(serde_saphyr::from_str::<LearningParams>("seedz: 3\n").is_err());
+}
