@@ -10,7 +10,8 @@ use minidog::bench;
 use minidog::cell::{self, CellSettings};
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid::{self, RunOptions};
-use minidog::experiment::{CellComputer, Experiment, NotImplementedCells, Status};
+use minidog::experiment::paper::PaperCells;
+use minidog::experiment::{CellComputer, Experiment, Status};
 use minidog::primitives::{Vocabularies, indices};
 use minidog::robot::gait::{self, GaitParams};
 use minidog::robot::knockdown::{self, KnockdownParams};
@@ -407,11 +408,11 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
 
 /// The seam between the runner and the analyses: which computer fills the cells.
 /// `RUNNER_FAKE_CELLS` (test-only) selects the fake computer with the given spec.
-fn cell_computer() -> Result<Box<dyn CellComputer>, AnyError> {
+fn cell_computer(exp: &Experiment) -> Result<Box<dyn CellComputer>, AnyError> {
     if let Some(spec) = std::env::var_os("RUNNER_FAKE_CELLS") {
         return Ok(Box::new(FakeCells::from_spec(&spec.to_string_lossy())?));
     }
-    Ok(Box::new(NotImplementedCells))
+    Ok(Box::new(PaperCells::new(exp)?))
 }
 
 fn default_out(exp: &Experiment, out: &Option<PathBuf>) -> PathBuf {
@@ -421,7 +422,7 @@ fn default_out(exp: &Experiment, out: &Option<PathBuf>) -> PathBuf {
 
 fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     let exp = Experiment::load(&args.experiment)?;
-    let computer = cell_computer()?;
+    let computer = cell_computer(&exp)?;
     let jobs = args.jobs.map_or(exp.jobs, |j| j as usize);
     let out = default_out(&exp, &args.out);
     let r = grid::check(&exp, computer.as_ref(), jobs, &out)?;
@@ -487,7 +488,7 @@ fn resume_command(path: &Path, args: &RunArgs) -> String {
 
 fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     let exp = Experiment::load(path)?;
-    let computer = cell_computer()?;
+    let computer = cell_computer(&exp)?;
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let cancel = cancel.clone();

@@ -12,6 +12,7 @@ pub mod config;
 pub mod fake;
 pub mod grid;
 pub mod log;
+pub mod paper;
 mod progress;
 pub mod store;
 
@@ -313,6 +314,11 @@ impl ModelCache {
         .map_err(CellError::Failed)
     }
 
+    /// The MJCF the models are built from (for variants such as a half-timestep twin).
+    pub fn source(&self) -> &MjcfSource {
+        &self.source
+    }
+
     /// The MJCF texts and generated ground files: part of the config hash.
     pub fn fingerprint_texts(&self) -> Vec<String> {
         let mut texts: Vec<String> = self.source.texts().map(str::to_owned).collect();
@@ -385,6 +391,10 @@ impl<'a> CellContext<'a> {
     /// Another (head, ground) of the grid.
     pub fn model_for(&self, head: Head, ground: Ground) -> Result<Arc<RobotModel>, CellError> {
         self.models.get(head, ground)
+    }
+    /// The MJCF source of the grid's models.
+    pub fn mjcf(&self) -> &MjcfSource {
+        self.models.source()
     }
     /// The stored record of [`CellComputer::prerequisite`]'s cell (any status but failed: a
     /// failed prerequisite fails this cell before it starts).

@@ -1,0 +1,355 @@
+//! The paper's cells, plugged into the grid: full search, BDI, sensitivity and learning on flat
+//! ground; robustness replays on slopes (src/cell.rs). Initial states and the learner's start
+//! bank are computed once per (head, ground) and shared by every vocabulary's cell.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, Experiment, LogKind,
+};
+use crate::cell::{self, CellDocument, CellSettings};
+use crate::experiment::log::FrameScalars;
+use crate::learning::{self, LearningParams, LearningResult, LearningTask, StartBank};
+use crate::primitives::{NamedPrimitive, Vocabularies, Vocabulary, execute, execute_observed};
+use crate::robot::initial::InitialState;
+use crate::robot::model::{PhysicsOverrides, RobotModel};
+use crate::robot::{Head, Posture, Robot};
+
+/// Knockdown trials in the learner's start bank per (head, ground).
+const BANK_TRIALS: u64 = 32;
+
+type States = BTreeMap<Posture, InitialState>;
+
+/// A cell's JSON: the search document and, where configured, the learning results.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PaperCellResult {
+    #[serde(flatten)]
+    pub cell: CellDocument,
+    pub learning: Option<LearningResult>,
+}
+
+/// The real cell computer.
+pub struct PaperCells {
+    vocabularies: Vocabularies,
+    settings: CellSettings,
+    learning: LearningParams,
+    initial: Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<States>, String>>>>>,
+    banks: Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<StartBank>, String>>>>>,
+}
+
+impl PaperCells {
+    pub fn new(exp: &Experiment) -> Result<PaperCells, String> {
+        let vocabularies = Vocabularies::from_yaml(&exp.vocabularies.yaml).map_err(|e| {
+            let file = exp
+                .vocabularies
+                .source
+                .as_ref()
+                .map(|p| p.display().to_string());
+            format!(
+                "{}: {e}",
+                file.unwrap_or_else(|| exp.file.display().to_string())
+            )
+        })?;
+        for name in &exp.grid.vocabularies {
+            if vocabularies.get(name).is_none() {
+                let valid: Vec<&str> = vocabularies.all().iter().map(|v| v.name()).collect();
+                return Err(format!(
+                    "{}: unknown vocabulary '{name}'; valid: {}",
+                    exp.file.display(),
+                    valid.join(", ")
+                ));
+            }
+        }
+        let settings = CellSettings {
+            depth: exp.search.depth,
+            hold_s: exp.search.hold_s,
+            criteria: exp.criteria,
+            servo: exp.servo,
+            knockdown: exp.knockdown,
+            ..CellSettings::default()
+        };
+        let l = &exp.learning;
+        let mut learning = LearningParams {
+            seeds: l.seeds as usize,
+            episodes: l.episodes as usize,
+            // Seeds run inside one worker: the grid's pool already fills the cores.
+            parallel: false,
+            ..LearningParams::default()
+        };
+        learning.qlambda.epsilon = l.epsilon;
+        learning.qlambda.alpha = l.alpha;
+        learning.qlambda.gamma = l.gamma;
+        learning.qlambda.lambda = l.lambda;
+        Ok(PaperCells {
+            vocabularies,
+            settings,
+            learning,
+            initial: Mutex::default(),
+            banks: Mutex::default(),
+        })
+    }
+
+    fn vocabulary(&self, name: &str) -> Result<&Vocabulary, CellError> {
+        self.vocabularies
+            .get(name)
+            .ok_or_else(|| CellError::failed(format!("unknown vocabulary '{name}'")))
+    }
+
+    /// Computes a shared per-(head, ground) value once; other workers asking wait for it.
+    fn shared<T>(
+        map: &Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<T>, String>>>>>,
+        key: (Head, String),
+        make: impl FnOnce() -> Result<T, String>,
+    ) -> Result<Arc<T>, CellError> {
+        let slot = map
+            .lock()
+            .expect("cache lock")
+            .entry(key)
+            .or_default()
+            .clone();
+        slot.get_or_init(|| make().map(Arc::new))
+            .clone()
+            .map_err(CellError::failed)
+    }
+
+    fn initial_states(
+        &self,
+        model: &Arc<RobotModel>,
+        exp: &Experiment,
+    ) -> Result<Arc<States>, CellError> {
+        let key = (model.head, model.ground.name());
+        Self::shared(&self.initial, key, || {
+            cell::initial_states(model, &exp.gait, &self.settings, exp.seed)
+                .map_err(|e| format!("knockdown: {e}"))
+        })
+    }
+
+    fn start_bank(
+        &self,
+        model: &Arc<RobotModel>,
+        exp: &Experiment,
+        states: &States,
+    ) -> Result<Arc<StartBank>, CellError> {
+        let key = (model.head, model.ground.name());
+        Self::shared(&self.banks, key, || {
+            let seed = cell::initial_seed(exp.seed, model.head, model.ground);
+            StartBank::build(
+                model,
+                self.settings.servo,
+                &exp.gait,
+                &self.settings.knockdown,
+                seed,
+                BANK_TRIALS,
+                states,
+            )
+            .map_err(|e| format!("start bank: {e}"))
+        })
+    }
+
+    fn learn(
+        &self,
+        vocabulary: &Vocabulary,
+        model: &Arc<RobotModel>,
+        states: &States,
+        ctx: &CellContext<'_>,
+    ) -> Result<LearningResult, CellError> {
+        let exp = ctx.experiment();
+        ctx.phase("learning: start bank");
+        let bank = self.start_bank(model, exp, states)?;
+        let hold = self.settings.hold_s;
+        let task = LearningTask {
+            model,
+            servo: self.settings.servo,
+            gait: &exp.gait,
+            criteria: self.settings.criteria,
+            actions: vocabulary.primitives(),
+            execute: |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
+            bank: &bank,
+            evaluation: states,
+        };
+        ctx.phase(format!(
+            "learning: {} seeds × {} episodes",
+            self.learning.seeds, self.learning.episodes
+        ));
+        let params = LearningParams {
+            seed: ctx.seed(),
+            ..self.learning.clone()
+        };
+        learning::learn(&task, &params, vocabulary.name()).map_err(|e| match e {
+            learning::LearningError::Mujoco(m) => CellError::from(m),
+            other => CellError::failed(other),
+        })
+    }
+
+    /// Replays every solution of the cell into its MCAP log (the same execution path).
+    fn log_solutions(
+        &self,
+        vocabulary: &Vocabulary,
+        model: &Arc<RobotModel>,
+        states: &States,
+        doc: &CellDocument,
+        ctx: &CellContext<'_>,
+    ) -> Result<(), CellError> {
+        let Some(mut log) = ctx.log(LogKind::Solution)? else {
+            return Ok(());
+        };
+        ctx.phase("logging solutions");
+        let mut id = 0;
+        for (posture, result) in &doc.initial_positions {
+            let Some(state) = states.get(posture) else {
+                continue;
+            };
+            for sequence in &result.solutions {
+                let mut robot = Robot::new(model.clone(), self.settings.servo)?;
+                robot.restore(&state.state)?;
+                log.begin_sequence(id, &format!("{posture}: {}", sequence.join(" → ")))?;
+                let mut failure = None;
+                for name in sequence {
+                    let index = vocabulary
+                        .primitives()
+                        .iter()
+                        .position(|p| &p.name == name)
+                        .expect("own solution");
+                    let scalars = FrameScalars {
+                        primitive: Some(index),
+                        episode: None,
+                        reward: 0.0,
+                    };
+                    execute_observed(
+                        &mut robot,
+                        &vocabulary.primitives()[index].motors,
+                        self.settings.hold_s,
+                        |r| {
+                            if failure.is_none() {
+                                failure = log.frame(r, &scalars).err();
+                            }
+                        },
+                    )?;
+                }
+                if let Some(e) = failure {
+                    return Err(e.into());
+                }
+                log.end_sequence();
+                id += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl CellComputer for PaperCells {
+    fn compute(&self, cell: &CellId, ctx: &mut CellContext<'_>) -> Result<CellOutput, CellError> {
+        let exp = ctx.experiment();
+        let vocabulary = self.vocabulary(&cell.vocabulary)?;
+        let model = ctx.model()?;
+        ctx.phase("initial states (knockdown)");
+        let states = self.initial_states(&model, exp)?;
+        ctx.check_cancelled()?;
+        let phase = |p: &str| ctx.phase(p.to_owned());
+        let doc = if cell.ground.is_flat() {
+            let half = half_timestep(&model, ctx)?;
+            cell::search_cell(
+                vocabulary,
+                &model,
+                half.as_ref(),
+                &states,
+                &exp.gait,
+                &self.settings,
+                phase,
+            )
+        } else {
+            let record = ctx
+                .prerequisite()
+                .ok_or_else(|| CellError::failed("the flat cell's result is missing"))?;
+            let flat: PaperCellResult =
+                serde_json::from_value(record.result.clone()).map_err(|e| {
+                    CellError::failed(format!("the flat cell's result does not parse: {e}"))
+                })?;
+            cell::replay_cell(
+                vocabulary,
+                &model,
+                &states,
+                &flat.cell,
+                &exp.gait,
+                &self.settings,
+                phase,
+            )
+        };
+        let doc = match doc {
+            Ok(doc) => doc,
+            Err(cell::CellError::Simulation(e)) => return Err(e.into()),
+            Err(cell::CellError::Model(e)) => return Err(e.into()),
+            Err(e) => return Err(CellError::failed(e)),
+        };
+        ctx.check_cancelled()?;
+        let learning = if exp.learning.applies_to(&cell.ground) {
+            Some(self.learn(vocabulary, &model, &states, ctx)?)
+        } else {
+            None
+        };
+        ctx.check_cancelled()?;
+        self.log_solutions(vocabulary, &model, &states, &doc, ctx)?;
+        CellOutput::ok(PaperCellResult {
+            cell: doc,
+            learning,
+        })
+    }
+
+    fn fingerprint(&self) -> String {
+        // Bump when a change to the computation changes results.
+        "paper-cells/1".into()
+    }
+
+    fn estimate(&self, cell: &CellId, exp: &Experiment) -> CellEstimate {
+        let n = self
+            .vocabularies
+            .get(&cell.vocabulary)
+            .map_or(0, |v| v.primitives().len() as u64);
+        let judge_s = exp.criteria.settle_s + exp.criteria.run_s;
+        if cell.ground.is_flat() {
+            // Four positions at most; roughly one node in ten is judged beyond quick rejection.
+            let nodes: u64 = (1..=exp.search.depth as u32)
+                .map(|d| n.saturating_pow(d))
+                .sum::<u64>()
+                * 4;
+            let mut sim_seconds = nodes as f64 * (exp.search.hold_s + 0.1 * judge_s);
+            let mut simulations = nodes;
+            if exp.learning.applies_to(&cell.ground) {
+                let episodes = exp.learning.seeds * exp.learning.episodes;
+                simulations += episodes;
+                sim_seconds += episodes as f64 * 4.0 * exp.search.hold_s;
+            }
+            CellEstimate {
+                simulations,
+                sim_seconds,
+            }
+        } else {
+            // Replays of the flat solutions: a few dozen sequences.
+            let replays = 4 * n;
+            CellEstimate {
+                simulations: replays,
+                sim_seconds: replays as f64 * (2.0 * exp.search.hold_s + judge_s),
+            }
+        }
+    }
+}
+
+/// The cell's model at half the timestep, for the sensitivity replays.
+fn half_timestep(
+    model: &Arc<RobotModel>,
+    ctx: &CellContext<'_>,
+) -> Result<Option<Arc<RobotModel>>, CellError> {
+    let overrides = PhysicsOverrides {
+        timestep: Some(model.model.timestep() / 2.0),
+        ..PhysicsOverrides::default()
+    };
+    Ok(Some(Arc::new(RobotModel::load(
+        ctx.mjcf(),
+        model.head,
+        model.ground,
+        overrides,
+    )?)))
+}
