@@ -23,6 +23,9 @@ const BANK_TRIALS: u64 = 32;
 
 type States = BTreeMap<Posture, InitialState>;
 
+/// A value computed once per (head, ground name), shared by every worker; errors kept as text.
+type PerModel<T> = Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<T>, String>>>>>;
+
 /// A cell's JSON: the search document and, where configured, the learning results.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PaperCellResult {
@@ -36,8 +39,8 @@ pub struct PaperCells {
     vocabularies: Vocabularies,
     settings: CellSettings,
     learning: LearningParams,
-    initial: Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<States>, String>>>>>,
-    banks: Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<StartBank>, String>>>>>,
+    initial: PerModel<States>,
+    banks: PerModel<StartBank>,
 }
 
 impl PaperCells {
@@ -100,7 +103,7 @@ impl PaperCells {
 
     /// Computes a shared per-(head, ground) value once; other workers asking wait for it.
     fn shared<T>(
-        map: &Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<T>, String>>>>>,
+        map: &PerModel<T>,
         key: (Head, String),
         make: impl FnOnce() -> Result<T, String>,
     ) -> Result<Arc<T>, CellError> {
