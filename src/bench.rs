@@ -181,3 +181,53 @@ pub fn search(
         identical,
     })
 }
+
+/// `runner bench learn`: episodes per second and the share of time outside mj_step.
+pub fn learn(
+    vocabulary: &str,
+    head: Head,
+    episodes: usize,
+) -> Result<crate::learning::LearnBench, Box<dyn std::error::Error>> {
+    use crate::cell::{self, CellSettings};
+    use crate::learning::{self, LearningParams, LearningTask, StartBank};
+    use crate::primitives::{NamedPrimitive, Vocabularies, execute};
+
+    let vocabularies = Vocabularies::builtin();
+    let vocab = vocabularies
+        .get(vocabulary)
+        .ok_or_else(|| format!("unknown vocabulary '{vocabulary}'"))?;
+    let settings = CellSettings::default();
+    let gait = GaitParams::builtin();
+    let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
+    let initial = cell::initial_states(&model, &gait, &settings, 1)?;
+    let seed = cell::initial_seed(1, head, Ground::FLAT);
+    let bank = StartBank::build(
+        &model,
+        settings.servo,
+        &gait,
+        &settings.knockdown,
+        seed,
+        32,
+        &initial,
+    )?;
+    let hold = settings.hold_s;
+    let task = LearningTask {
+        model: &model,
+        servo: settings.servo,
+        gait: &gait,
+        criteria: settings.criteria,
+        actions: vocab.primitives(),
+        execute: |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
+        bank: &bank,
+        evaluation: &initial,
+    };
+    Ok(learning::bench(
+        &task,
+        &LearningParams {
+            parallel: false,
+            ..LearningParams::default()
+        },
+        episodes,
+        3,
+    )?)
+}

@@ -59,6 +59,8 @@ enum Command {
     Gait(GaitArgs),
     /// Full search for stand-up sequences in one (vocabulary, head, ground) cell.
     Search(SearchArgs),
+    /// Q(λ) learning of stand-up sequences: learning progress of one (vocabulary, head).
+    Learn(LearnArgs),
     /// Print Co and Flx of every vocabulary and primitive.
     Indices {
         /// Print JSON instead of a table.
@@ -143,8 +145,39 @@ struct SearchArgs {
     json: bool,
 }
 
+#[derive(Args)]
+struct LearnArgs {
+    /// Vocabulary name (V1..V6).
+    #[arg(long)]
+    vocabulary: String,
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Independent learning runs.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    seeds: u64,
+    /// Training episodes per run.
+    #[arg(long, default_value_t = 150, value_parser = clap::value_parser!(u64).range(1..=100000))]
+    episodes: u64,
+    /// Experiment seed (initial states, start bank and learner streams derive from it).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long)]
+    json: bool,
+}
+
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Learning speed and the share of time spent outside mj_step.
+    Learn {
+        #[arg(long, default_value = "V5")]
+        vocabulary: String,
+        #[arg(long, default_value = "original")]
+        head: Head,
+        #[arg(long, default_value_t = 30)]
+        episodes: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// The prefix-tree search against naive replay of every sequence.
     Search {
         #[arg(long, default_value = "V5")]
@@ -342,6 +375,84 @@ fn run_search(args: &SearchArgs) -> Result<(), AnyError> {
     Ok(())
 }
 
+fn run_learn(args: &LearnArgs) -> Result<(), AnyError> {
+    use minidog::learning::{self, LearningParams, LearningTask, StartBank};
+    use minidog::primitives::{NamedPrimitive, execute};
+    let vocabularies = Vocabularies::builtin();
+    let vocabulary = vocabularies.get(&args.vocabulary).ok_or_else(|| {
+        let valid: Vec<&str> = vocabularies.all().iter().map(|v| v.name()).collect();
+        format!(
+            "unknown vocabulary '{}'; valid vocabularies: {}",
+            args.vocabulary,
+            valid.join(", ")
+        )
+    })?;
+    let settings = CellSettings::default();
+    let gait = GaitParams::builtin();
+    let (model, _) = cell::load_models(
+        &MjcfSource::builtin(),
+        args.model.head,
+        args.model.ground,
+        false,
+    )?;
+    let initial = cell::initial_states(&model, &gait, &settings, args.seed)?;
+    let bank_seed = cell::initial_seed(args.seed, args.model.head, args.model.ground);
+    let bank = StartBank::build(
+        &model,
+        settings.servo,
+        &gait,
+        &settings.knockdown,
+        bank_seed,
+        32,
+        &initial,
+    )?;
+    let hold = settings.hold_s;
+    let task = LearningTask {
+        model: &model,
+        servo: settings.servo,
+        gait: &gait,
+        criteria: settings.criteria,
+        actions: vocabulary.primitives(),
+        execute: |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
+        bank: &bank,
+        evaluation: &initial,
+    };
+    let params = LearningParams {
+        seeds: args.seeds as usize,
+        episodes: args.episodes as usize,
+        seed: args.seed,
+        ..LearningParams::default()
+    };
+    let result = learning::learn(&task, &params, vocabulary.name())?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&result)?);
+        return Ok(());
+    }
+    println!(
+        "learn: vocabulary {}, head {}, ground {}, {} seeds × {} episodes",
+        vocabulary.name(),
+        args.model.head,
+        args.model.ground,
+        args.seeds,
+        args.episodes
+    );
+    let reached: Vec<String> = result
+        .episodes_to_full_success
+        .iter()
+        .map(|e| e.map_or("never".into(), |n| n.to_string()))
+        .collect();
+    println!(
+        "  episodes to 100% greedy success, per seed: {}",
+        reached.join(", ")
+    );
+    println!(
+        "  mean (never counts as episodes + 1): {:.1}",
+        result.mean_episodes_to_full_success
+    );
+    println!("  area under the success curve: {:.3}", result.auc);
+    Ok(())
+}
+
 fn run_indices(json: bool) -> Result<(), AnyError> {
     let table = indices::table(&Vocabularies::builtin());
     if json {
@@ -354,6 +465,29 @@ fn run_indices(json: bool) -> Result<(), AnyError> {
 
 fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
     match command {
+        BenchCommand::Learn {
+            vocabulary,
+            head,
+            episodes,
+            json,
+        } => {
+            let b = bench::learn(vocabulary, *head, (*episodes).max(1))?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench learn: {vocabulary} on the {head} head, flat, {} episodes",
+                    b.episodes
+                );
+                println!("  episodes per second     {:.2}", b.episodes_per_s);
+                println!(
+                    "  share outside mj_step   {:.3} (target <= 0.05)",
+                    b.share_outside_mj_step
+                );
+                println!("  learner share           {:.3}", b.share_learner);
+                println!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
+            }
+        }
         BenchCommand::Search {
             vocabulary,
             head,
@@ -599,6 +733,7 @@ fn main() -> ExitCode {
         (Some(Command::Bench(b)), _) => done(run_bench(b)),
         (Some(Command::Search(args)), _) => done(run_search(args)),
         (Some(Command::Indices { json }), _) => done(run_indices(*json)),
+        (Some(Command::Learn(args)), _) => done(run_learn(args)),
         (Some(Command::Check(args)), _) => run_check(args),
         (None, Some(path)) => run_experiment(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),

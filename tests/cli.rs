@@ -172,3 +172,17 @@ fn unknown_vocabulary_lists_the_valid_ones() {
     assert_eq!(code, 2);
     assert!(stderr.contains("V1, V2, V3, V4, V5, V6"), "{stderr}");
 }
+
+#[test]
+fn learn_json_has_the_documented_keys() {
+    let (code, stdout, stderr) = runner(&["learn", "--vocabulary", "V4", "--seeds", "1", "--episodes", "2", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["vocabulary"], "V4");
+    assert_eq!(v["head"], "original");
+    assert_eq!(v["ground"], "flat");
+    assert_eq!(v["episodes_to_full_success"].as_array().unwrap().len(), 1);
+    assert_eq!(v["success_curve"].as_array().unwrap().len(), 2);
+    let auc = v["auc"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&auc), "{auc}");
+}
