@@ -175,7 +175,16 @@ fn unknown_vocabulary_lists_the_valid_ones() {
 
 #[test]
 fn learn_json_has_the_documented_keys() {
-    let (code, stdout, stderr) = runner(&["learn", "--vocabulary", "V4", "--seeds", "1", "--episodes", "2", "--json"]);
+    let (code, stdout, stderr) = runner(&[
+        "learn",
+        "--vocabulary",
+        "V4",
+        "--seeds",
+        "1",
+        "--episodes",
+        "2",
+        "--json",
+    ]);
     assert_eq!(code, 0, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["vocabulary"], "V4");

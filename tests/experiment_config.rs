@@ -5,8 +5,9 @@ mod common;
 
 use common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
+use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid;
-use minidog::experiment::{ModelCache, NotImplementedCells, config_hash};
+use minidog::experiment::{ModelCache, config_hash};
 
 fn load(text: &str) -> Result<Experiment, String> {
     let dir = tempfile::tempdir().unwrap();
@@ -194,7 +195,7 @@ fn inline_vocabularies_are_accepted() {
     assert!(exp.vocabularies.source.is_none());
     assert_eq!(
         exp.vocabularies.outline().unwrap(),
-        [("V1".to_owned(), 2), ("V2".to_owned(), 3)]
+        [("V1".to_owned(), 4), ("V2".to_owned(), 5)]
     );
     assert!(exp.vocabularies.yaml.contains("vocabularies"));
     // Inline or included, the same document is the same configuration.
@@ -254,7 +255,7 @@ fn the_hash_covers_content_not_layout_or_jobs() {
         config_hash(
             &exp,
             &ModelCache::for_experiment(&exp),
-            &NotImplementedCells,
+            &FakeCells::from_spec("").unwrap(),
         )
     };
     let base = hash(EXPERIMENT);

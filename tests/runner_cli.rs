@@ -45,8 +45,11 @@ fn check_validates_and_estimates_without_running() {
         "{stdout}"
     );
     assert!(stdout.contains("models       6 compiled"), "{stdout}");
-    // Upper bound of the stand-in computer: 4 postures x (n + n^2) sequences (+ learning).
-    let sims = 2 * 3 * 4 * (2 + 4) + 2 * 3 * 4 * (3 + 9) + 2 * 2 * 10 * 2;
+    // The paper computer's estimate: flat cells 4 positions x (n + n^2) sequences plus
+    // 2 seeds x 10 episodes; slope cells replay about 4n sequences. V1 has 4 primitives, V2 5;
+    // 2 heads, one flat and two sloped grounds.
+    let per_head = |n: u64| 4 * (n + n * n) + 2 * 10 + 2 * 4 * n;
+    let sims = 2 * (per_head(4) + per_head(5));
     assert!(
         stdout.contains(&format!("simulations  {sims} (")),
         "{stdout}"
@@ -69,22 +72,6 @@ fn bad_files_exit_2_with_the_location() {
             "{stderr}"
         );
     }
-}
-
-#[test]
-fn the_placeholder_computer_fails_every_cell_clearly() {
-    let dir = tempfile::tempdir().unwrap();
-    write_experiment(dir.path(), EXPERIMENT);
-    let (code, stdout, stderr) = output(runner(dir.path(), &["exp.yaml", "--quiet"], None));
-    assert_eq!(code, 1, "{stdout}{stderr}");
-    assert!(stderr.is_empty(), "--quiet: {stderr}");
-    assert!(stdout.contains("0 of 12 cells ok, 12 failed"), "{stdout}");
-    assert!(stdout.contains("not implemented yet"), "{stdout}");
-    assert!(
-        stdout.contains("results/t/cells/V2_round_left30.json"),
-        "{stdout}"
-    );
-    assert!(dir.path().join("results/t/summary.csv").exists());
 }
 
 #[test]

@@ -223,55 +223,6 @@ pub trait CellComputer: Sync {
     }
 }
 
-/// The stand-in until the analyses exist: every cell fails with a clear reason.
-pub struct NotImplementedCells;
-
-impl CellComputer for NotImplementedCells {
-    fn compute(&self, _cell: &CellId, _ctx: &mut CellContext<'_>) -> Result<CellOutput, CellError> {
-        Err(CellError::failed(
-            "cell computation is not implemented yet (full search, robustness and learning \
-             arrive with their issues); this build schedules, stores and resumes cells only",
-        ))
-    }
-
-    fn fingerprint(&self) -> String {
-        "not-implemented".into()
-    }
-
-    fn prerequisite(&self, _cell: &CellId) -> Option<CellId> {
-        None
-    }
-
-    /// An upper bound from the file alone, so `runner check` says something: every sequence up
-    /// to the search depth from each of the four fallen postures, each held `hold_s` per
-    /// primitive and then judged; plus the learning episodes.
-    fn estimate(&self, cell: &CellId, exp: &Experiment) -> CellEstimate {
-        let primitives = exp
-            .vocabularies
-            .outline()
-            .and_then(|o| o.into_iter().find(|(n, _)| *n == cell.vocabulary))
-            .map_or(0, |(_, n)| n as u64);
-        let mut sequences = 0u64;
-        let mut sim_seconds = 0.0;
-        let judge_s = exp.criteria.settle_s + exp.criteria.run_s;
-        for d in 1..=exp.search.depth as u32 {
-            let n = primitives.saturating_pow(d).saturating_mul(4);
-            sequences = sequences.saturating_add(n);
-            sim_seconds += n as f64 * (d as f64 * exp.search.hold_s + judge_s);
-        }
-        let mut simulations = sequences;
-        if exp.learning.applies_to(&cell.ground) {
-            let episodes = exp.learning.seeds * exp.learning.episodes;
-            simulations = simulations.saturating_add(episodes);
-            sim_seconds += episodes as f64 * exp.search.depth as f64 * exp.search.hold_s;
-        }
-        CellEstimate {
-            simulations,
-            sim_seconds,
-        }
-    }
-}
-
 /// The robot models of the grid, compiled once per (head, ground) on first use and shared.
 pub struct ModelCache {
     source: MjcfSource,

@@ -5,18 +5,22 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// A stand-in vocabularies file with the shape `primitives` reads: names and primitive lists.
+/// A small vocabularies file: V1 with 4 primitives, V2 with 5.
 pub const VOCABULARIES: &str = "\
 vocabularies:
   - name: V1
     primitives:
       - { name: stand, motors: \"000000\" }
       - { name: tuck,  motors: \"++++xx\" }
+      - { name: reach, motors: \"----xx\" }
+      - { name: roll,  motors: \"+-+-x+\" }
   - name: V2
     primitives:
       - { name: stand, motors: \"000000\" }
       - { name: reach, motors: \"----xx\" }
       - { name: twist, motors: \"0000x+\" }
+      - { name: spread, motors: \"--++xx\" }
+      - { name: untwist, motors: \"0000x-\" }
 ";
 
 /// 2 vocabularies × 2 heads × 3 grounds = 12 cells; line numbers matter to the config tests.
