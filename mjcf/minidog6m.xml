@@ -34,6 +34,12 @@
     <default class="housing">
       <geom type="box" size="0.022 0.012 0.022" rgba="0.1 0.3 0.7 1"/>
     </default>
+    <!-- Massless collision shells (no effect on mass, inertia or the gait; docs/knockdown.md):
+         side covers over the servo housings, flush with the legs' outer faces and the back, so
+         that lying on a side is a stable rest; and a tail, so that standing on the tail is not. -->
+    <default class="cover">
+      <geom type="box" size="0.022 0.012 0.022" mass="0" rgba="0.1 0.3 0.7 0.4"/>
+    </default>
   </default>
 
   <worldbody>
@@ -46,6 +52,9 @@
       <geom name="hind_torso" type="box" size="0.07 0.06 0.03" mass="0.30"/>
       <geom name="hind_housing_l" class="housing" pos="-0.04 0.07 0" mass="0.04"/>
       <geom name="hind_housing_r" class="housing" pos="-0.04 -0.07 0" mass="0.04"/>
+      <geom name="hind_cover_l" class="cover" pos="-0.04 0.09 0.008"/>
+      <geom name="hind_cover_r" class="cover" pos="-0.04 -0.09 0.008"/>
+      <geom name="tail" class="cover" type="capsule" fromto="-0.07 0 0 -0.19 0 0" size="0.008"/>
 
       <body name="hl_leg" pos="-0.04 0.092 0">
         <joint name="hl_hip" class="leg"/>
@@ -73,6 +82,8 @@
         <geom name="front_torso" type="box" size="0.065 0.06 0.03" mass="0.30"/>
         <geom name="front_housing_l" class="housing" pos="0.04 0.07 0" mass="0.04"/>
         <geom name="front_housing_r" class="housing" pos="0.04 -0.07 0" mass="0.04"/>
+        <geom name="front_cover_l" class="cover" pos="0.04 0.09 0.008"/>
+        <geom name="front_cover_r" class="cover" pos="0.04 -0.09 0.008"/>
 
         <body name="fl_leg" pos="0.04 0.092 0">
           <joint name="fl_shoulder" class="leg"/>

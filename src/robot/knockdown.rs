@@ -1,11 +1,14 @@
 //! Knockdown: a running robot is toppled by a random push on its head; once it has settled,
 //! the resting posture is classified. This produces the paper's initial positions.
 //!
-//! One trial (docs/knockdown.md): the robot settles at its spawn pose, runs the gait for a random
-//! time, receives a push of random direction and magnitude at the head's centre of mass, and keeps
-//! running until its torso tilts past `fall_tilt_deg`; from then on the motors hold the targets
-//! the gait had at that moment (a stand-up sequence starts from them). It then settles with
-//! those targets until it is still, and the posture is classified.
+//! One trial (docs/knockdown.md): the robot settles at its spawn pose and runs the gait. After a
+//! random running time its head is pushed (random magnitude and direction, applied at the head's
+//! fixed centre of mass, so every head shape gets the same push) while it keeps running. Once
+//! the torso tilts past `fall_tilt_deg` the fall reflex takes over the motors (by default all
+//! go to mid). If the robot does not fall, or falls but lands on its feet, it runs on and is
+//! pushed again, up to `max_pushes` pushes. Then it settles with the motors holding their
+//! targets until it is still, is nudged sideways and settles again (a rest state must survive a
+//! small disturbance), and the posture is classified from the ground normal in the torso frame.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -18,10 +21,10 @@ use serde::{Deserialize, Serialize};
 use super::gait::{GaitParams, SETTLE_S};
 use super::model::RobotModel;
 use super::servo::ServoParams;
-use super::{MotorTargets, Posture, Robot};
+use super::{MOTORS, MotorTargets, Posture, Robot};
 use crate::mujoco;
 
-/// The push distribution and the settling rules.
+/// The push distribution, the fall reflex and the settling rule.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct KnockdownParams {
@@ -34,34 +37,62 @@ pub struct KnockdownParams {
     /// Push elevation above the ground plane, degrees: uniform in [lo, hi]. The azimuth is
     /// uniform over the full circle in the robot's heading frame.
     pub elevation_deg: [f64; 2],
-    /// Torso tilt from the ground normal at which the motors stop following the gait, degrees.
+    /// Torso tilt from the ground normal at which the robot counts as falling: the motors stop
+    /// following the gait, degrees.
     pub fall_tilt_deg: f64,
-    /// Longest time the motors keep following the gait after the push, s.
+    /// What the motors do from then on until the posture is classified.
+    pub reflex: FallReflex,
+    /// Longest time the motors keep following the gait after a push, s. A robot that has not
+    /// fallen by then runs on and is pushed again, as is one that fell but settled on its feet.
     pub max_run_after_push_s: f64,
+    /// Most pushes per trial; a robot still on its feet after the last one counts as Upright.
+    pub max_pushes: u32,
     /// Longest settling time, s.
     pub max_settle_s: f64,
     /// Still means root speed below these for `still_for_s`: m/s and rad/s.
     pub still_speed: [f64; 2],
     pub still_for_s: f64,
+    /// After settling, the head is nudged sideways with this force (N) for `nudge_s` and the
+    /// robot settles again: a rest state must survive a small disturbance, so a balance on an
+    /// unstable equilibrium (possible in a perfectly symmetric simulation) is not taken for one.
+    /// 0 disables the nudge.
+    pub nudge_n: f64,
+    pub nudge_s: f64,
 }
 
 impl Default for KnockdownParams {
     fn default() -> Self {
         KnockdownParams {
             run_before_push_s: [1.0, 2.0],
-            force_n: [20.0, 80.0],
-            push_duration_s: 0.1,
-            elevation_deg: [-30.0, 30.0],
+            force_n: [5.0, 25.0],
+            push_duration_s: 0.2,
+            elevation_deg: [-60.0, 60.0],
             fall_tilt_deg: 45.0,
+            reflex: FallReflex::Mid,
             max_run_after_push_s: 1.0,
-            max_settle_s: 4.0,
+            max_pushes: 5,
+            max_settle_s: 8.0,
             still_speed: [0.01, 0.05],
             still_for_s: 0.3,
+            nudge_n: 1.0,
+            nudge_s: 0.05,
         }
     }
 }
 
-/// The push one trial applied.
+/// The motors' behaviour once the fall is detected (the torso tilts past `fall_tilt_deg`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FallReflex {
+    /// All six motors go to their mid position (the primitives' `0`), slew-limited as always.
+    /// The rest state then depends on the body and head shape only, not on the gait.
+    Mid,
+    /// The motors hold the gait's targets of the moment the fall was detected; the rest state
+    /// then also depends on the gait's phase at the fall.
+    HoldGait,
+}
+
+/// One push as applied.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Push {
     /// Gait time at which the push began, s.
@@ -78,8 +109,15 @@ pub struct Push {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct KnockdownOutcome {
     pub posture: Posture,
-    pub push: Push,
-    /// The targets the motors hold from the fall on (the gait's at that moment).
+    /// The ground normal in the torso frame at rest, from which `posture` was classified.
+    pub normal_in_torso: [f64; 3],
+    /// The last push applied (the toppling one, if one did); none if the gait toppled the robot
+    /// before the first push.
+    pub push: Option<Push>,
+    /// Pushes applied.
+    pub pushes: u32,
+    /// The targets the motors hold at rest (mid with [`FallReflex::Mid`]; a stand-up sequence
+    /// starts from them).
     pub held_targets: MotorTargets,
     /// The robot came to rest within `max_settle_s`.
     pub settled: bool,
@@ -88,78 +126,204 @@ pub struct KnockdownOutcome {
 /// A per-trial seed from the base seed, so trials are independent of order and thread.
 pub fn trial_seed(seed: u64, trial: u64) -> u64 {
     // SplitMix64 finaliser over the pair.
-    let mut z = seed ^ trial.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
+    let mut z = seed
+        ^ trial
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0x632B_E59B_D9B4_E019);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
 }
 
 fn uniform(rng: &mut impl Rng, [lo, hi]: [f64; 2]) -> f64 {
-    if hi > lo { rng.random_range(lo..hi) } else { lo }
+    if hi > lo {
+        rng.random_range(lo..hi)
+    } else {
+        lo
+    }
 }
 
-/// Runs one knockdown trial on a freshly spawned robot.
-pub fn knock_down(robot: &mut Robot, gait: &GaitParams, params: &KnockdownParams, seed: u64) -> mujoco::Result<KnockdownOutcome> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let run_s = uniform(&mut rng, params.run_before_push_s);
-    let magnitude_n = uniform(&mut rng, params.force_n);
-    let azimuth_deg: f64 = rng.random_range(0.0..360.0);
-    let elevation_deg = uniform(&mut rng, params.elevation_deg);
+/// The random draws of one push, before any simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PushPlan {
+    /// Running time before the push, s.
+    pub run_before_push_s: f64,
+    pub magnitude_n: f64,
+    /// Direction in the robot's heading frame: 0° = forward, 90° = left.
+    pub azimuth_deg: f64,
+    /// Above the ground plane, degrees (negative: downwards).
+    pub elevation_deg: f64,
+}
 
+impl KnockdownParams {
+    /// Draws the next push from `rng`.
+    pub fn draw(&self, rng: &mut impl Rng) -> PushPlan {
+        let run_before_push_s = uniform(rng, self.run_before_push_s);
+        let magnitude_n = uniform(rng, self.force_n);
+        let azimuth_deg: f64 = rng.random_range(0.0..360.0);
+        let elevation_deg = uniform(rng, self.elevation_deg);
+        PushPlan {
+            run_before_push_s,
+            magnitude_n,
+            azimuth_deg,
+            elevation_deg,
+        }
+    }
+}
+
+/// Runs one knockdown trial on a freshly spawned robot, the pushes drawn from `seed`.
+pub fn knock_down(
+    robot: &mut Robot,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    seed: u64,
+) -> mujoco::Result<KnockdownOutcome> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    knock_down_with(robot, gait, params, || params.draw(&mut rng))
+}
+
+/// Runs one knockdown trial, taking each push from `next_push`; `params` supplies the rest
+/// (duration, number of pushes, reflex, settling).
+pub fn knock_down_with(
+    robot: &mut Robot,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    mut next_push: impl FnMut() -> PushPlan,
+) -> mujoco::Result<KnockdownOutcome> {
     robot.advance(SETTLE_S)?;
     let t0 = robot.time();
     let gait_time = |r: &Robot| r.time() - t0;
-    for _ in 0..robot.ticks_for(run_s) {
-        robot.set_targets(gait.targets(gait_time(robot)));
-        robot.tick()?;
-    }
-
-    // The push direction lives in the heading frame (forward, left, ground normal).
-    let normal = robot.model().ground.normal();
-    let heading = robot.torso_frame().column(0).into_owned();
-    let forward = (heading - normal * heading.dot(&normal)).normalize();
-    let left = normal.cross(&forward);
-    let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
-    let direction: Vector3<f64> = (forward * az.cos() + left * az.sin()) * el.cos() + normal * el.sin();
-    let force = direction * magnitude_n;
-    let push = Push { at_s: gait_time(robot), magnitude_n, azimuth_deg, elevation_deg, force: [force.x, force.y, force.z] };
-
     let push_ticks = robot.ticks_for(params.push_duration_s);
-    let cos_fall = params.fall_tilt_deg.to_radians().cos();
-    let mut fallen = false;
-    for tick in 0..robot.ticks_for(params.max_run_after_push_s).max(push_ticks) {
-        if tick < push_ticks {
-            robot.push_head(force);
-        } else {
+    let mut pushes = 0;
+    let mut last_push = None;
+    loop {
+        let plan = next_push();
+        let mut fallen = false;
+        for _ in 0..robot.ticks_for(plan.run_before_push_s) {
+            // A late consequence of the previous push, or a gait that topples by itself.
+            fallen = detect_fall(robot, params);
+            if fallen {
+                break;
+            }
+            robot.set_targets(gait.targets(gait_time(robot)));
+            robot.tick()?;
+        }
+
+        if !fallen {
+            // The push direction lives in the heading frame (forward, left, ground normal).
+            let normal = robot.model().ground.normal();
+            let heading = robot.torso_frame().column(0).into_owned();
+            let forward = (heading - normal * heading.dot(&normal)).normalize();
+            let left = normal.cross(&forward);
+            let (az, el) = (
+                plan.azimuth_deg.to_radians(),
+                plan.elevation_deg.to_radians(),
+            );
+            let direction: Vector3<f64> =
+                (forward * az.cos() + left * az.sin()) * el.cos() + normal * el.sin();
+            let force = direction * plan.magnitude_n;
+            pushes += 1;
+            last_push = Some(Push {
+                at_s: gait_time(robot),
+                magnitude_n: plan.magnitude_n,
+                azimuth_deg: plan.azimuth_deg,
+                elevation_deg: plan.elevation_deg,
+                force: [force.x, force.y, force.z],
+            });
+            for tick in 0..robot.ticks_for(params.max_run_after_push_s).max(push_ticks) {
+                if tick < push_ticks {
+                    robot.push_head(force);
+                } else {
+                    robot.clear_push();
+                }
+                fallen = fallen || detect_fall(robot, params);
+                if !fallen {
+                    robot.set_targets(gait.targets(gait_time(robot)));
+                }
+                robot.tick()?;
+                if fallen && tick >= push_ticks {
+                    break;
+                }
+            }
             robot.clear_push();
         }
-        if robot.normal_in_torso().z < cos_fall {
-            fallen = true;
+
+        let last = pushes >= params.max_pushes;
+        if !fallen && !last {
+            continue;
         }
-        if !fallen {
-            robot.set_targets(gait.targets(gait_time(robot)));
+        let mut settled = settle(robot, params, fallen)?;
+        if params.nudge_n > 0.0 {
+            nudge(robot, params)?;
+            settled = settle(robot, params, fallen)?;
         }
+        let n = robot.normal_in_torso();
+        let posture = Posture::classify(n);
+        // A robot that landed on its feet runs on and is pushed again.
+        if posture != Posture::Upright || last {
+            return Ok(KnockdownOutcome {
+                posture,
+                normal_in_torso: [n.x, n.y, n.z],
+                push: last_push,
+                pushes,
+                held_targets: robot.targets(),
+                settled,
+            });
+        }
+    }
+}
+
+/// True, and the reflex applied, once the torso tilts past the fall angle.
+fn detect_fall(robot: &mut Robot, params: &KnockdownParams) -> bool {
+    if robot.normal_in_torso().z >= params.fall_tilt_deg.to_radians().cos() {
+        return false;
+    }
+    if params.reflex == FallReflex::Mid {
+        robot.set_targets(MOTORS.map(|m| robot.model().position(m, 0)));
+    }
+    true
+}
+
+/// Pushes the head sideways, horizontally: along whichever of the torso's y and z axes lies
+/// flatter (the y axis unless the robot lies on a side).
+fn nudge(robot: &mut Robot, params: &KnockdownParams) -> mujoco::Result<()> {
+    let normal = robot.model().ground.normal();
+    let frame = robot.torso_frame();
+    let flat = |axis: usize| {
+        let a = frame.column(axis).into_owned();
+        a - normal * a.dot(&normal)
+    };
+    let (y, z) = (flat(1), flat(2));
+    let direction = if y.norm() >= z.norm() { y } else { z }.normalize();
+    for _ in 0..robot.ticks_for(params.nudge_s) {
+        robot.push_head(direction * params.nudge_n);
         robot.tick()?;
-        if fallen && tick >= push_ticks {
-            break;
-        }
     }
     robot.clear_push();
-    let held_targets = robot.targets();
+    Ok(())
+}
 
+/// Holds the targets until the robot is still (true) or `max_settle_s` has passed (false). A
+/// fall that only begins now still triggers the reflex.
+fn settle(robot: &mut Robot, params: &KnockdownParams, mut fallen: bool) -> mujoco::Result<bool> {
     let still_ticks = robot.ticks_for(params.still_for_s);
     let mut still = 0;
-    let mut settled = false;
     for _ in 0..robot.ticks_for(params.max_settle_s) {
+        if !fallen {
+            fallen = detect_fall(robot, params);
+        }
         robot.tick()?;
         let (v, w) = robot.root_speed();
-        still = if v < params.still_speed[0] && w < params.still_speed[1] { still + 1 } else { 0 };
+        still = if v < params.still_speed[0] && w < params.still_speed[1] {
+            still + 1
+        } else {
+            0
+        };
         if still >= still_ticks {
-            settled = true;
-            break;
+            return Ok(true);
         }
     }
-    Ok(KnockdownOutcome { posture: robot.posture(), push, held_targets, settled })
+    Ok(false)
 }
 
 /// Counts of resting postures over many trials.
@@ -169,11 +333,23 @@ pub struct Histogram {
     pub counts: BTreeMap<Posture, u64>,
     /// Trials that had not come to rest within the settling time (still classified).
     pub unsettled: u64,
+    /// The smallest classification margin ([`Posture::margin`]) over the trials: how close the
+    /// most ambiguous rest came to a class boundary (1 if there were no trials).
+    pub min_margin: f64,
 }
 
 impl Histogram {
     pub fn count(&self, posture: Posture) -> u64 {
         self.counts.get(&posture).copied().unwrap_or(0)
+    }
+    /// The fraction of the toppled trials that ended in `posture` (0 if none toppled).
+    pub fn share_of_toppled(&self, posture: Posture) -> f64 {
+        let toppled = self.toppled();
+        if toppled == 0 {
+            0.0
+        } else {
+            self.count(posture) as f64 / toppled as f64
+        }
     }
     /// Trials that ended in one of the fallen postures.
     pub fn toppled(&self) -> u64 {
@@ -182,14 +358,28 @@ impl Histogram {
 }
 
 /// Runs `trials` seeded trials, trial `i` with [`trial_seed`]`(seed, i)`.
-pub fn histogram(model: &Arc<RobotModel>, servo: ServoParams, gait: &GaitParams, params: &KnockdownParams, trials: u64, seed: u64) -> mujoco::Result<Histogram> {
+pub fn histogram(
+    model: &Arc<RobotModel>,
+    servo: ServoParams,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    trials: u64,
+    seed: u64,
+) -> mujoco::Result<Histogram> {
     let mut counts: BTreeMap<Posture, u64> = Posture::ALL.iter().map(|&p| (p, 0)).collect();
     let mut unsettled = 0;
+    let mut min_margin: f64 = 1.0;
     for trial in 0..trials {
         let mut robot = Robot::new(model.clone(), servo)?;
         let outcome = knock_down(&mut robot, gait, params, trial_seed(seed, trial))?;
         *counts.entry(outcome.posture).or_default() += 1;
         unsettled += u64::from(!outcome.settled);
+        min_margin = min_margin.min(Posture::margin(Vector3::from(outcome.normal_in_torso)));
     }
-    Ok(Histogram { trials, counts, unsettled })
+    Ok(Histogram {
+        trials,
+        counts,
+        unsettled,
+        min_margin,
+    })
 }

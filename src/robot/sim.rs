@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::model::RobotModel;
 use super::posture::{Posture, torso_frame};
@@ -38,7 +38,8 @@ impl Robot {
     /// A robot standing at its spawn pose, motors at mid position.
     pub fn new(model: Arc<RobotModel>, params: ServoParams) -> mujoco::Result<Robot> {
         let mut data = Data::new(model.model.clone())?;
-        let steps_per_tick = ((params.control_period_s / model.model.timestep()).round() as usize).max(1);
+        let steps_per_tick =
+            ((params.control_period_s / model.model.timestep()).round() as usize).max(1);
         let mid: MotorTargets = MOTORS.map(|m| model.position(m, 0));
         let (pos, quat) = model.spawn_pose();
         {
@@ -50,9 +51,42 @@ impl Robot {
             }
         }
         data.forward()?;
-        let mut robot = Robot { model, data, servos: Servos::at(mid), params, steps_per_tick, ticks: 0, steps: 0 };
+        let mut robot = Robot {
+            model,
+            data,
+            servos: Servos::at(mid),
+            params,
+            steps_per_tick,
+            ticks: 0,
+            steps: 0,
+        };
         robot.write_ctrl();
         Ok(robot)
+    }
+
+    /// Puts the robot at rest in a pose: root body position and orientation (world frame) and
+    /// the six motor angles, which also become the servos' targets and setpoints. The leg
+    /// springs are at their rest length, every velocity is zero and no push is applied.
+    pub fn place(
+        &mut self,
+        pos: Vector3<f64>,
+        quat: UnitQuaternion<f64>,
+        angles: MotorTargets,
+    ) -> mujoco::Result<()> {
+        let model = self.model.clone();
+        let qpos = self.data.qpos_mut();
+        qpos[..3].copy_from_slice(pos.as_slice());
+        qpos[3..7].copy_from_slice(&[quat.w, quat.i, quat.j, quat.k]);
+        qpos[7..].fill(0.0);
+        for m in MOTORS {
+            let [lo, hi] = model.range[m.index()];
+            qpos[model.motor_qpos[m.index()]] = angles[m.index()].clamp(lo, hi);
+        }
+        self.data.qvel_mut().fill(0.0);
+        self.clear_push();
+        self.servos = Servos::at(self.motor_angles());
+        self.write_ctrl();
+        self.data.forward()
     }
 
     pub fn model(&self) -> &Arc<RobotModel> {
@@ -131,7 +165,11 @@ impl Robot {
     }
 
     pub fn snapshot(&self) -> RobotSnapshot {
-        RobotSnapshot { physics: self.data.snapshot(), servos: self.servos, ticks: self.ticks }
+        RobotSnapshot {
+            physics: self.data.snapshot(),
+            servos: self.servos,
+            ticks: self.ticks,
+        }
     }
 
     /// Like [`Robot::snapshot`], reusing the buffer of `into`.
@@ -172,7 +210,12 @@ impl Robot {
     /// The torso frame (see [`super::posture`]) in world coordinates.
     pub fn torso_frame(&self) -> Matrix3<f64> {
         let (h, f) = (self.model.body_hind, self.model.body_front);
-        torso_frame(self.body_pos(h), &self.body_rot(h), self.body_pos(f), &self.body_rot(f))
+        torso_frame(
+            self.body_pos(h),
+            &self.body_rot(h),
+            self.body_pos(f),
+            &self.body_rot(f),
+        )
     }
 
     /// The ground normal expressed in the torso frame.
@@ -202,14 +245,23 @@ impl Robot {
     /// Largest linear speed (m/s) and angular speed (rad/s) of the root body.
     pub fn root_speed(&self) -> (f64, f64) {
         let v = self.data.qvel();
-        (Vector3::new(v[0], v[1], v[2]).norm(), Vector3::new(v[3], v[4], v[5]).norm())
+        (
+            Vector3::new(v[0], v[1], v[2]).norm(),
+            Vector3::new(v[3], v[4], v[5]).norm(),
+        )
     }
 
     /// True if any geom other than a foot touches the ground.
     pub fn body_touches_ground(&self) -> bool {
         let g = self.model.geom_ground;
         self.data.contacts().any(|c| {
-            let other = if c.geom[0] == g { c.geom[1] } else if c.geom[1] == g { c.geom[0] } else { return false };
+            let other = if c.geom[0] == g {
+                c.geom[1]
+            } else if c.geom[1] == g {
+                c.geom[0]
+            } else {
+                return false;
+            };
             !self.model.geom_feet.contains(&other)
         })
     }
