@@ -1,5 +1,13 @@
-use minidog::robot::{gait::*, knockdown::*, model::*, servo::*, *};
+//! Knockdown histogram with the default push distribution on flat ground:
+//! `cargo run --release --example kd <head> <trials> [seed]`.
 use std::sync::Arc;
+
+use minidog::robot::gait::GaitParams;
+use minidog::robot::knockdown::{KnockdownParams, histogram};
+use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
+use minidog::robot::servo::ServoParams;
+use minidog::robot::{Ground, Head, Posture};
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let head: Head = args
@@ -7,6 +15,7 @@ fn main() {
         .map(|s| s.parse().unwrap())
         .unwrap_or(Head::Original);
     let trials: u64 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(50);
+    let seed: u64 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1);
     let m = Arc::new(
         RobotModel::load(
             &MjcfSource::builtin(),
@@ -23,13 +32,19 @@ fn main() {
         &GaitParams::builtin(),
         &KnockdownParams::default(),
         trials,
-        1,
+        seed,
     )
     .unwrap();
+    let shares: Vec<String> = Posture::FALLEN
+        .iter()
+        .map(|&p| format!("{p} {:.0}%", 100.0 * h.share_of_toppled(p)))
+        .collect();
     println!(
-        "{head}: {:?} unsettled {} ({:.1}s)",
+        "{head} seed {seed}: {:?} unsettled {}; toppled {} ({}) ({:.1}s)",
         h.counts,
         h.unsettled,
+        h.toppled(),
+        shares.join(", "),
         t.elapsed().as_secs_f64()
     );
 }

@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::model::RobotModel;
 use super::posture::{Posture, torso_frame};
@@ -62,6 +62,31 @@ impl Robot {
         };
         robot.write_ctrl();
         Ok(robot)
+    }
+
+    /// Puts the robot at rest in a pose: root body position and orientation (world frame) and
+    /// the six motor angles, which also become the servos' targets and setpoints. The leg
+    /// springs are at their rest length, every velocity is zero and no push is applied.
+    pub fn place(
+        &mut self,
+        pos: Vector3<f64>,
+        quat: UnitQuaternion<f64>,
+        angles: MotorTargets,
+    ) -> mujoco::Result<()> {
+        let model = self.model.clone();
+        let qpos = self.data.qpos_mut();
+        qpos[..3].copy_from_slice(pos.as_slice());
+        qpos[3..7].copy_from_slice(&[quat.w, quat.i, quat.j, quat.k]);
+        qpos[7..].fill(0.0);
+        for m in MOTORS {
+            let [lo, hi] = model.range[m.index()];
+            qpos[model.motor_qpos[m.index()]] = angles[m.index()].clamp(lo, hi);
+        }
+        self.data.qvel_mut().fill(0.0);
+        self.clear_push();
+        self.servos = Servos::at(self.motor_angles());
+        self.write_ctrl();
+        self.data.forward()
     }
 
     pub fn model(&self) -> &Arc<RobotModel> {
