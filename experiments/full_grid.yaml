@@ -28,13 +28,13 @@ learning:
   gamma: 0.95
   lambda: 0.9
   seeds: 10
-  episodes: 300
+  episodes: 150
   grounds: [flat]
 
 # MCAP logs of the solutions: none | solutions | all (all is large).
 logging: solutions
 
 # Optional field-by-field overrides of the built-in parameters, e.g.
-# knockdown: { force_n: [20, 80] }
+# knockdown: { force_n: [5, 25] }
 # servo: { speed_rad_s: 6.98 }
 # criteria: { run_s: 2.0 }
