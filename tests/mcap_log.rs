@@ -217,9 +217,21 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
         .iter()
         .find(|e| e.frame_id == "head")
         .unwrap();
+    // One primitive per head geom, three for a capsule (a cylinder and two end spheres).
+    let expected: usize = model
+        .geom_head
+        .iter()
+        .map(|&g| {
+            if m.geom_shape(g) == minidog::mujoco::GeomShape::Capsule {
+                3
+            } else {
+                1
+            }
+        })
+        .sum();
     assert_eq!(
         head.cubes.len() + head.spheres.len() + head.cylinders.len(),
-        model.geom_head.len()
+        expected
     );
 
     // Transforms: every body but the world, parented to world, named as in the MJCF.
