@@ -189,7 +189,7 @@ pub fn learn(
     episodes: usize,
 ) -> Result<crate::learning::LearnBench, Box<dyn std::error::Error>> {
     use crate::cell::{self, CellSettings};
-    use crate::learning::{self, LearningParams, LearningTask, StartBank};
+    use crate::learning::{self, LearningParams, LearningTask};
     use crate::primitives::{NamedPrimitive, Vocabularies, execute};
 
     let vocabularies = Vocabularies::builtin();
@@ -200,16 +200,7 @@ pub fn learn(
     let gait = GaitParams::builtin();
     let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
     let initial = cell::initial_states(&model, &gait, &settings, 1)?;
-    let seed = cell::initial_seed(1, head, Ground::FLAT);
-    let bank = StartBank::build(
-        &model,
-        settings.servo,
-        &gait,
-        &settings.knockdown,
-        seed,
-        32,
-        &initial,
-    )?;
+    let bank = cell::start_bank(&model, &gait, &settings, 1, &initial)?;
     let hold = settings.hold_s;
     let task = LearningTask {
         model: &model,

@@ -9,6 +9,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use crate::diversity::{self, SolutionSet, Weights};
+use crate::learning::StartBank;
 use crate::mujoco;
 use crate::primitives::{NamedPrimitive, Vocabulary, execute, indices};
 use crate::robot::gait::GaitParams;
@@ -389,4 +390,27 @@ pub fn load_models(
         None
     };
     Ok((model, half))
+}
+
+/// Knockdown trials in the learner's start bank per (head, ground).
+pub const BANK_TRIALS: u64 = 32;
+
+/// The learner's start bank for a (head, ground): the same knockdown seeds as its initial states.
+pub fn start_bank(
+    model: &Arc<RobotModel>,
+    gait: &GaitParams,
+    settings: &CellSettings,
+    experiment_seed: u64,
+    initial: &BTreeMap<Posture, InitialState>,
+) -> mujoco::Result<StartBank> {
+    let seed = initial_seed(experiment_seed, model.head, model.ground);
+    StartBank::build(
+        model,
+        settings.servo,
+        gait,
+        &settings.knockdown,
+        seed,
+        BANK_TRIALS,
+        initial,
+    )
 }

@@ -305,16 +305,24 @@ fn run_gait(args: &GaitArgs) -> Result<(), AnyError> {
     Ok(())
 }
 
-fn run_search(args: &SearchArgs) -> Result<(), AnyError> {
-    let vocabularies = Vocabularies::builtin();
-    let vocabulary = vocabularies.get(&args.vocabulary).ok_or_else(|| {
+/// A built-in vocabulary by name, or an error listing the valid ones.
+fn find_vocabulary<'a>(
+    vocabularies: &'a Vocabularies,
+    name: &str,
+) -> Result<&'a minidog::primitives::Vocabulary, AnyError> {
+    vocabularies.get(name).ok_or_else(|| {
         let valid: Vec<&str> = vocabularies.all().iter().map(|v| v.name()).collect();
         format!(
-            "unknown vocabulary '{}'; valid vocabularies: {}",
-            args.vocabulary,
+            "unknown vocabulary '{name}'; valid vocabularies: {}",
             valid.join(", ")
         )
-    })?;
+        .into()
+    })
+}
+
+fn run_search(args: &SearchArgs) -> Result<(), AnyError> {
+    let vocabularies = Vocabularies::builtin();
+    let vocabulary = find_vocabulary(&vocabularies, &args.vocabulary)?;
     let settings = CellSettings {
         depth: args.depth as usize,
         hold_s: args.hold,
@@ -376,17 +384,10 @@ fn run_search(args: &SearchArgs) -> Result<(), AnyError> {
 }
 
 fn run_learn(args: &LearnArgs) -> Result<(), AnyError> {
-    use minidog::learning::{self, LearningParams, LearningTask, StartBank};
+    use minidog::learning::{self, LearningParams, LearningTask};
     use minidog::primitives::{NamedPrimitive, execute};
     let vocabularies = Vocabularies::builtin();
-    let vocabulary = vocabularies.get(&args.vocabulary).ok_or_else(|| {
-        let valid: Vec<&str> = vocabularies.all().iter().map(|v| v.name()).collect();
-        format!(
-            "unknown vocabulary '{}'; valid vocabularies: {}",
-            args.vocabulary,
-            valid.join(", ")
-        )
-    })?;
+    let vocabulary = find_vocabulary(&vocabularies, &args.vocabulary)?;
     let settings = CellSettings::default();
     let gait = GaitParams::builtin();
     let (model, _) = cell::load_models(
@@ -396,16 +397,7 @@ fn run_learn(args: &LearnArgs) -> Result<(), AnyError> {
         false,
     )?;
     let initial = cell::initial_states(&model, &gait, &settings, args.seed)?;
-    let bank_seed = cell::initial_seed(args.seed, args.model.head, args.model.ground);
-    let bank = StartBank::build(
-        &model,
-        settings.servo,
-        &gait,
-        &settings.knockdown,
-        bank_seed,
-        32,
-        &initial,
-    )?;
+    let bank = cell::start_bank(&model, &gait, &settings, args.seed, &initial)?;
     let hold = settings.hold_s;
     let task = LearningTask {
         model: &model,

@@ -18,9 +18,6 @@ use crate::robot::initial::InitialState;
 use crate::robot::model::{PhysicsOverrides, RobotModel};
 use crate::robot::{Head, Posture, Robot};
 
-/// Knockdown trials in the learner's start bank per (head, ground).
-const BANK_TRIALS: u64 = 32;
-
 type States = BTreeMap<Posture, InitialState>;
 
 /// A value computed once per (head, ground name), shared by every worker; errors kept as text.
@@ -138,17 +135,8 @@ impl PaperCells {
     ) -> Result<Arc<StartBank>, CellError> {
         let key = (model.head, model.ground.name());
         Self::shared(&self.banks, key, || {
-            let seed = cell::initial_seed(exp.seed, model.head, model.ground);
-            StartBank::build(
-                model,
-                self.settings.servo,
-                &exp.gait,
-                &self.settings.knockdown,
-                seed,
-                BANK_TRIALS,
-                states,
-            )
-            .map_err(|e| format!("start bank: {e}"))
+            cell::start_bank(model, &exp.gait, &self.settings, exp.seed, states)
+                .map_err(|e| format!("start bank: {e}"))
         })
     }
 
