@@ -179,6 +179,32 @@ fn robot_at(
     Ok(robot)
 }
 
+/// Replays one sequence from `state` on `model` and judges it, adding its mj_step calls to
+/// `steps`: the one replay path of the sensitivity and robustness checks.
+fn replay_from(
+    model: &Arc<RobotModel>,
+    state: &InitialState,
+    vocabulary: &Vocabulary,
+    sequence: &[usize],
+    gait: &GaitParams,
+    settings: &CellSettings,
+    steps: &mut u64,
+) -> mujoco::Result<bool> {
+    let hold = settings.hold_s;
+    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let mut robot = robot_at(model, settings.servo, state)?;
+    let ok = replay(
+        &mut robot,
+        vocabulary.primitives(),
+        &exec,
+        sequence,
+        &settings.criteria,
+        gait,
+    )?;
+    *steps += robot.steps();
+    Ok(ok)
+}
+
 /// The flat cell: full search from every reachable initial position, BDI, sensitivity.
 /// `half_dt` is the same (head, flat) model at half the timestep, for the sensitivity replays.
 pub fn search_cell(
@@ -216,16 +242,9 @@ pub fn search_cell(
                 phase(&format!("half-dt {posture}"));
                 let mut tally = Tally::default();
                 for sequence in &found.solutions {
-                    let mut robot = robot_at(half, settings.servo, state)?;
-                    let ok = replay(
-                        &mut robot,
-                        spec.actions,
-                        &exec,
-                        sequence,
-                        &settings.criteria,
-                        gait,
+                    let ok = replay_from(
+                        half, state, vocabulary, sequence, gait, settings, &mut steps,
                     )?;
-                    steps += robot.steps();
                     tally.add(ok);
                 }
                 Some(tally)
@@ -276,8 +295,6 @@ pub fn replay_cell(
     settings: &CellSettings,
     mut phase: impl FnMut(&str),
 ) -> Result<CellDocument, CellError> {
-    let hold = settings.hold_s;
-    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
     let mut steps = 0;
     let mut positions = BTreeMap::new();
     let mut robustness = Tally::default();
@@ -294,16 +311,16 @@ pub fn replay_cell(
             .unwrap_or(&[]);
         let mut valid = Vec::new();
         for sequence in flat_solutions {
-            let mut robot = robot_at(model, settings.servo, state)?;
-            let ok = replay(
-                &mut robot,
-                vocabulary.primitives(),
-                &exec,
-                &indices_of(vocabulary, sequence),
-                &settings.criteria,
+            let sequence_indices = indices_of(vocabulary, sequence);
+            let ok = replay_from(
+                model,
+                state,
+                vocabulary,
+                &sequence_indices,
                 gait,
+                settings,
+                &mut steps,
             )?;
-            steps += robot.steps();
             robustness.add(ok);
             if ok {
                 valid.push(sequence.clone());
