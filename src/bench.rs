@@ -182,12 +182,23 @@ pub fn search(
     })
 }
 
-/// `runner bench learn`: episodes per second and the share of time outside mj_step.
+/// `runner bench learn`'s two measurements.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnReport {
+    #[serde(flatten)]
+    pub speed: crate::learning::LearnBench,
+    pub cache: crate::learning::CacheBench,
+}
+
+/// `runner bench learn`: episodes per second, the share of time outside mj_step, and what the
+/// transition cache saves on `cache_seeds` × `cache_episodes` of learning with evaluations.
 pub fn learn(
     vocabulary: &str,
     head: Head,
     episodes: usize,
-) -> Result<crate::learning::LearnBench, Box<dyn std::error::Error>> {
+    cache_seeds: usize,
+    cache_episodes: usize,
+) -> Result<LearnReport, Box<dyn std::error::Error>> {
     use crate::cell::{self, CellSettings};
     use crate::learning::{self, LearningParams, LearningTask};
     use crate::primitives::{NamedPrimitive, Vocabularies, execute};
@@ -212,13 +223,12 @@ pub fn learn(
         bank: &bank,
         evaluation: &initial,
     };
-    Ok(learning::bench(
-        &task,
-        &LearningParams {
-            parallel: false,
-            ..LearningParams::default()
-        },
-        episodes,
-        3,
-    )?)
+    let params = LearningParams {
+        parallel: false,
+        ..LearningParams::default()
+    };
+    Ok(LearnReport {
+        speed: learning::bench(&task, &params, episodes, 3)?,
+        cache: learning::bench_cache(&task, &params, cache_seeds, cache_episodes)?,
+    })
 }

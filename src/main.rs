@@ -175,6 +175,12 @@ enum BenchCommand {
         head: Head,
         #[arg(long, default_value_t = 30)]
         episodes: usize,
+        /// Seeds of the cached-versus-uncached learning comparison.
+        #[arg(long, default_value_t = 3)]
+        cache_seeds: usize,
+        /// Episodes per seed of that comparison (evaluations every 5, as configured).
+        #[arg(long, default_value_t = 100)]
+        cache_episodes: usize,
         #[arg(long)]
         json: bool,
     },
@@ -461,11 +467,20 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
             vocabulary,
             head,
             episodes,
+            cache_seeds,
+            cache_episodes,
             json,
         } => {
-            let b = bench::learn(vocabulary, *head, (*episodes).max(1))?;
+            let r = bench::learn(
+                vocabulary,
+                *head,
+                (*episodes).max(1),
+                (*cache_seeds).max(1),
+                (*cache_episodes).max(1),
+            )?;
+            let b = &r.speed;
             if *json {
-                println!("{}", serde_json::to_string(&b)?);
+                println!("{}", serde_json::to_string(&r)?);
             } else {
                 println!(
                     "bench learn: {vocabulary} on the {head} head, flat, {} episodes",
@@ -478,6 +493,12 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
                 );
                 println!("  learner share           {:.3}", b.share_learner);
                 println!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
+                let c = &r.cache;
+                println!(
+                    "  transition cache ({} seeds x {} episodes): mj_step calls {:.3}, wall {:.3} \
+                     of uncached, identical results: {}, {} entries",
+                    c.seeds, c.episodes, c.step_ratio, c.wall_ratio, c.identical, c.entries
+                );
             }
         }
         BenchCommand::Search {

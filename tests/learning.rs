@@ -4,8 +4,8 @@
 use std::sync::Arc;
 
 use minidog::learning::{
-    Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec, bench,
-    default_state, learn, rank_learning_progress,
+    Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
+    TransitionCache, bench, default_state, learn, learn_with, rank_learning_progress,
 };
 use minidog::mujoco;
 use minidog::robot::gait::GaitParams;
@@ -90,6 +90,21 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     // Bitwise: the JSON prints every float exactly.
     let json = serde_json::to_string(&parallel).unwrap();
     assert_eq!(json, serde_json::to_string(&sequential).unwrap());
+    // The transition cache changes what is simulated, never what is learned or counted.
+    let cache = TransitionCache::default();
+    let longer = LearningParams {
+        episodes: 24,
+        parallel: false,
+        ..params.clone()
+    };
+    let cached = learn_with(&task, &longer, "four", Some(&cache)).unwrap();
+    let uncached = learn_with(&task, &longer, "four", None).unwrap();
+    assert_eq!(
+        serde_json::to_string(&cached).unwrap(),
+        serde_json::to_string(&uncached).unwrap()
+    );
+    assert!(cache.saved_steps() > 0, "24 episodes repeat some paths");
+    assert!(cache.saved_steps() < cached.mj_steps);
     // The seeds are really different runs.
     let (a, b) = (&parallel.runs[0], &parallel.runs[1]);
     assert!(a.start != b.start || a.actions != b.actions || a.ending != b.ending);

@@ -5,8 +5,9 @@
 //! Generic over the action type and its execution exactly like [`crate::search`], so a sequence
 //! the search reports as a solution is a successful episode here and vice versa.
 
-use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -212,16 +213,21 @@ impl StartBank {
 
     /// Picks a start; panics on an empty bank.
     pub fn sample(&self, sampling: StartSampling, rng: &mut ChaCha8Rng) -> &StartState {
+        &self.states[self.sample_index(sampling, rng)]
+    }
+
+    /// Picks a start and returns its index in `states`; panics on an empty bank.
+    pub fn sample_index(&self, sampling: StartSampling, rng: &mut ChaCha8Rng) -> usize {
         assert!(!self.is_empty(), "empty start bank");
         match sampling {
-            StartSampling::Knockdown => &self.states[rng.random_range(0..self.states.len())],
+            StartSampling::Knockdown => rng.random_range(0..self.states.len()),
             StartSampling::ByPosture => {
                 let group = self
                     .by_posture
                     .values()
                     .nth(rng.random_range(0..self.by_posture.len()))
                     .expect("non-empty");
-                &self.states[group[rng.random_range(0..group.len())]]
+                group[rng.random_range(0..group.len())]
             }
         }
     }
@@ -281,8 +287,74 @@ pub(crate) struct Recorded {
     pub action: usize,
 }
 
+/// What one decision step did, remembered by [`TransitionCache`].
+struct CachedStep {
+    /// The judgement, or `None` for a MuJoCo failure.
+    achieved: Option<Achievement>,
+    /// The state the next step starts from (only kept when the episode goes on).
+    after: Option<RobotSnapshot>,
+    /// The observation right after the step, as the uncached path reads it.
+    observation: Vec<f64>,
+    /// mj_step calls the step cost when it was simulated.
+    steps: u64,
+}
+
+/// Decision steps already simulated, keyed by (start, actions so far). The simulation is
+/// deterministic and snapshots restore bitwise, so the same action path from the same start
+/// always ends in the same state: a hit restores the remembered state instead of simulating it
+/// again, and every result is bitwise what simulating would have given (the seeds of one
+/// `learn` share one cache; greedy evaluations and late, mostly greedy episodes repeat paths).
+/// Bounded by `capacity` entries; when full, new steps are simulated and not remembered.
+pub struct TransitionCache {
+    map: Mutex<HashMap<(usize, Vec<u8>), CachedStep>>,
+    capacity: usize,
+    /// mj_step calls that hits stood in for.
+    saved_steps: AtomicU64,
+}
+
+impl TransitionCache {
+    /// Entries kept at most by default: each holds one state snapshot (under 2 KiB).
+    pub const DEFAULT_CAPACITY: usize = 200_000;
+
+    pub fn new(capacity: usize) -> TransitionCache {
+        TransitionCache {
+            map: Mutex::default(),
+            capacity,
+            saved_steps: AtomicU64::new(0),
+        }
+    }
+
+    /// mj_step calls that hits have stood in for so far.
+    pub fn saved_steps(&self) -> u64 {
+        self.saved_steps.load(Ordering::Relaxed)
+    }
+
+    pub fn len(&self) -> usize {
+        self.map.lock().expect("cache lock").len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl Default for TransitionCache {
+    fn default() -> Self {
+        TransitionCache::new(Self::DEFAULT_CAPACITY)
+    }
+}
+
+/// The current episode's place in the cache: its start's id and the actions taken so far.
+struct CachePath<'c> {
+    cache: &'c TransitionCache,
+    start: Option<usize>,
+    actions: Vec<u8>,
+    /// The observation of the last step if it was a hit.
+    observation: Option<Vec<f64>>,
+}
+
 /// One robot running stand-up episodes.
-pub struct StandUpEnv<'s, 'a, A, E> {
+pub struct StandUpEnv<'s, 'a, 'c, A, E> {
     pub robot: Robot,
     spec: &'s TaskSpec<'a, A, E>,
     steps: usize,
@@ -290,13 +362,16 @@ pub struct StandUpEnv<'s, 'a, A, E> {
     ending: Option<Ending>,
     /// With `Some`, each step records what it did (benchmark).
     pub(crate) record: Option<Vec<Recorded>>,
+    cache: Option<CachePath<'c>>,
+    /// mj_step calls that cache hits stood in for.
+    replayed_steps: u64,
 }
 
-impl<'s, 'a, A, E> StandUpEnv<'s, 'a, A, E>
+impl<'s, 'a, 'c, A, E> StandUpEnv<'s, 'a, 'c, A, E>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
-    pub fn new(robot: Robot, spec: &'s TaskSpec<'a, A, E>) -> StandUpEnv<'s, 'a, A, E> {
+    pub fn new(robot: Robot, spec: &'s TaskSpec<'a, A, E>) -> StandUpEnv<'s, 'a, 'c, A, E> {
         StandUpEnv {
             before_judge: robot.snapshot(),
             robot,
@@ -304,14 +379,49 @@ where
             steps: 0,
             ending: None,
             record: None,
+            cache: None,
+            replayed_steps: 0,
         }
     }
 
-    /// Starts an episode at `start`.
+    /// Remembers simulated steps in `cache` and reuses them (see [`TransitionCache`]).
+    pub fn with_cache(mut self, cache: &'c TransitionCache) -> Self {
+        self.cache = Some(CachePath {
+            cache,
+            start: None,
+            actions: Vec::new(),
+            observation: None,
+        });
+        self
+    }
+
+    /// Starts an episode at `start`. Its steps are not cached: use [`Self::reset_at`].
     pub fn reset(&mut self, start: &RobotSnapshot) -> mujoco::Result<()> {
+        self.begin(None);
+        self.robot.restore(start)
+    }
+
+    /// Starts an episode at `start`, which the caller identifies by `id`: the same id must
+    /// always come with the same state (the cache's key).
+    pub fn reset_at(&mut self, id: usize, start: &RobotSnapshot) -> mujoco::Result<()> {
+        self.begin(Some(id));
+        self.robot.restore(start)
+    }
+
+    fn begin(&mut self, id: Option<usize>) {
         self.steps = 0;
         self.ending = None;
-        self.robot.restore(start)
+        if let Some(path) = &mut self.cache {
+            path.start = id;
+            path.actions.clear();
+            path.observation = None;
+        }
+    }
+
+    /// mj_step calls spent on this environment's episodes, counting those a cache hit stood
+    /// in for: what simulating every step would have cost, whatever the cache held.
+    pub fn simulated_steps(&self) -> u64 {
+        self.robot.steps() + self.replayed_steps
     }
 
     /// How the last episode ended (None while it runs).
@@ -326,6 +436,68 @@ where
             terminal: true,
             success: ending == Ending::Running,
         }
+    }
+
+    /// [`Self::act`] through the cache when the episode has a start id: `None` achievement is
+    /// a MuJoCo failure (divergence or error), which ends the episode.
+    fn act_cached(&mut self, action: usize) -> mujoco::Result<Option<Achievement>> {
+        let key = match &mut self.cache {
+            Some(path) if self.record.is_none() => {
+                path.observation = None;
+                match (path.start, u8::try_from(action)) {
+                    (Some(start), Ok(a)) => {
+                        path.actions.push(a);
+                        Some((start, path.actions.clone()))
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        let Some(key) = key else {
+            return failure_as_none(self.act(action));
+        };
+        let cache = self.cache.as_ref().expect("cache path").cache;
+        {
+            let map = cache.map.lock().expect("cache lock");
+            if let Some(hit) = map.get(&key) {
+                if let Some(after) = &hit.after {
+                    self.robot.restore(after)?;
+                }
+                self.replayed_steps += hit.steps;
+                cache.saved_steps.fetch_add(hit.steps, Ordering::Relaxed);
+                let achieved = hit.achieved;
+                let observation = hit.observation.clone();
+                drop(map);
+                self.cache.as_mut().expect("cache path").observation = Some(observation);
+                return Ok(achieved);
+            }
+        }
+        let steps0 = self.robot.steps();
+        let achieved = failure_as_none(self.act(action))?;
+        let goes_on = achieved == Some(Achievement::Fallen);
+        let mut observation = Vec::new();
+        if goes_on {
+            self.observe_robot(&mut observation);
+        }
+        let mut map = cache.map.lock().expect("cache lock");
+        if map.len() < cache.capacity {
+            map.insert(
+                key,
+                CachedStep {
+                    achieved,
+                    after: goes_on.then(|| self.robot.snapshot()),
+                    observation,
+                    steps: self.robot.steps() - steps0,
+                },
+            );
+        }
+        Ok(achieved)
+    }
+
+    fn observe_robot(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.spec.state.iter().map(|d| d.read(&self.robot)));
     }
 
     /// Executes the action and judges; errors are MuJoCo's.
@@ -344,7 +516,16 @@ where
     }
 }
 
-impl<'s, 'a, A, E> Environment for StandUpEnv<'s, 'a, A, E>
+/// MuJoCo's failures (divergence, errors) as `None`; other errors stay errors.
+fn failure_as_none(result: mujoco::Result<Achievement>) -> mujoco::Result<Option<Achievement>> {
+    match result {
+        Ok(a) => Ok(Some(a)),
+        Err(mujoco::Error::Diverged { .. } | mujoco::Error::Mujoco(_)) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+impl<'s, 'a, 'c, A, E> Environment for StandUpEnv<'s, 'a, 'c, A, E>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
@@ -355,8 +536,13 @@ where
     }
 
     fn observe(&self, out: &mut Vec<f64>) {
-        out.clear();
-        out.extend(self.spec.state.iter().map(|d| d.read(&self.robot)));
+        match self.cache.as_ref().and_then(|p| p.observation.as_ref()) {
+            Some(cached) => {
+                out.clear();
+                out.extend_from_slice(cached);
+            }
+            None => self.observe_robot(out),
+        }
     }
 
     /// Rewards and endings (docs/learning.md): Running → `running`, ends (success); Standing
@@ -366,17 +552,13 @@ where
     fn step(&mut self, action: usize) -> mujoco::Result<Transition> {
         let r = self.spec.rewards;
         let start = self.record.is_some().then(|| self.robot.snapshot());
-        let result = self.act(action);
+        let result = self.act_cached(action);
         if let (Some(record), Some(start)) = (&mut self.record, start) {
             record.push(Recorded { start, action });
         }
         self.steps += 1;
-        let achieved = match result {
-            Ok(a) => a,
-            Err(mujoco::Error::Diverged { .. } | mujoco::Error::Mujoco(_)) => {
-                return Ok(self.end(Ending::SimFailure, r.failure));
-            }
-            Err(e) => return Err(e),
+        let Some(achieved) = result? else {
+            return Ok(self.end(Ending::SimFailure, r.failure));
         };
         Ok(match achieved {
             Achievement::Running => self.end(Ending::Running, r.running),

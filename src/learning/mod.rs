@@ -28,7 +28,7 @@ use crate::robot::stand::StandCriteria;
 use crate::robot::{Head, Posture, Robot};
 pub use env::{
     Ending, MotorName, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim,
-    StateVar, TaskSpec, default_state,
+    StateVar, TaskSpec, TransitionCache, default_state,
 };
 pub use qlambda::{Environment, EpisodeStats, Mode, QLambda, QLambdaParams, Transition};
 pub use rbf::{Dimension, RbfError, RbfNetwork, SparseFeatures};
@@ -219,6 +219,7 @@ fn run_seed_inner<A, E>(
     params: &LearningParams,
     r: usize,
     mut hook: Option<EpisodeHook<'_>>,
+    cache: Option<&TransitionCache>,
 ) -> Result<SeedRun, LearningError>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
@@ -238,6 +239,9 @@ where
     let robot = Robot::new(task.model.clone(), task.servo)?;
     let steps0 = robot.steps();
     let mut env = StandUpEnv::new(robot, &spec);
+    if let Some(cache) = cache {
+        env = env.with_cache(cache);
+    }
     if hook.is_some() {
         env.record = Some(Vec::new());
     }
@@ -260,8 +264,9 @@ where
     for done in 0..=n {
         if evaluate_after(done) {
             let mut runs = Vec::with_capacity(task.evaluation.len());
-            for (&posture, initial) in task.evaluation {
-                env.reset(&initial.state)?;
+            for (k, (&posture, initial)) in task.evaluation.iter().enumerate() {
+                // Evaluation starts take the ids after the bank's.
+                env.reset_at(task.bank.len() + k, &initial.state)?;
                 let stats = q.run_episode(&mut env, Mode::Greedy, &mut explore)?;
                 runs.push(GreedyRun {
                     posture,
@@ -283,8 +288,9 @@ where
             break;
         }
         let clock = Instant::now();
-        let start = task.bank.sample(params.sampling, &mut starts);
-        env.reset(&start.state)?;
+        let index = task.bank.sample_index(params.sampling, &mut starts);
+        let start = &task.bank.states[index];
+        env.reset_at(index, &start.state)?;
         let stats = q.run_episode(&mut env, Mode::Learn, &mut explore)?;
         if let Some(hook) = &mut hook {
             let seconds = clock.elapsed().as_secs_f64();
@@ -295,7 +301,7 @@ where
         run.ending.push(env.ending().expect("episode ended"));
         run.actions.push(stats.steps);
     }
-    run.mj_steps = env.robot.steps() - steps0;
+    run.mj_steps = env.simulated_steps() - steps0;
     Ok(run)
 }
 
@@ -308,14 +314,29 @@ pub fn run_seed<A, E>(
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
-    run_seed_inner(task, params, r, None)
+    run_seed_inner(task, params, r, None, Some(&TransitionCache::default()))
 }
 
-/// `params.seeds` independent runs and their summary.
+/// `params.seeds` independent runs and their summary. The runs share one
+/// [`TransitionCache`], which changes how much is simulated, never what comes out.
 pub fn learn<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
     vocabulary: &str,
+) -> Result<LearningResult, LearningError>
+where
+    A: Sync,
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
+{
+    learn_with(task, params, vocabulary, Some(&TransitionCache::default()))
+}
+
+/// [`learn`] with a given cache, or none (every step simulated).
+pub fn learn_with<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    vocabulary: &str,
+    cache: Option<&TransitionCache>,
 ) -> Result<LearningResult, LearningError>
 where
     A: Sync,
@@ -328,11 +349,11 @@ where
     let runs: Vec<SeedRun> = if params.parallel {
         (0..params.seeds)
             .into_par_iter()
-            .map(|r| run_seed(task, params, r))
+            .map(|r| run_seed_inner(task, params, r, None, cache))
             .collect::<Result<_, _>>()?
     } else {
         (0..params.seeds)
-            .map(|r| run_seed(task, params, r))
+            .map(|r| run_seed_inner(task, params, r, None, cache))
             .collect::<Result<_, _>>()?
     };
     Ok(summarise(task, params, vocabulary, runs))
@@ -480,7 +501,7 @@ where
             episode += 1;
             Ok(())
         };
-        let run = run_seed_inner(task, &params, 0, Some(&mut hook))?;
+        let run = run_seed_inner(task, &params, 0, Some(&mut hook), None)?;
         mj_steps = run.mj_steps;
         match &first {
             None => first = Some(run),
@@ -502,6 +523,57 @@ where
         robot_replay_s,
         repeats: repeats.max(1),
         identical_runs: identical,
+    })
+}
+
+/// `runner bench learn`'s cache part: the same `learn` with and without the
+/// [`TransitionCache`], in one run.
+#[derive(Debug, Clone, Serialize)]
+pub struct CacheBench {
+    pub seeds: usize,
+    pub episodes: usize,
+    /// mj_step calls made with the cache / without it.
+    pub step_ratio: f64,
+    /// Wall time with the cache / without it.
+    pub wall_ratio: f64,
+    /// Both learned exactly the same (the whole `LearningResult` compares equal).
+    pub identical: bool,
+    /// Entries the cache held at the end.
+    pub entries: usize,
+}
+
+/// Learns `seeds` × `episodes` (evaluations included) once with the cache and once without.
+pub fn bench_cache<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    seeds: usize,
+    episodes: usize,
+) -> Result<CacheBench, LearningError>
+where
+    A: Sync,
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
+{
+    let params = LearningParams {
+        seeds,
+        episodes,
+        parallel: false,
+        ..params.clone()
+    };
+    let t = Instant::now();
+    let uncached = learn_with(task, &params, "bench", None)?;
+    let uncached_s = t.elapsed().as_secs_f64();
+    let cache = TransitionCache::default();
+    let t = Instant::now();
+    let cached = learn_with(task, &params, "bench", Some(&cache))?;
+    let cached_s = t.elapsed().as_secs_f64();
+    let made = cached.mj_steps - cache.saved_steps();
+    Ok(CacheBench {
+        seeds,
+        episodes,
+        step_ratio: made as f64 / uncached.mj_steps.max(1) as f64,
+        wall_ratio: cached_s / uncached_s,
+        identical: cached == uncached,
+        entries: cache.len(),
     })
 }
 
