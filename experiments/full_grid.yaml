@@ -15,7 +15,7 @@ grid:
 # Full search: every sequence of up to `depth` primitives, each held `hold_s` seconds.
 search:
   depth: 3
-  hold_s: 1.0
+  hold_s: 0.75
 
 gait: gait.yaml
 vocabularies: vocabularies.yaml

@@ -11,7 +11,7 @@ grid:
 
 search:
   depth: 1
-  hold_s: 1.0
+  hold_s: 0.75
 
 vocabularies: vocabularies.yaml
 

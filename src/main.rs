@@ -73,6 +73,14 @@ enum Command {
     /// Validate an experiment file and its models; print cells, simulations and an estimated
     /// time. Runs nothing.
     Check(CheckArgs),
+    /// Rebuild table2.md/json, report.md and plots/ from a results folder, without simulating.
+    Report(ReportArgs),
+}
+
+#[derive(Args)]
+struct ReportArgs {
+    /// A results folder written by `runner <experiment.yaml>`, e.g. results/full_grid.
+    results: PathBuf,
 }
 
 #[derive(Args)]
@@ -695,6 +703,16 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             );
         }
     }
+    let mut report_failed = false;
+    if !report.interrupted && computer.fingerprint().starts_with("paper-cells") {
+        match minidog::report::write(&report.out) {
+            Ok(written) => print_report_written(&report.out, &written),
+            Err(e) => {
+                eprintln!("error: report: {e}");
+                report_failed = true;
+            }
+        }
+    }
     if report.interrupted {
         eprintln!(
             "interrupted: {} of {} cells not done; resume with: {}",
@@ -704,11 +722,30 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         );
         return Ok(ExitCode::from(130));
     }
-    Ok(if report.problems.is_empty() && report.missing == 0 {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(
+        if report.problems.is_empty() && report.missing == 0 && !report_failed {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
+}
+
+fn print_report_written(dir: &Path, written: &minidog::report::Written) {
+    println!(
+        "report: {} ({} files)",
+        dir.join("report.md").display(),
+        written.files.len()
+    );
+    if let Some(why) = &written.plots_skipped {
+        println!("report: plots skipped: {why}");
+    }
+}
+
+fn run_report(args: &ReportArgs) -> Result<(), AnyError> {
+    let written = minidog::report::write(&args.results)?;
+    print_report_written(&args.results, &written);
+    Ok(())
 }
 
 /// Sends `log` records (MuJoCo's warnings among them) to stderr.
@@ -748,6 +785,7 @@ fn main() -> ExitCode {
         (Some(Command::Indices { json }), _) => done(run_indices(*json)),
         (Some(Command::Learn(args)), _) => done(run_learn(args)),
         (Some(Command::Check(args)), _) => run_check(args),
+        (Some(Command::Report(args)), _) => done(run_report(args)),
         (None, Some(path)) => run_experiment(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),
     };

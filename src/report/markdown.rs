@@ -1,0 +1,241 @@
+//! `table2.md` and `report.md`: the report document as Markdown.
+
+use std::fmt::Write;
+
+use super::table2::{COLUMNS, head_letter};
+use super::{GridResults, ReportDocument};
+
+fn opt(x: Option<f64>, digits: usize) -> String {
+    x.map_or("–".into(), |v| format!("{v:.digits$}"))
+}
+
+/// The value behind one cell of the table, short.
+fn value(doc: &ReportDocument, vocabulary: &str, column: &str) -> String {
+    let Some(row) = doc.table.values.get(vocabulary) else {
+        return "–".into();
+    };
+    let (kind, letter) = column.split_once('_').unwrap_or((column, ""));
+    match kind {
+        "Co" => format!("{:.3}", row.co),
+        "Flx" => format!("{:.3}", row.flx),
+        "LP" => row.lp.get(letter).map_or("–".into(), |l| {
+            format!(
+                "{:.1} ep, AUC {:.2}",
+                l.mean_episodes_to_full_success, l.auc
+            )
+        }),
+        "BDI" => opt(row.bdi.get(letter).copied(), 2),
+        _ => row.robustness.get(letter).map_or("–".into(), |r| {
+            format!("{}/{} = {}", r.succeeded, r.tried, opt(r.share, 2))
+        }),
+    }
+}
+
+fn rank(
+    map: &std::collections::BTreeMap<String, std::collections::BTreeMap<String, usize>>,
+    v: &str,
+    c: &str,
+) -> String {
+    map.get(v)
+        .and_then(|r| r.get(c))
+        .map_or("–".into(), |r| r.to_string())
+}
+
+/// `table2.md`: ours beside the paper's, cell by cell, with the values.
+pub fn table2(doc: &ReportDocument) -> String {
+    let t = &doc.table;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Table 2: final ranking of vocabularies, ours beside the paper's\n"
+    );
+    let _ = writeln!(
+        s,
+        "Experiment `{}` (config {}), {} of {} cells ok{}. Each cell: **our rank** / the \
+         paper's rank. Co and Flx rank 1 = least value; the other columns rank 1 = best. \
+         O, V, R = original, vertical, round head. How each value is computed: \
+         docs/report.md.\n",
+        doc.experiment,
+        &doc.config_hash[..12.min(doc.config_hash.len())],
+        doc.cells_ok,
+        doc.cells_expected,
+        if doc.full_paper_grid {
+            ", the paper's full grid"
+        } else {
+            ", NOT the paper's full grid: columns of missing heads or grounds are empty"
+        }
+    );
+    let _ = writeln!(s, "| Vocabulary | {} |", COLUMNS.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(COLUMNS.len()));
+    for v in &t.vocabularies {
+        let cells: Vec<String> = COLUMNS
+            .iter()
+            .map(|c| {
+                let ours = rank(&t.ours, v, c);
+                let paper = rank(&t.paper, v, c);
+                if ours == paper {
+                    format!("**{ours}** / {paper} ✓")
+                } else {
+                    format!("**{ours}** / {paper}")
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "| {v} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(
+        s,
+        "\n{} of {} ranks equal the paper's.\n",
+        t.equal_ranks.0, t.equal_ranks.1
+    );
+    let _ = writeln!(s, "## Agreement per column\n");
+    let _ = writeln!(
+        s,
+        "| Column | Spearman ρ | Kendall τ-b | bootstrap ρ median [2.5%, 97.5%] |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|");
+    for c in COLUMNS {
+        let ci = &t.rank_stability.spearman[c];
+        let _ = writeln!(
+            s,
+            "| {c} | {} | {} | {} [{}, {}] |",
+            opt(t.spearman[c], 3),
+            opt(t.kendall[c], 3),
+            opt(ci.median, 3),
+            opt(ci.low_2_5, 3),
+            opt(ci.high_97_5, 3)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nρ and τ are undefined (–) where a column is constant on one side.\n"
+    );
+    let _ = writeln!(s, "## The values behind our ranks\n");
+    let _ = writeln!(
+        s,
+        "LP: mean episodes until the greedy policy solves every initial position (a seed that \
+         never does counts episodes + 1), then the training success AUC. BDI: the flat \
+         cell's BDI. Rob: flat solutions that still succeed on the slopes / replayed.\n"
+    );
+    let _ = writeln!(s, "| Vocabulary | {} |", COLUMNS.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(COLUMNS.len()));
+    for v in &t.vocabularies {
+        let cells: Vec<String> = COLUMNS.iter().map(|c| value(doc, v, c)).collect();
+        let _ = writeln!(s, "| {v} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(s, "\n## Rank stability\n");
+    let _ = writeln!(
+        s,
+        "{} ({} replicates, seed {}). Share of replicates giving each rank:\n",
+        t.rank_stability.method, t.rank_stability.replicates, t.rank_stability.seed
+    );
+    let _ = writeln!(s, "| Vocabulary | Column | rank: share |");
+    let _ = writeln!(s, "|---|---|---|");
+    for v in &t.vocabularies {
+        for c in COLUMNS.iter().skip(2) {
+            let Some(hist) = t
+                .rank_stability
+                .rank_frequencies
+                .get(v)
+                .and_then(|r| r.get(*c))
+            else {
+                continue;
+            };
+            let h: Vec<String> = hist
+                .iter()
+                .map(|(r, f)| format!("{r}: {:.0}%", 100.0 * f))
+                .collect();
+            let _ = writeln!(s, "| {v} | {c} | {} |", h.join(", "));
+        }
+    }
+    s
+}
+
+/// `report.md`: one page that tells the story and links the rest.
+pub fn report(
+    results: &GridResults,
+    doc: &ReportDocument,
+    plots: &[String],
+    plots_skipped: Option<&str>,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Standing up with motor primitives: our reproduction\n");
+    let _ = writeln!(
+        s,
+        "Experiment `{}`, config hash `{}`, MuJoCo {}. {} of {} cells ok.{}\n",
+        doc.experiment,
+        doc.config_hash,
+        results.experiment.mujoco,
+        doc.cells_ok,
+        doc.cells_expected,
+        if doc.full_paper_grid {
+            " This is the paper's full grid (6 vocabularies × 3 heads × 9 grounds)."
+        } else {
+            " This is **not** the paper's full grid: the report covers only the cells listed."
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- [Table 2, ours beside the paper's](table2.md) (machine-readable: \
+         [table2.json](table2.json)): {} of {} ranks equal the paper's.",
+        doc.table.equal_ranks.0, doc.table.equal_ranks.1
+    );
+    let _ = writeln!(
+        s,
+        "- Per-cell results: `summary.csv`, `summary.json`, `cells/`.\n"
+    );
+    if !results.not_ok.is_empty() {
+        let _ = writeln!(s, "## Cells without a result\n");
+        for (key, status, reason) in &results.not_ok {
+            let _ = writeln!(s, "- {key}: {status} {reason}");
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "## Spearman ρ per column (ours vs the paper)\n");
+    let rho: Vec<String> = COLUMNS
+        .iter()
+        .map(|c| format!("{c} {}", opt(doc.table.spearman[*c], 2)))
+        .collect();
+    let _ = writeln!(s, "{}\n", rho.join(" · "));
+    let _ = writeln!(s, "## Section 5 claims\n");
+    let _ = writeln!(s, "| Claim | Outcome | Evidence |");
+    let _ = writeln!(s, "|---|---|---|");
+    for c in &doc.claims {
+        let _ = writeln!(
+            s,
+            "| {} | **{}** | {} |",
+            c.claim,
+            c.outcome.label(),
+            c.evidence.replace('|', "/")
+        );
+    }
+    let _ = writeln!(s, "\n## Plots\n");
+    match plots_skipped {
+        Some(why) => {
+            let _ = writeln!(s, "No plots: {why}\n");
+        }
+        None => {
+            for p in plots.iter().filter(|p| p.ends_with(".svg")) {
+                let png = p.replace(".svg", ".png");
+                let _ = writeln!(s, "![{p}](plots/{p})  ([PNG](plots/{png}))\n");
+            }
+        }
+    }
+    let _ = writeln!(s, "## Reached initial positions (flat ground)\n");
+    for &head in &results.heads {
+        let letter = head_letter(head);
+        let positions: Vec<String> = results
+            .vocabularies
+            .iter()
+            .find_map(|v| results.flat_cell(v, head))
+            .map(|c| {
+                c.cell
+                    .initial_positions
+                    .iter()
+                    .map(|(p, r)| format!("{p} {}", if r.reachable { "yes" } else { "no" }))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let _ = writeln!(s, "- {head} ({letter}): {}", positions.join(", "));
+    }
+    s
+}

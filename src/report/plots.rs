@@ -1,0 +1,508 @@
+//! The report's plots (plotters), each as SVG and PNG: learning curves per head, BDI per
+//! vocabulary and head, a robustness heat map over the grounds, knockdown class histograms.
+//! Text needs a TrueType font: DejaVu Sans from the system (or `MINIDOG_FONT`); without one
+//! the report says that the plots were skipped.
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::table2::head_letter;
+use super::{GridResults, ReportDocument, ReportError};
+use crate::robot::{Head, Posture};
+
+const FONT: &str = "sans-serif";
+const FONT_PATHS: [&str; 4] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
+];
+
+/// Registers a font once; the error says where we looked.
+fn font() -> Result<(), String> {
+    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
+    REGISTERED
+        .get_or_init(|| {
+            let mut candidates: Vec<String> = std::env::var("MINIDOG_FONT").into_iter().collect();
+            candidates.extend(FONT_PATHS.iter().map(|s| s.to_string()));
+            let bytes = candidates
+                .iter()
+                .find_map(|p| std::fs::read(p).ok())
+                .ok_or_else(|| {
+                    format!(
+                        "no TrueType font found (looked at {}; set MINIDOG_FONT to a .ttf file)",
+                        candidates.join(", ")
+                    )
+                })?;
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            plotters::style::register_font(FONT, FontStyle::Normal, bytes)
+                .map_err(|_| "the font file does not parse".to_owned())
+        })
+        .clone()
+}
+
+/// Six distinguishable colours, one per vocabulary (Okabe–Ito).
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(213, 94, 0),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
+];
+
+fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+type DrawResult = Result<(), String>;
+
+macro_rules! t {
+    ($e:expr) => {
+        $e.map_err(|e| e.to_string())?
+    };
+}
+
+/// One plot, drawable on any backend.
+trait Plot {
+    fn name(&self) -> String;
+    fn size(&self) -> (u32, u32) {
+        (900, 540)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+}
+
+fn write_plot(dir: &Path, plot: &impl Plot, written: &mut Vec<String>) -> Result<(), ReportError> {
+    let name = plot.name();
+    let err = |path: &Path, message: String| ReportError::Plot {
+        path: path.to_owned(),
+        message,
+    };
+    let svg = dir.join(format!("{name}.svg"));
+    {
+        let root = SVGBackend::new(&svg, plot.size()).into_drawing_area();
+        plot.draw(&root).map_err(|m| err(&svg, m))?;
+        root.present().map_err(|e| err(&svg, e.to_string()))?;
+    }
+    let png = dir.join(format!("{name}.png"));
+    {
+        let root = BitMapBackend::new(&png, plot.size()).into_drawing_area();
+        plot.draw(&root).map_err(|m| err(&png, m))?;
+        root.present().map_err(|e| err(&png, e.to_string()))?;
+    }
+    written.push(format!("{name}.svg"));
+    written.push(format!("{name}.png"));
+    Ok(())
+}
+
+/// Writes every plot into `dir`; returns the file names.
+pub fn write_all(
+    results: &GridResults,
+    doc: &ReportDocument,
+    dir: &Path,
+) -> Result<Vec<String>, ReportError> {
+    font().map_err(|m| ReportError::Plot {
+        path: dir.to_owned(),
+        message: m,
+    })?;
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::Write {
+        path: dir.to_owned(),
+        source: e,
+    })?;
+    let mut written = Vec::new();
+    for &head in &results.heads {
+        let curves = LearningCurves::new(results, head);
+        if !curves.series.is_empty() {
+            write_plot(dir, &curves, &mut written)?;
+        }
+    }
+    let bdi = BdiBars::new(results, doc);
+    if !bdi.bars.is_empty() {
+        write_plot(dir, &bdi, &mut written)?;
+    }
+    let heat = RobustnessHeat::new(results);
+    if !heat.rows.is_empty() && !heat.grounds.is_empty() {
+        write_plot(dir, &heat, &mut written)?;
+    }
+    let knock = KnockdownBars::new(results);
+    if !knock.heads.is_empty() {
+        write_plot(dir, &knock, &mut written)?;
+    }
+    Ok(written)
+}
+
+/// (episode, mean, min, max) of the greedy success share.
+type CurvePoint = (f64, f64, f64, f64);
+
+/// Greedy success over training episodes, mean over seeds with a min–max band.
+struct LearningCurves {
+    head: Head,
+    episodes: f64,
+    /// (vocabulary, points (episode, mean, min, max)).
+    series: Vec<(String, Vec<CurvePoint>)>,
+}
+
+impl LearningCurves {
+    fn new(results: &GridResults, head: Head) -> LearningCurves {
+        let mut series = Vec::new();
+        let mut episodes: f64 = 1.0;
+        for v in &results.vocabularies {
+            let Some(l) = results.flat_cell(v, head).and_then(|c| c.learning.as_ref()) else {
+                continue;
+            };
+            episodes = episodes.max(l.episodes as f64);
+            let pts = l
+                .eval_episodes
+                .iter()
+                .enumerate()
+                .map(|(k, &e)| (e as f64, l.eval_curve[k], l.eval_min[k], l.eval_max[k]))
+                .collect();
+            series.push((v.clone(), pts));
+        }
+        LearningCurves {
+            head,
+            episodes,
+            series,
+        }
+    }
+}
+
+impl Plot for LearningCurves {
+    fn name(&self) -> String {
+        format!("learning_{}", self.head)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        t!(root.fill(&WHITE));
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption(
+                format!(
+                    "Learning progress, {} head: greedy success over initial positions \
+                     (mean over seeds, band min–max)",
+                    self.head
+                ),
+                (FONT, 17),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..self.episodes, 0.0..1.05));
+        t!(chart
+            .configure_mesh()
+            .x_desc("training episodes")
+            .y_desc("greedy success share")
+            .label_style((FONT, 13))
+            .draw());
+        for (i, (v, pts)) in self.series.iter().enumerate() {
+            let c = colour(i);
+            let mut band: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.3)).collect();
+            band.extend(pts.iter().rev().map(|p| (p.0, p.2)));
+            t!(chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.12).filled()))));
+            t!(chart.draw_series(LineSeries::new(
+                pts.iter().map(|p| (p.0, p.1)),
+                c.stroke_width(2)
+            )))
+            .label(v.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+        t!(chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw());
+        Ok(())
+    }
+}
+
+/// BDI per vocabulary, one bar per head.
+struct BdiBars {
+    vocabularies: Vec<String>,
+    heads: Vec<Head>,
+    /// (vocabulary index, head index, BDI).
+    bars: Vec<(usize, usize, f64)>,
+}
+
+impl BdiBars {
+    fn new(results: &GridResults, doc: &ReportDocument) -> BdiBars {
+        let mut bars = Vec::new();
+        for (i, v) in results.vocabularies.iter().enumerate() {
+            for (j, &h) in results.heads.iter().enumerate() {
+                if let Some(b) = doc
+                    .table
+                    .values
+                    .get(v)
+                    .and_then(|r| r.bdi.get(head_letter(h)))
+                {
+                    bars.push((i, j, *b));
+                }
+            }
+        }
+        BdiBars {
+            vocabularies: results.vocabularies.clone(),
+            heads: results.heads.clone(),
+            bars,
+        }
+    }
+}
+
+impl Plot for BdiBars {
+    fn name(&self) -> String {
+        "bdi".into()
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        t!(root.fill(&WHITE));
+        let top = self.bars.iter().map(|b| b.2).fold(1.0, f64::max) * 1.1;
+        let n = self.vocabularies.len() as f64;
+        let vocabularies = self.vocabularies.clone();
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption("BDI per vocabulary and head (flat ground)", (FONT, 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..n, 0.0..top));
+        t!(chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_desc("BDI")
+            .label_style((FONT, 13))
+            .draw());
+        let width = 0.8 / self.heads.len().max(1) as f64;
+        for (j, h) in self.heads.iter().enumerate() {
+            let c = colour(j);
+            t!(
+                chart.draw_series(self.bars.iter().filter(|b| b.1 == j).map(|&(i, _, v)| {
+                    let x0 = i as f64 + 0.1 + j as f64 * width;
+                    Rectangle::new([(x0, 0.0), (x0 + width * 0.95, v)], c.filled())
+                }))
+            )
+            .label(h.to_string())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
+        }
+        for (i, v) in vocabularies.iter().enumerate() {
+            t!(chart.draw_series(std::iter::once(Text::new(
+                v.clone(),
+                (i as f64 + 0.42, -top * 0.02),
+                (FONT, 14)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Top,
+                    )),
+            ))));
+        }
+        t!(chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw());
+        Ok(())
+    }
+}
+
+/// Robustness share per (vocabulary, head) and slope ground.
+struct RobustnessHeat {
+    grounds: Vec<String>,
+    /// (row label, per ground share or None).
+    rows: Vec<(String, Vec<Option<f64>>)>,
+}
+
+impl RobustnessHeat {
+    fn new(results: &GridResults) -> RobustnessHeat {
+        let grounds: Vec<_> = results.grounds.iter().filter(|g| !g.is_flat()).collect();
+        let mut rows = Vec::new();
+        for v in &results.vocabularies {
+            for &h in &results.heads {
+                let shares = grounds
+                    .iter()
+                    .map(|g| {
+                        results
+                            .cell(v, h, g)
+                            .and_then(|c| c.cell.robustness)
+                            .and_then(|t| t.share())
+                    })
+                    .collect();
+                rows.push((format!("{v} {}", head_letter(h)), shares));
+            }
+        }
+        RobustnessHeat {
+            grounds: grounds.iter().map(|g| g.name()).collect(),
+            rows,
+        }
+    }
+}
+
+fn heat_colour(share: f64) -> RGBColor {
+    // White (0) to dark blue (1).
+    let s = share.clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64| (a + (b - a) * s).round() as u8;
+    RGBColor(lerp(255.0, 8.0), lerp(255.0, 69.0), lerp(255.0, 148.0))
+}
+
+impl Plot for RobustnessHeat {
+    fn name(&self) -> String {
+        "robustness_heatmap".into()
+    }
+    fn size(&self) -> (u32, u32) {
+        (900, 120 + 28 * self.rows.len() as u32)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
+        t!(root.fill(&WHITE));
+        let (nx, ny) = (self.grounds.len() as f64, self.rows.len() as f64);
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption(
+                "Robustness: share of flat solutions that still succeed, per slope ground",
+                (FONT, 17),
+            )
+            .margin(12)
+            .x_label_area_size(10)
+            .y_label_area_size(10)
+            .margin_left(80)
+            .margin_top(40)
+            .build_cartesian_2d(0.0..nx, 0.0..ny));
+        let centre = |h| {
+            (FONT, 12)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(h, VPos::Center))
+        };
+        for (r, (label, shares)) in self.rows.iter().enumerate() {
+            let y = ny - r as f64 - 1.0;
+            for (g, share) in shares.iter().enumerate() {
+                let fill = share.map_or(RGBColor(220, 220, 220), heat_colour);
+                t!(chart.draw_series(std::iter::once(Rectangle::new(
+                    [(g as f64, y), (g as f64 + 1.0, y + 1.0)],
+                    fill.filled()
+                ))));
+                let text = share.map_or("–".into(), |s| format!("{s:.2}"));
+                let ink = if share.unwrap_or(0.0) > 0.55 {
+                    WHITE
+                } else {
+                    BLACK
+                };
+                t!(chart.draw_series(std::iter::once(Text::new(
+                    text,
+                    (g as f64 + 0.5, y + 0.5),
+                    (FONT, 12)
+                        .into_font()
+                        .color(&ink)
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
+                ))));
+            }
+            t!(chart.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (-0.08, y + 0.5),
+                centre(HPos::Right),
+            ))));
+        }
+        for (g, name) in self.grounds.iter().enumerate() {
+            t!(chart.draw_series(std::iter::once(Text::new(
+                name.clone(),
+                (g as f64 + 0.5, ny + 0.35),
+                centre(HPos::Center),
+            ))));
+        }
+        Ok(())
+    }
+}
+
+/// Toppled resting classes of the knockdowns in each head's start bank (flat ground).
+struct KnockdownBars {
+    heads: Vec<(Head, Vec<(Posture, usize)>)>,
+}
+
+impl KnockdownBars {
+    fn new(results: &GridResults) -> KnockdownBars {
+        let heads = results
+            .heads
+            .iter()
+            .filter_map(|&h| {
+                let l = results
+                    .vocabularies
+                    .iter()
+                    .find_map(|v| results.flat_cell(v, h).and_then(|c| c.learning.as_ref()))?;
+                let counts = Posture::FALLEN
+                    .iter()
+                    .map(|p| (*p, l.bank.get(p).copied().unwrap_or(0)))
+                    .collect();
+                Some((h, counts))
+            })
+            .collect();
+        KnockdownBars { heads }
+    }
+}
+
+impl Plot for KnockdownBars {
+    fn name(&self) -> String {
+        "knockdown_classes".into()
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
+        t!(root.fill(&WHITE));
+        let top = self
+            .heads
+            .iter()
+            .flat_map(|(_, c)| c.iter().map(|x| x.1))
+            .max()
+            .unwrap_or(1) as f64
+            * 1.15;
+        let classes = Posture::FALLEN.len() as f64;
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption(
+                "Knockdown outcomes per head: toppled resting classes of the start bank's \
+                 knockdowns (flat)",
+                (FONT, 16),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..classes, 0.0..top));
+        t!(chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_desc("knockdowns")
+            .label_style((FONT, 13))
+            .draw());
+        let width = 0.8 / self.heads.len().max(1) as f64;
+        for (j, (h, counts)) in self.heads.iter().enumerate() {
+            let c = colour(j);
+            t!(
+                chart.draw_series(counts.iter().enumerate().map(|(i, (_, n))| {
+                    let x0 = i as f64 + 0.1 + j as f64 * width;
+                    Rectangle::new([(x0, 0.0), (x0 + width * 0.95, *n as f64)], c.filled())
+                }))
+            )
+            .label(h.to_string())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
+        }
+        for (i, p) in Posture::FALLEN.iter().enumerate() {
+            t!(chart.draw_series(std::iter::once(Text::new(
+                p.to_string(),
+                (i as f64 + 0.5, -top * 0.02),
+                (FONT, 14)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Center, VPos::Top)),
+            ))));
+        }
+        t!(chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw());
+        Ok(())
+    }
+}
