@@ -10,7 +10,9 @@ use minidog::bench;
 use minidog::cell::{self, CellSettings};
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid::{self, RunOptions};
+use minidog::experiment::merge;
 use minidog::experiment::paper::PaperCells;
+use minidog::experiment::shard::Shard;
 use minidog::experiment::{CellComputer, Experiment, Status};
 use minidog::primitives::{Vocabularies, indices};
 use minidog::robot::gait::{self, GaitParams};
@@ -49,6 +51,11 @@ struct RunArgs {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
+    /// Run only shard I of N (e.g. 2/8): disjoint parts of the grid, balanced by estimated cost
+    /// (docs/cluster.md). Default: from SLURM_ARRAY_TASK_ID/COUNT, else from
+    /// JOB_COMPLETION_INDEX with RUNNER_SHARD_COUNT, else the whole grid.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
 }
 
 #[derive(Subcommand)]
@@ -73,6 +80,19 @@ enum Command {
     /// Validate an experiment file and its models; print cells, simulations and an estimated
     /// time. Runs nothing.
     Check(CheckArgs),
+    /// Combine results folders of one experiment (e.g. shards run into separate folders) into
+    /// one, with the summaries a single run would write; lists missing cells.
+    Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Results folders to combine (all of the same configuration).
+    #[arg(required = true, value_name = "DIR")]
+    dirs: Vec<PathBuf>,
+    /// The combined results folder (created if needed; may be one of the inputs).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -85,6 +105,9 @@ struct CheckArgs {
     /// Results folder to look for complete cells (default: results/<experiment name>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Count and estimate only shard I of N, and list its cells.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
 }
 
 #[derive(Args)]
@@ -551,7 +574,8 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     let computer = cell_computer(&exp)?;
     let jobs = args.jobs.map_or(exp.jobs, |j| j as usize);
     let out = default_out(&exp, &args.out);
-    let r = grid::check(&exp, computer.as_ref(), jobs, &out)?;
+    let shard = args.shard.unwrap_or_else(Shard::whole);
+    let r = grid::check(&exp, computer.as_ref(), jobs, &out, shard)?;
     let g = &exp.grid;
     println!("{}: valid", args.experiment.display());
     println!(
@@ -567,6 +591,18 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         g.heads.len(),
         g.grounds.len()
     );
+    if !shard.is_whole() {
+        let keys: Vec<String> = r.selected.iter().map(|c| c.key()).collect();
+        println!(
+            "  shard        {shard}: {} cells: {}",
+            keys.len(),
+            if keys.is_empty() {
+                "none (fewer groups than shards)".to_owned()
+            } else {
+                keys.join(", ")
+            }
+        );
+    }
     println!("  models       {} compiled", r.models);
     if r.sim_seconds > 0.0 {
         println!(
@@ -601,8 +637,11 @@ fn human(seconds: f64) -> String {
 }
 
 /// The command that resumes this run: the same, without --fresh.
-fn resume_command(path: &Path, args: &RunArgs) -> String {
+fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     let mut cmd = format!("runner {}", path.display());
+    if !shard.is_whole() {
+        cmd += &format!(" --shard {shard}");
+    }
     if let Some(j) = args.jobs {
         cmd += &format!(" --jobs {j}");
     }
@@ -612,7 +651,16 @@ fn resume_command(path: &Path, args: &RunArgs) -> String {
     cmd
 }
 
+/// The shard to run: `--shard`, else the cluster job's environment, else the whole grid.
+fn select_shard(flag: Option<Shard>) -> Result<Shard, AnyError> {
+    if let Some(s) = flag {
+        return Ok(s);
+    }
+    Ok(Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or_else(Shard::whole))
+}
+
 fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
+    let shard = select_shard(args.shard)?;
     let exp = Experiment::load(path)?;
     let computer = cell_computer(&exp)?;
     let cancel = Arc::new(AtomicBool::new(false));
@@ -635,6 +683,7 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         fresh: args.fresh,
         quiet: args.quiet,
         cancel,
+        shard,
     };
     let report = grid::run(&exp, computer.as_ref(), &opts)?;
     let diverged = report
@@ -642,10 +691,15 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         .iter()
         .filter(|p| p.status == Status::Diverged)
         .count();
+    let name = if report.shard.is_whole() {
+        exp.name.clone()
+    } else {
+        format!("{}, shard {}", exp.name, report.shard)
+    };
     println!(
         "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier runs, \
          {} computed now); results in {}",
-        exp.name,
+        name,
         report.ok,
         report.total,
         report.failed(),
@@ -679,7 +733,7 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             "interrupted: {} of {} cells not done; resume with: {}",
             report.missing,
             report.total,
-            resume_command(path, args)
+            resume_command(path, args, report.shard)
         );
         return Ok(ExitCode::from(130));
     }
@@ -688,6 +742,47 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     } else {
         ExitCode::from(1)
     })
+}
+
+fn run_merge(args: &MergeArgs) -> Result<ExitCode, AnyError> {
+    let r = merge::merge(&args.dirs, &args.out)?;
+    for (path, why) in &r.ignored {
+        eprintln!("warning: ignored {}: {why}", path.display());
+    }
+    println!(
+        "{}: {} of {} cells ok, {} failed, {} diverged, {} missing ({} records copied from {} \
+         folders); results in {}",
+        r.experiment,
+        r.ok,
+        r.total,
+        r.failed,
+        r.diverged,
+        r.missing.len(),
+        r.copied,
+        args.dirs.len(),
+        r.out.display()
+    );
+    if !r.missing.is_empty() {
+        let keys: Vec<String> = r.missing.iter().map(|c| c.key()).collect();
+        println!("\n  missing cells: {}", keys.join(", "));
+    }
+    write_report(&r.out)?;
+    Ok(
+        if r.missing.is_empty() && r.failed == 0 && r.diverged == 0 {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
+}
+
+/// Writes the report of a results folder (the last step of `runner merge`).
+///
+/// TO BE WIRED: call the report builder of `runner report <dir>` (src/report/, being written
+/// on another branch) here. Until then it writes nothing.
+fn write_report(dir: &Path) -> Result<(), String> {
+    let _ = dir;
+    Ok(())
 }
 
 /// Sends `log` records (MuJoCo's warnings among them) to stderr.
@@ -727,6 +822,7 @@ fn main() -> ExitCode {
         (Some(Command::Indices { json }), _) => done(run_indices(*json)),
         (Some(Command::Learn(args)), _) => done(run_learn(args)),
         (Some(Command::Check(args)), _) => run_check(args),
+        (Some(Command::Merge(args)), _) => run_merge(args),
         (None, Some(path)) => run_experiment(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),
     };

@@ -328,7 +328,7 @@ impl fmt::Display for LogLevel {
 }
 
 /// The grid's axes, in file order (which is also the order of cells in summaries).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GridAxes {
     pub vocabularies: Vec<String>,
     pub heads: Vec<Head>,

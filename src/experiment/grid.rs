@@ -16,12 +16,13 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use super::progress::{Progress, WorkerHandle};
+use super::shard::{self, Shard};
 use super::store::{CellRecord, ExperimentRecord, FORMAT, Status, Store, StoreError};
 use super::{
     CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, CellStatus, LogSlot,
     ModelCache, cell_seed, config_hash,
 };
-use crate::experiment::config::Experiment;
+use crate::experiment::config::{Experiment, GridAxes};
 use crate::robot::Robot;
 
 /// A cell with what the scheduler needs to know about it.
@@ -66,7 +67,11 @@ pub enum RunError {
 
 /// The cells of an experiment, in grid order.
 pub fn cells(exp: &Experiment) -> Vec<CellId> {
-    let g = &exp.grid;
+    grid_cells(&exp.grid)
+}
+
+/// The cells of a grid, in grid order: vocabularies, then heads, then grounds.
+pub fn grid_cells(g: &GridAxes) -> Vec<CellId> {
     g.vocabularies
         .iter()
         .flat_map(|v| {
@@ -165,6 +170,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Set (by Ctrl-C) to stop handing out cells.
     pub cancel: Arc<AtomicBool>,
+    /// The part of the grid to compute ([`Shard::whole`]: all of it); see [`shard`].
+    pub shard: Shard,
 }
 
 impl RunOptions {
@@ -175,6 +182,7 @@ impl RunOptions {
             fresh: false,
             quiet: true,
             cancel: Arc::new(AtomicBool::new(false)),
+            shard: Shard::whole(),
         }
     }
 }
@@ -192,6 +200,8 @@ pub struct Problem {
 pub struct RunReport {
     pub out: PathBuf,
     pub config_hash: String,
+    pub shard: Shard,
+    /// Cells of the shard (of the grid, when not sharded).
     pub total: usize,
     /// Complete cells found from an earlier run and kept.
     pub reused: usize,
@@ -268,20 +278,45 @@ pub fn run(
     let models = ModelCache::for_experiment(exp);
     let hash = config_hash(exp, &models, computer);
     let plan = plan(exp, computer)?;
-    let store = Store::open(
-        &opts.out,
-        &experiment_record(exp, &hash, computer),
-        opts.fresh,
-    )?;
     let n = plan.cells.len();
+    let selected = shard::select(&plan, opts.shard);
+    let mut in_shard = vec![false; n];
+    for &i in &selected {
+        in_shard[i] = true;
+    }
+    let record = experiment_record(exp, &hash, computer);
+    let store = if opts.shard.is_whole() {
+        Store::open(&opts.out, &record, opts.fresh)?
+    } else {
+        if opts.fresh {
+            return Err(RunError::Setup(format!(
+                "--fresh cannot be combined with a shard ({}): it would discard the other \
+                 shards' results too; empty {} before the job instead",
+                opts.shard,
+                opts.out.display()
+            )));
+        }
+        let own: Vec<CellId> = selected.iter().map(|&i| plan.cells[i].id.clone()).collect();
+        Store::open_shard(&opts.out, &record, opts.shard, &own)?
+    };
 
     let mut records: Vec<Option<Arc<CellRecord>>> = plan
         .cells
         .iter()
-        .map(|c| store.load(&c.id).filter(CellRecord::is_final).map(Arc::new))
+        .zip(&in_shard)
+        .map(|(c, &mine)| {
+            mine.then(|| store.load(&c.id))
+                .flatten()
+                .filter(CellRecord::is_final)
+                .map(Arc::new)
+        })
         .collect();
     let reused = records.iter().filter(|r| r.is_some()).count();
-    let todo: Vec<usize> = (0..n).filter(|&i| records[i].is_none()).collect();
+    let todo: Vec<usize> = selected
+        .iter()
+        .copied()
+        .filter(|&i| records[i].is_none())
+        .collect();
     let cost = |i: usize| plan.cells[i].estimate.sim_seconds.max(1e-9);
     let todo_cost: f64 = todo.iter().map(|&i| cost(i)).sum();
     let mut dependents = vec![Vec::new(); n];
@@ -293,7 +328,7 @@ pub fn run(
         }
     }
     let jobs = opts.jobs.clamp(1, 512).min(todo.len().max(1));
-    let progress = Progress::new(opts.quiet, jobs, n, reused, todo_cost);
+    let progress = Progress::new(opts.quiet, jobs, selected.len(), reused, todo_cost);
     let shared = (
         Mutex::new(Sched {
             ready,
@@ -501,7 +536,18 @@ pub fn run(
         .into_iter()
         .map(|r| r.map(|r| (*r).clone()))
         .collect();
-    store.write_summary(&plan.ids(), &records)?;
+    {
+        // The summaries cover the whole grid: the other shards' cells as stored so far. Under
+        // the lock, the last shard to finish writes them with every shard's cells.
+        let _meta = store.lock_meta()?;
+        let all: Vec<Option<CellRecord>> = records
+            .iter()
+            .zip(&plan.cells)
+            .zip(&in_shard)
+            .map(|((r, c), &mine)| if mine { r.clone() } else { store.load(&c.id) })
+            .collect();
+        store.write_summary(&plan.ids(), &all)?;
+    }
     let unstored = problems_io.into_inner().unwrap();
     let mut problems = Vec::new();
     for (i, r) in records.iter().enumerate() {
@@ -525,11 +571,12 @@ pub fn run(
         });
     }
     let done = records.iter().filter(|r| r.is_some()).count();
-    let missing = n - done;
+    let missing = selected.len() - done;
     Ok(RunReport {
         out: opts.out.clone(),
         config_hash: hash,
-        total: n,
+        shard: opts.shard,
+        total: selected.len(),
         reused,
         computed: done - reused,
         ok: records
@@ -586,6 +633,8 @@ pub struct CheckReport {
     pub jobs: usize,
     /// Cells already complete in `out` for this configuration.
     pub done: usize,
+    /// The cells counted (the shard's, or the whole grid), in grid order.
+    pub selected: Vec<CellId>,
 }
 
 /// Simulated seconds the speed measurement runs.
@@ -598,6 +647,7 @@ pub fn check(
     computer: &dyn CellComputer,
     jobs: usize,
     out: &Path,
+    shard: Shard,
 ) -> Result<CheckReport, RunError> {
     crate::mujoco::init().map_err(|e| RunError::Setup(e.to_string()))?;
     let models = ModelCache::for_experiment(exp);
@@ -621,25 +671,31 @@ pub fn check(
         .advance(SPEED_PROBE_S)
         .map_err(|e| RunError::Setup(e.to_string()))?;
     let speed = robot.time() / t0.elapsed().as_secs_f64().max(1e-9);
-    let jobs = jobs.clamp(1, 512).min(plan.cells.len());
+    let cells: Vec<&PlannedCell> = shard::select(&plan, shard)
+        .into_iter()
+        .map(|i| &plan.cells[i])
+        .collect();
+    let jobs = jobs.clamp(1, 512).min(cells.len().max(1));
     // Cells cannot be split, so the costliest cell bounds the time from below.
-    let longest = plan
-        .cells
+    let longest = cells
         .iter()
         .map(|c| c.estimate.sim_seconds)
         .fold(0.0, f64::max);
-    let wall_seconds = (plan.sim_seconds() / jobs as f64).max(longest) / speed;
-    let done = Store::count_complete(out, &hash, &plan.ids());
+    let sim_seconds: f64 = cells.iter().map(|c| c.estimate.sim_seconds).sum();
+    let wall_seconds = (sim_seconds / jobs as f64).max(longest) / speed;
+    let selected: Vec<CellId> = cells.iter().map(|c| c.id.clone()).collect();
+    let done = Store::count_complete(out, &hash, &selected);
     Ok(CheckReport {
         cells: plan.cells.len(),
         models: count,
         config_hash: hash,
-        simulations: plan.simulations(),
-        sim_seconds: plan.sim_seconds(),
+        simulations: cells.iter().map(|c| c.estimate.simulations).sum(),
+        sim_seconds,
         speed,
         wall_seconds,
         jobs,
         done,
+        selected,
     })
 }
 

@@ -12,8 +12,10 @@ pub mod config;
 pub mod fake;
 pub mod grid;
 pub mod log;
+pub mod merge;
 pub mod paper;
 mod progress;
+pub mod shard;
 pub mod store;
 
 use std::cell::{RefCell, RefMut};

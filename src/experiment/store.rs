@@ -14,11 +14,13 @@
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
 use super::CellId;
+use super::shard::Shard;
 
 /// Version of the cell record layout.
 pub const FORMAT: u32 = 1;
@@ -84,6 +86,12 @@ pub enum StoreError {
     NotResults { path: PathBuf },
     #[error("{} is in use by another runner (lock file {}); wait for it or use --out DIR", path.display(), lock.display())]
     Locked { path: PathBuf, lock: PathBuf },
+    #[error("{} is in use by {why} (lock file {}); wait for it or use --out DIR", path.display(), lock.display())]
+    Busy {
+        path: PathBuf,
+        lock: PathBuf,
+        why: String,
+    },
 }
 
 fn short(hash: &str) -> &str {
@@ -109,12 +117,26 @@ static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 /// Temporary files start with `.` and contain this, so leftovers are recognised and removed.
 const TEMP_MARK: &str = ".tmp-";
 
+/// `<host>-<pid>`: unique among the processes that may share a folder on shared storage.
+fn process_token() -> &'static str {
+    static TOKEN: OnceLock<String> = OnceLock::new();
+    TOKEN.get_or_init(|| {
+        let host: String = std::fs::read_to_string("/proc/sys/kernel/hostname")
+            .unwrap_or_default()
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric() || *c == '-')
+            .take(64)
+            .collect();
+        format!("{host}-{}", std::process::id())
+    })
+}
+
 /// Writes `bytes` to `path` atomically: temp file in the same folder, fsync, rename, fsync dir.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let name = path.file_name().unwrap_or_default().to_string_lossy();
     let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-    let tmp = dir.join(format!(".{name}{TEMP_MARK}{}-{n}", std::process::id()));
+    let tmp = dir.join(format!(".{name}{TEMP_MARK}{}-{n}", process_token()));
     let result = (|| {
         let mut f = File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -132,8 +154,16 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
 
 /// A complete record of `cell` for config `hash` under `out`, if there is one.
 fn read_record(out: &Path, hash: &str, cell: &CellId) -> Option<CellRecord> {
-    let bytes = std::fs::read(out.join(Store::cell_file(cell))).ok()?;
-    let record: CellRecord = serde_json::from_slice(&bytes).ok()?;
+    parse_record(
+        &std::fs::read(out.join(Store::cell_file(cell))).ok()?,
+        hash,
+        cell,
+    )
+}
+
+/// The record in `bytes` if it is a complete record of `cell` for config `hash`.
+pub fn parse_record(bytes: &[u8], hash: &str, cell: &CellId) -> Option<CellRecord> {
+    let record: CellRecord = serde_json::from_slice(bytes).ok()?;
     (record.format == FORMAT && record.config_hash == hash && record.cell == *cell)
         .then_some(record)
 }
@@ -155,45 +185,173 @@ pub struct Store {
     out: PathBuf,
     experiment: String,
     hash: String,
-    _lock: File,
+    /// The shard this process runs; `None`: the whole folder is ours.
+    shard: Option<Shard>,
+    _locks: Vec<File>,
+}
+
+/// The lock files (empty; only their locks matter). `.lock`: held exclusively by a run of the
+/// whole grid or a merge, shared by shard runs. `.lock-meta`: held by a shard run while it reads
+/// or writes `experiment.json` and the summaries. `.lock-of-<N>`: shared by every shard run of an
+/// N-way partition. `.lock-shard-<I>-of-<N>`: held by the run of shard I/N.
+pub const LOCK_PREFIX: &str = ".lock";
+
+fn open_lock(path: &Path) -> Result<File, StoreError> {
+    File::options()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(path)
+        .map_err(io_err(path))
+}
+
+/// Whether another process holds a lock on `file` (found by trying to take it exclusively).
+fn held_elsewhere(file: &File) -> bool {
+    match file.try_lock() {
+        Ok(()) => {
+            let _ = file.unlock();
+            false
+        }
+        Err(_) => true,
+    }
 }
 
 impl Store {
     /// Opens (creating if needed) `out` for an experiment with config hash `record.config_hash`:
     /// refuses another configuration's results unless `fresh`, which discards them. Removes
-    /// temporary files and unfinished logs an interrupted run left behind.
+    /// temporary files and unfinished logs an interrupted run left behind. Holds the folder
+    /// exclusively: no other run or shard may use it meanwhile.
     pub fn open(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<Store, StoreError> {
         std::fs::create_dir_all(out).map_err(io_err(out))?;
-        let lock_path = out.join(".lock");
-        let lock = File::options()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&lock_path)
-            .map_err(io_err(&lock_path))?;
+        let lock_path = out.join(LOCK_PREFIX);
+        let lock = open_lock(&lock_path)?;
         if lock.try_lock().is_err() {
             return Err(StoreError::Locked {
                 path: out.to_owned(),
                 lock: lock_path,
             });
         }
-        let meta_path = out.join("experiment.json");
-        match std::fs::read(&meta_path) {
-            Ok(bytes) => {
-                let stored = serde_json::from_slice::<ExperimentRecord>(&bytes)
-                    .map(|r| r.config_hash)
-                    .unwrap_or_else(|_| "unreadable".into());
-                if stored != record.config_hash && !fresh {
-                    return Err(StoreError::OtherConfig {
-                        path: out.to_owned(),
-                        stored,
-                        current: record.config_hash.clone(),
-                    });
-                }
+        let store = Store {
+            out: out.to_owned(),
+            experiment: record.experiment.clone(),
+            hash: record.config_hash.clone(),
+            shard: None,
+            _locks: vec![lock],
+        };
+        store.check_meta(record, fresh)?;
+        store.clean(fresh, None)?;
+        store.write_meta(record)?;
+        Ok(store)
+    }
+
+    /// Opens `out` for shard `shard`, whose cells are `cells`: other shards of the same
+    /// partition may use the folder at the same time (each writes only its own cells' files;
+    /// `experiment.json` and the summaries are written under `.lock-meta`). Refuses a folder in
+    /// use by a whole-grid run, a merge, the same shard, or shards of another partition, whose
+    /// cells would overlap. Removes only this shard's leftovers; never discards results.
+    pub fn open_shard(
+        out: &Path,
+        record: &ExperimentRecord,
+        shard: Shard,
+        cells: &[CellId],
+    ) -> Result<Store, StoreError> {
+        std::fs::create_dir_all(out).map_err(io_err(out))?;
+        let busy = |lock: PathBuf, why: String| StoreError::Busy {
+            path: out.to_owned(),
+            lock,
+            why,
+        };
+        let main_path = out.join(LOCK_PREFIX);
+        let main = open_lock(&main_path)?;
+        if main.try_lock_shared().is_err() {
+            return Err(busy(
+                main_path,
+                "a run of the whole grid or a merge".to_owned(),
+            ));
+        }
+        let of_name = format!("{LOCK_PREFIX}-of-{}", shard.count);
+        let of = open_lock(&out.join(&of_name))?;
+        // Blocking: others hold it exclusively only for the instant of the check below.
+        of.lock_shared().map_err(io_err(&out.join(&of_name)))?;
+        for entry in std::fs::read_dir(out).map_err(io_err(out))?.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let Some(count) = name.strip_prefix(&format!("{LOCK_PREFIX}-of-")) else {
+                continue;
+            };
+            if name == of_name {
+                continue;
             }
+            if let Ok(other) = File::options().write(true).open(entry.path())
+                && held_elsewhere(&other)
+            {
+                return Err(busy(
+                    entry.path(),
+                    format!(
+                        "shards of a {count}-way partition (this is shard {shard}; the cells                          of different partitions overlap)"
+                    ),
+                ));
+            }
+        }
+        let own_path = out.join(format!(
+            "{LOCK_PREFIX}-shard-{}-of-{}",
+            shard.index, shard.count
+        ));
+        let own = open_lock(&own_path)?;
+        if own.try_lock().is_err() {
+            return Err(busy(own_path, format!("another run of shard {shard}")));
+        }
+        let store = Store {
+            out: out.to_owned(),
+            experiment: record.experiment.clone(),
+            hash: record.config_hash.clone(),
+            shard: Some(shard),
+            _locks: vec![main, of, own],
+        };
+        {
+            let _meta = store.lock_meta()?;
+            store.check_meta(record, false)?;
+            store.clean_root_temps()?;
+            store.write_meta(record)?;
+        }
+        store.clean(false, Some(cells))?;
+        Ok(store)
+    }
+
+    /// While a shard run holds the returned lock, no other shard of this folder reads or writes
+    /// `experiment.json` or the summaries. `None` for a store that holds the folder exclusively.
+    pub fn lock_meta(&self) -> Result<Option<File>, StoreError> {
+        if self.shard.is_none() {
+            return Ok(None);
+        }
+        let path = self.out.join(format!("{LOCK_PREFIX}-meta"));
+        let lock = open_lock(&path)?;
+        lock.lock().map_err(io_err(&path))?;
+        Ok(Some(lock))
+    }
+
+    /// Refuses another configuration's results (unless `fresh`) and folders that are not results.
+    fn check_meta(&self, record: &ExperimentRecord, fresh: bool) -> Result<(), StoreError> {
+        let out = &self.out;
+        let meta_path = out.join("experiment.json");
+        let compare = |bytes: &[u8]| {
+            let stored = serde_json::from_slice::<ExperimentRecord>(bytes)
+                .map(|r| r.config_hash)
+                .unwrap_or_else(|_| "unreadable".into());
+            if stored != record.config_hash && !fresh {
+                return Err(StoreError::OtherConfig {
+                    path: out.to_owned(),
+                    stored,
+                    current: record.config_hash.clone(),
+                });
+            }
+            Ok(())
+        };
+        match std::fs::read(&meta_path) {
+            Ok(bytes) => compare(&bytes),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 let ours = |name: &str| {
-                    matches!(name, ".lock" | "cells" | "logs")
+                    matches!(name, "cells" | "logs")
+                        || name.starts_with(LOCK_PREFIX)
                         || (name.starts_with('.') && name.contains(TEMP_MARK))
                 };
                 let foreign = std::fs::read_dir(out)
@@ -205,25 +363,22 @@ impl Store {
                         path: out.to_owned(),
                     });
                 }
+                Ok(())
             }
-            Err(e) => return Err(io_err(&meta_path)(e)),
+            Err(e) => Err(io_err(&meta_path)(e)),
         }
-        let store = Store {
-            out: out.to_owned(),
-            experiment: record.experiment.clone(),
-            hash: record.config_hash.clone(),
-            _lock: lock,
-        };
-        store.clean(fresh)?;
-        let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
-        bytes.push(b'\n');
-        atomic_write(&meta_path, &bytes)?;
-        std::fs::create_dir_all(store.cells_dir()).map_err(io_err(&store.cells_dir()))?;
-        Ok(store)
     }
 
-    /// Removes leftovers of interrupted runs; with `fresh`, every result too.
-    fn clean(&self, fresh: bool) -> Result<(), StoreError> {
+    fn write_meta(&self, record: &ExperimentRecord) -> Result<(), StoreError> {
+        let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
+        bytes.push(b'\n');
+        atomic_write(&self.out.join("experiment.json"), &bytes)?;
+        std::fs::create_dir_all(self.cells_dir()).map_err(io_err(&self.cells_dir()))
+    }
+
+    /// Removes leftovers of interrupted runs; with `fresh`, every result too. With `own` (a
+    /// shard's cells), only those cells' leftovers: other shards may be writing theirs.
+    fn clean(&self, fresh: bool, own: Option<&[CellId]>) -> Result<(), StoreError> {
         let remove_if = |dir: &Path, pred: &dyn Fn(&str) -> bool| -> Result<(), StoreError> {
             let Ok(entries) = std::fs::read_dir(dir) else {
                 return Ok(());
@@ -237,16 +392,50 @@ impl Store {
             Ok(())
         };
         let temp = |n: &str| n.starts_with('.') && n.contains(TEMP_MARK);
-        remove_if(&self.out, &|n| {
-            temp(n) || (fresh && matches!(n, "summary.csv" | "summary.json"))
-        })?;
-        remove_if(&self.cells_dir(), &|n| {
-            temp(n) || (fresh && n.ends_with(".json"))
-        })?;
+        let Some(own) = own else {
+            remove_if(&self.out, &|n| {
+                temp(n) || (fresh && matches!(n, "summary.csv" | "summary.json"))
+            })?;
+            remove_if(&self.cells_dir(), &|n| {
+                temp(n) || (fresh && n.ends_with(".json"))
+            })?;
+            return remove_if(&self.logs_dir(), &|n| {
+                temp(n) || n.ends_with(".partial") || (fresh && n.ends_with(".mcap"))
+            });
+        };
+        let keys: std::collections::BTreeSet<String> = own.iter().map(CellId::key).collect();
+        // `.<key>.json.tmp-…` and `<key>.mcap.partial`.
+        let owned = |n: &str, ext: &str| {
+            let n = n.split(TEMP_MARK).next().unwrap_or(n);
+            let n = n.strip_suffix(".partial").unwrap_or(n);
+            let n = n.strip_prefix('.').unwrap_or(n);
+            n.strip_suffix(ext).is_some_and(|k| keys.contains(k))
+        };
+        remove_if(&self.cells_dir(), &|n| temp(n) && owned(n, ".json"))?;
         remove_if(&self.logs_dir(), &|n| {
-            temp(n) || n.ends_with(".partial") || (fresh && n.ends_with(".mcap"))
-        })?;
+            (temp(n) || n.ends_with(".partial")) && owned(n, ".mcap")
+        })
+    }
+
+    fn clean_root_temps(&self) -> Result<(), StoreError> {
+        for entry in std::fs::read_dir(&self.out)
+            .map_err(io_err(&self.out))?
+            .flatten()
+        {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.')
+                && name.contains(TEMP_MARK)
+                && entry.file_type().is_ok_and(|t| t.is_file())
+            {
+                std::fs::remove_file(entry.path()).map_err(io_err(&entry.path()))?;
+            }
+        }
         Ok(())
+    }
+
+    /// The shard this store was opened for (`None`: the whole folder).
+    pub fn shard(&self) -> Option<Shard> {
+        self.shard
     }
 
     pub fn out(&self) -> &Path {
@@ -302,11 +491,16 @@ impl Store {
     }
 
     /// Writes `summary.json` and `summary.csv` for the cells in grid order; `None` = not done.
+    /// A shard's store must hold [`Store::lock_meta`] from reading the records to here.
     pub fn write_summary(
         &self,
         cells: &[CellId],
         records: &[Option<CellRecord>],
     ) -> Result<(), StoreError> {
+        if self.shard.is_some() {
+            // Temporary files a killed shard left here; no one else writes here under the lock.
+            self.clean_root_temps()?;
+        }
         let rows: Vec<SummaryRow> = cells
             .iter()
             .zip(records)

@@ -60,7 +60,8 @@ pub fn with_line(line: usize, new: &str) -> String {
     lines.join("\n") + "\n"
 }
 
-/// Every file under `dir` (relative path → bytes), except the lock file.
+/// Every file under `dir` (relative path → bytes), except the lock files (`.lock`, and the
+/// `.lock-*` files of shard runs: empty, only their locks matter).
 pub fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
         for e in std::fs::read_dir(dir).unwrap() {
@@ -68,7 +69,7 @@ pub fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
             let p = e.path();
             if p.is_dir() {
                 walk(root, &p, out);
-            } else if e.file_name() != ".lock" {
+            } else if !e.file_name().to_string_lossy().starts_with(".lock") {
                 let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
                 out.insert(rel, std::fs::read(&p).unwrap());
             }

@@ -1,0 +1,272 @@
+//! `runner merge`: results folders of one experiment (shards run into separate folders) combined
+//! into one, with the summaries a single run of the whole grid would have written.
+//!
+//! Every input must carry the same configuration hash. A cell's record is taken from whichever
+//! folder has it, with its log; a final record (ok, diverged) wins over a failed one (which a
+//! re-run would redo anyway). Two final records of one cell that differ, or two failed ones, are
+//! a conflict: nothing is written and each is named. Files that are not complete records of the
+//! configuration are ignored (and listed). The output folder may be one of the inputs.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use super::CellId;
+use super::config::GridAxes;
+use super::grid::grid_cells;
+use super::log_path;
+use super::store::{self, ExperimentRecord, Status, Store, StoreError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    #[error("{0}")]
+    Input(String),
+    #[error("{0}")]
+    Store(#[from] StoreError),
+}
+
+/// What a merge did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MergeReport {
+    pub out: PathBuf,
+    pub experiment: String,
+    pub config_hash: String,
+    /// Cells of the grid.
+    pub total: usize,
+    /// Cell records written into `out` (the rest were there already or are missing).
+    pub copied: usize,
+    pub ok: usize,
+    pub failed: usize,
+    pub diverged: usize,
+    /// Cells no folder has a record of, in grid order.
+    pub missing: Vec<CellId>,
+    /// Files that are not complete records of this configuration, and why they were skipped.
+    pub ignored: Vec<(PathBuf, String)>,
+}
+
+/// One folder's record of a cell.
+struct Candidate {
+    dir: PathBuf,
+    bytes: Vec<u8>,
+    is_final: bool,
+}
+
+/// What to do for one cell.
+struct Step {
+    cell: CellId,
+    /// The folder whose record (and log) goes into `out`; `None`: `out` has it already.
+    from: Option<PathBuf>,
+}
+
+fn read_meta(dir: &Path) -> Result<ExperimentRecord, MergeError> {
+    let path = dir.join("experiment.json");
+    let bytes = std::fs::read(&path).map_err(|e| {
+        MergeError::Input(format!(
+            "{}: not a results folder ({}: {e})",
+            dir.display(),
+            path.display()
+        ))
+    })?;
+    serde_json::from_slice(&bytes).map_err(|e| {
+        MergeError::Input(format!(
+            "{}: not a results folder of this runner ({} does not parse: {e})",
+            dir.display(),
+            path.display()
+        ))
+    })
+}
+
+fn same_file_content(a: &Path, b: &Path) -> Result<bool, MergeError> {
+    let read =
+        |p: &Path| std::fs::read(p).map_err(|e| MergeError::Input(format!("{}: {e}", p.display())));
+    let (ma, mb) = (std::fs::metadata(a), std::fs::metadata(b));
+    if let (Ok(ma), Ok(mb)) = (&ma, &mb)
+        && ma.len() != mb.len()
+    {
+        return Ok(false);
+    }
+    Ok(read(a)? == read(b)?)
+}
+
+fn short(hash: &str) -> &str {
+    &hash[..hash.len().min(12)]
+}
+
+/// Merges `inputs` into `out` (created if needed; it may hold results of the same configuration
+/// already, and may be one of the inputs) and writes the summaries for the whole grid.
+pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> {
+    if inputs.is_empty() {
+        return Err(MergeError::Input(
+            "no folders to merge; give at least one results folder".into(),
+        ));
+    }
+    let metas: Vec<ExperimentRecord> = inputs
+        .iter()
+        .map(|d| read_meta(d))
+        .collect::<Result<_, _>>()?;
+    let record = metas[0].clone();
+    if metas.iter().any(|m| m.config_hash != record.config_hash) {
+        let list: Vec<String> = inputs
+            .iter()
+            .zip(&metas)
+            .map(|(d, m)| {
+                format!(
+                    "  {}: experiment {}, config hash {}",
+                    d.display(),
+                    m.experiment,
+                    short(&m.config_hash)
+                )
+            })
+            .collect();
+        return Err(MergeError::Input(format!(
+            "the folders hold results of different configurations, which cannot be merged:\n{}",
+            list.join("\n")
+        )));
+    }
+    let axes: GridAxes = serde_json::from_value(record.config["grid"].clone()).map_err(|e| {
+        MergeError::Input(format!(
+            "{}: the configuration has no readable grid: {e}",
+            inputs[0].join("experiment.json").display()
+        ))
+    })?;
+    let cells = grid_cells(&axes);
+    if out.join("experiment.json").exists() {
+        let there = read_meta(out)?;
+        if there.config_hash != record.config_hash {
+            return Err(StoreError::OtherConfig {
+                path: out.to_owned(),
+                stored: there.config_hash,
+                current: record.config_hash,
+            }
+            .into());
+        }
+    }
+
+    // The sources: the inputs other than `out`, each once.
+    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_owned());
+    let out_canonical = canonical(out);
+    let mut seen = BTreeSet::from([out_canonical.clone()]);
+    let sources: Vec<&PathBuf> = inputs
+        .iter()
+        .filter(|d| seen.insert(canonical(d)))
+        .collect();
+
+    // Decide everything before writing anything, so a conflict leaves `out` as it was.
+    let mut ignored = Vec::new();
+    let mut conflicts = Vec::new();
+    let mut steps = Vec::new();
+    for cell in &cells {
+        let file = Store::cell_file(cell);
+        let mut pool: Vec<Candidate> = Vec::new();
+        for dir in std::iter::once(&out.to_path_buf()).chain(sources.iter().copied()) {
+            let path = dir.join(&file);
+            let Ok(bytes) = std::fs::read(&path) else {
+                continue;
+            };
+            match store::parse_record(&bytes, &record.config_hash, cell) {
+                Some(r) if r.experiment == record.experiment => pool.push(Candidate {
+                    dir: dir.clone(),
+                    bytes,
+                    is_final: r.is_final(),
+                }),
+                _ => ignored.push((
+                    path,
+                    "not a complete record of this configuration".to_owned(),
+                )),
+            }
+        }
+        let any_final = pool.iter().any(|c| c.is_final);
+        pool.retain(|c| c.is_final == any_final);
+        let Some(first) = pool.first() else {
+            continue;
+        };
+        for other in &pool[1..] {
+            if other.bytes != first.bytes {
+                conflicts.push(format!(
+                    "  {}: {} and {} differ",
+                    cell.key(),
+                    first.dir.join(&file).display(),
+                    other.dir.join(&file).display()
+                ));
+            }
+        }
+        // The log goes with the record: every folder with this record must have the same log.
+        let with_log: Vec<(&Candidate, PathBuf)> = pool
+            .iter()
+            .map(|c| (c, log_path(&c.dir.join("logs"), &cell.key())))
+            .filter(|(_, p)| p.exists())
+            .collect();
+        for (_, other) in with_log.iter().skip(1) {
+            if !same_file_content(&with_log[0].1, other)? {
+                conflicts.push(format!(
+                    "  {}: {} and {} differ",
+                    cell.key(),
+                    with_log[0].1.display(),
+                    other.display()
+                ));
+            }
+        }
+        let chosen = with_log.first().map_or(first, |(c, _)| *c);
+        let from_out = canonical(&chosen.dir) == out_canonical;
+        steps.push(Step {
+            cell: cell.clone(),
+            from: (!from_out).then(|| chosen.dir.clone()),
+        });
+    }
+    if !conflicts.is_empty() {
+        return Err(MergeError::Input(format!(
+            "conflicting results (the same cell with different contents); nothing was merged. \
+             Keep one of each pair (delete the other file) and merge again:\n{}",
+            conflicts.join("\n")
+        )));
+    }
+
+    let store = Store::open(out, &record, false)?;
+    let mut copied = 0;
+    for step in &steps {
+        let Some(from) = &step.from else {
+            continue;
+        };
+        let key = step.cell.key();
+        let io = |p: &Path, e: std::io::Error| MergeError::Input(format!("{}: {e}", p.display()));
+        // The log first: a stored record never points at a missing log.
+        let src_log = log_path(&from.join("logs"), &key);
+        let dst_log = log_path(&store.logs_dir(), &key);
+        if src_log.exists() {
+            let bytes = std::fs::read(&src_log).map_err(|e| io(&src_log, e))?;
+            std::fs::create_dir_all(store.logs_dir()).map_err(|e| io(&store.logs_dir(), e))?;
+            store::atomic_write(&dst_log, &bytes)?;
+        } else if dst_log.exists() {
+            // The log of a record being replaced (a failed attempt's).
+            std::fs::remove_file(&dst_log).map_err(|e| io(&dst_log, e))?;
+        }
+        let src = from.join(Store::cell_file(&step.cell));
+        let bytes = std::fs::read(&src).map_err(|e| io(&src, e))?;
+        store::atomic_write(&store.cell_path(&step.cell), &bytes)?;
+        copied += 1;
+    }
+    let records: Vec<_> = cells.iter().map(|c| store.load(c)).collect();
+    store.write_summary(&cells, &records)?;
+    let count = |s: Status| {
+        records
+            .iter()
+            .filter(|r| r.as_ref().is_some_and(|r| r.status == s))
+            .count()
+    };
+    Ok(MergeReport {
+        out: out.to_owned(),
+        experiment: record.experiment.clone(),
+        config_hash: record.config_hash.clone(),
+        total: cells.len(),
+        copied,
+        ok: count(Status::Ok),
+        failed: count(Status::Failed),
+        diverged: count(Status::Diverged),
+        missing: cells
+            .iter()
+            .zip(&records)
+            .filter(|(_, r)| r.is_none())
+            .map(|(c, _)| c.clone())
+            .collect(),
+        ignored,
+    })
+}

@@ -1,0 +1,513 @@
+//! Shards (`--shard I/N`, Slurm array and Kubernetes indexed-job variables) and `runner merge`:
+//! the partition is disjoint, covers the grid, keeps each flat cell with its slope cells, is
+//! deterministic and balanced; shards run into separate folders and merged, or run concurrently
+//! into one folder, give byte for byte the files of a single-machine run (docs/cluster.md).
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use common::{EXPERIMENT, assert_same_tree, tree, with_line, write_experiment};
+use minidog::experiment::Experiment;
+use minidog::experiment::fake::FakeCells;
+use minidog::experiment::grid::{self, Plan};
+use minidog::experiment::paper::PaperCells;
+use minidog::experiment::shard::{self, Shard};
+
+/// The fake computer: a short sleep so concurrent shards overlap, and a logged gait run so logs
+/// are merged too.
+const FAKE: &str = "sleep_ms=20,log_ticks=10";
+
+fn runner(dir: &Path, args: &[&str]) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_runner"));
+    cmd.current_dir(dir)
+        .args(args)
+        .stdin(Stdio::null())
+        .env("RUNNER_FAKE_CELLS", FAKE);
+    for var in [
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_COUNT",
+        "SLURM_ARRAY_TASK_MIN",
+        "SLURM_ARRAY_TASK_STEP",
+        "JOB_COMPLETION_INDEX",
+        "RUNNER_SHARD_COUNT",
+    ] {
+        cmd.env_remove(var);
+    }
+    cmd
+}
+
+fn output(mut cmd: Command) -> (i32, String, String) {
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = cmd.output().unwrap();
+    (
+        status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&stdout).into(),
+        String::from_utf8_lossy(&stderr).into(),
+    )
+}
+
+/// The test experiment (12 cells, 4 groups of a flat cell and two slopes) with logs on.
+fn experiment(dir: &Path) -> PathBuf {
+    write_experiment(
+        dir,
+        &EXPERIMENT.replace("logging: none", "logging: solutions"),
+    )
+}
+
+fn run_ok(dir: &Path, args: &[&str]) -> String {
+    let (code, stdout, stderr) = output(runner(dir, args));
+    assert_eq!(code, 0, "{args:?}\n{stdout}\n{stderr}");
+    stdout
+}
+
+/// The single-machine run the shards must reproduce.
+fn single(dir: &Path) -> PathBuf {
+    run_ok(dir, &["exp.yaml", "--quiet", "--out", "single"]);
+    dir.join("single")
+}
+
+fn cell_files(dir: &Path) -> BTreeSet<String> {
+    tree(dir)
+        .into_keys()
+        .filter(|k| k.starts_with("cells/"))
+        .collect()
+}
+
+fn fake_plan(exp: &Experiment, spec: &str) -> Plan {
+    grid::plan(exp, &FakeCells::from_spec(spec).unwrap()).unwrap()
+}
+
+/// Checks the partition's invariants; returns each shard's estimated cost.
+fn check_partition(plan: &Plan, count: usize) -> Vec<f64> {
+    let parts = shard::partition(plan, count);
+    assert_eq!(parts.len(), count);
+    assert_eq!(parts, shard::partition(plan, count), "deterministic");
+    let mut seen = vec![0; plan.cells.len()];
+    for (k, part) in parts.iter().enumerate() {
+        assert!(part.windows(2).all(|w| w[0] < w[1]), "grid order");
+        assert_eq!(
+            *part,
+            shard::select(plan, Shard::new(k + 1, count).unwrap())
+        );
+        for &i in part {
+            seen[i] += 1;
+            if let Some(p) = plan.cells[i].prerequisite {
+                assert!(
+                    part.contains(&p),
+                    "{} without its prerequisite",
+                    plan.cells[i].id
+                );
+            }
+        }
+    }
+    assert!(
+        seen.iter().all(|&n| n == 1),
+        "disjoint and complete: {seen:?}"
+    );
+    let cost = shard::costs(plan);
+    parts
+        .iter()
+        .map(|p| p.iter().map(|&i| cost[i]).sum())
+        .collect()
+}
+
+#[test]
+fn the_full_grid_partition_is_disjoint_complete_and_balanced() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let exp = Experiment::load(&root.join("experiments/full_grid.yaml")).unwrap();
+    let computer = PaperCells::new(&exp).unwrap();
+    let plan = grid::plan(&exp, &computer).unwrap();
+    assert_eq!(plan.cells.len(), 162);
+    let groups = shard::groups(&plan);
+    assert_eq!(groups.len(), 18, "one group per (vocabulary, head)");
+    assert!(groups.iter().all(|g| g.len() == 9));
+    let cost = shard::costs(&plan);
+    let total: f64 = cost.iter().sum();
+    let largest = groups
+        .iter()
+        .map(|g| g.iter().map(|&i| cost[i]).sum::<f64>())
+        .fold(0.0, f64::max);
+    for count in [1, 2, 3, 4, 5, 6, 8, 12, 18, 30] {
+        let loads = check_partition(&plan, count);
+        let max = loads.iter().copied().fold(0.0, f64::max);
+        // No partition into whole groups beats max(mean, largest group); greedy LPT stays
+        // within 4/3 of the best one.
+        let bound = (total / count as f64).max(largest);
+        eprintln!(
+            "{count:>2} shards: costliest shard {:.3} of the lower bound, {} empty",
+            max / bound,
+            loads.iter().filter(|&&l| l == 0.0).count()
+        );
+        assert!(max <= bound * 4.0 / 3.0 + 1e-9, "{count}: {loads:?}");
+        if count <= 18 {
+            assert!(loads.iter().all(|&l| l > 0.0), "{count}: an idle shard");
+        }
+    }
+    // The balance is not an accident of the grid's order: cutting it into runs of whole groups
+    // in grid order (the obvious alternative) is worse for 4 shards.
+    let loads = check_partition(&plan, 4);
+    let lpt = loads.iter().copied().fold(0.0, f64::max);
+    let group_costs: Vec<f64> = groups
+        .iter()
+        .map(|g| g.iter().map(|&i| cost[i]).sum())
+        .collect();
+    let contiguous = group_costs
+        .chunks(group_costs.len().div_ceil(4))
+        .map(|c| c.iter().sum::<f64>())
+        .fold(0.0, f64::max);
+    assert!(lpt < contiguous, "LPT {lpt} vs contiguous {contiguous}");
+}
+
+#[test]
+fn groups_follow_the_computers_prerequisites() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = Experiment::load(&write_experiment(dir.path(), EXPERIMENT)).unwrap();
+    let with = fake_plan(&exp, "");
+    assert_eq!(shard::groups(&with).len(), 4);
+    check_partition(&with, 3);
+    // Without prerequisites every cell is a group of its own, so 12 shards get one cell each.
+    let without = fake_plan(&exp, "deps=0");
+    assert_eq!(shard::groups(&without).len(), 12);
+    let parts = shard::partition(&without, 12);
+    assert!(parts.iter().all(|p| p.len() == 1), "{parts:?}");
+    // More shards than groups: the extra shards are empty, the rest still cover the grid.
+    let loads = check_partition(&with, 6);
+    assert_eq!(loads.iter().filter(|&&l| l == 0.0).count(), 2);
+}
+
+#[test]
+fn shards_in_separate_folders_merge_into_the_single_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    let single = single(d);
+    let mut inputs = Vec::new();
+    let mut seen = BTreeSet::new();
+    for i in 1..=3 {
+        let out = format!("part{i}");
+        let shard = format!("{i}/3");
+        let stdout = run_ok(
+            d,
+            &["exp.yaml", "--quiet", "--shard", &shard, "--out", &out],
+        );
+        assert!(stdout.contains(&format!("t, shard {i}/3: ")), "{stdout}");
+        let files = cell_files(&d.join(&out));
+        assert!(!files.is_empty(), "shard {i} has cells");
+        assert!(files.is_disjoint(&seen), "shard {i} overlaps: {files:?}");
+        seen.extend(files);
+        // Its summary covers the grid; the other shards' cells are missing.
+        let summary = std::fs::read_to_string(d.join(&out).join("summary.csv")).unwrap();
+        assert_eq!(summary.lines().count(), 13, "{summary}");
+        assert!(summary.contains(",missing,"), "{summary}");
+        inputs.push(out);
+    }
+    assert_eq!(seen, cell_files(&single));
+
+    let mut args = vec!["merge"];
+    args.extend(inputs.iter().map(String::as_str));
+    args.extend(["--out", "merged"]);
+    let stdout = run_ok(d, &args);
+    assert!(
+        stdout.contains("t: 12 of 12 cells ok, 0 failed, 0 diverged, 0 missing"),
+        "{stdout}"
+    );
+    assert!(
+        tree(&single).keys().any(|k| k.starts_with("logs/")),
+        "the comparison covers logs"
+    );
+    assert_same_tree(&single, &d.join("merged"));
+
+    // Merging again, into one of the inputs, changes nothing and completes that input.
+    run_ok(d, &args);
+    assert_same_tree(&single, &d.join("merged"));
+    let mut into_first = vec!["merge"];
+    into_first.extend(inputs.iter().map(String::as_str));
+    into_first.extend(["--out", "part1"]);
+    run_ok(d, &into_first);
+    assert_same_tree(&single, &d.join("part1"));
+}
+
+#[test]
+fn concurrent_shards_in_one_folder_give_the_single_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    let single = single(d);
+    // All three at once, selected the way a Slurm array (numbered from 1) selects them.
+    let children: Vec<_> = (1..=3)
+        .map(|i| {
+            let mut cmd = runner(d, &["exp.yaml", "--quiet", "--out", "shared"]);
+            cmd.env("SLURM_ARRAY_TASK_ID", i.to_string())
+                .env("SLURM_ARRAY_TASK_MIN", "1")
+                .env("SLURM_ARRAY_TASK_COUNT", "3")
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped());
+            cmd.spawn().unwrap()
+        })
+        .collect();
+    for (i, child) in children.into_iter().enumerate() {
+        let o = child.wait_with_output().unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{stdout}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(stdout.contains(&format!("shard {}/3", i + 1)), "{stdout}");
+    }
+    // No merge needed: the last shard to finish wrote the summaries of the whole grid.
+    assert_same_tree(&single, &d.join("shared"));
+    // The report step of the Slurm job: merging the folder into itself changes nothing.
+    let stdout = run_ok(d, &["merge", "shared", "--out", "shared"]);
+    assert!(stdout.contains("0 missing (0 records copied"), "{stdout}");
+    assert_same_tree(&single, &d.join("shared"));
+}
+
+#[test]
+fn kubernetes_indexed_jobs_and_slurm_arrays_pick_the_same_shards_as_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    let by_flag = |i: usize| {
+        let out = format!("flag{i}");
+        run_ok(
+            d,
+            &[
+                "exp.yaml",
+                "--quiet",
+                "--shard",
+                &format!("{i}/2"),
+                "--out",
+                &out,
+            ],
+        );
+        cell_files(&d.join(out))
+    };
+    let by_env = |i: usize, vars: &[(&str, String)]| {
+        let out = format!("env{i}");
+        let mut cmd = runner(d, &["exp.yaml", "--quiet", "--out", &out]);
+        for (k, v) in vars {
+            cmd.env(k, v);
+        }
+        let (code, stdout, stderr) = output(cmd);
+        assert_eq!(code, 0, "{stdout}{stderr}");
+        assert!(stdout.contains(&format!("shard {i}/2")), "{stdout}");
+        let files = cell_files(&d.join(&out));
+        std::fs::remove_dir_all(d.join(out)).unwrap();
+        files
+    };
+    for i in 1..=2 {
+        let expected = by_flag(i);
+        let k8s = [
+            ("JOB_COMPLETION_INDEX", (i - 1).to_string()),
+            ("RUNNER_SHARD_COUNT", "2".to_owned()),
+        ];
+        assert_eq!(by_env(i, &k8s), expected);
+        // A zero-based array with a step: --array=0-2:2.
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", (2 * (i - 1)).to_string()),
+            ("SLURM_ARRAY_TASK_MIN", "0".to_owned()),
+            ("SLURM_ARRAY_TASK_STEP", "2".to_owned()),
+            ("SLURM_ARRAY_TASK_COUNT", "2".to_owned()),
+        ];
+        assert_eq!(by_env(i, &slurm), expected);
+    }
+    // The flag wins over the environment.
+    let mut cmd = runner(
+        d,
+        &["exp.yaml", "--quiet", "--shard", "1/2", "--out", "both"],
+    );
+    cmd.env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "2")
+        .env("SLURM_ARRAY_TASK_MIN", "1");
+    let (code, stdout, _) = output(cmd);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("shard 1/2"), "{stdout}");
+    assert_eq!(cell_files(&d.join("both")), by_flag(1));
+}
+
+#[test]
+fn bad_shards_exit_2_and_say_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    let cases: Vec<(Vec<&str>, Vec<(&str, &str)>, &str)> = vec![
+        (vec!["--shard", "4/3"], vec![], "does not exist"),
+        (vec!["--shard", "0/3"], vec![], "does not exist"),
+        (vec!["--shard", "two"], vec![], "not a shard"),
+        (
+            vec![],
+            vec![("SLURM_ARRAY_TASK_ID", "3")],
+            "SLURM_ARRAY_TASK_COUNT is not",
+        ),
+        (
+            vec![],
+            vec![
+                ("SLURM_ARRAY_TASK_ID", "2"),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_STEP", "2"),
+            ],
+            "not in the array",
+        ),
+        (
+            vec![],
+            vec![("JOB_COMPLETION_INDEX", "0")],
+            "RUNNER_SHARD_COUNT",
+        ),
+        (
+            vec![],
+            vec![("JOB_COMPLETION_INDEX", "1"), ("RUNNER_SHARD_COUNT", "x")],
+            "not a whole number",
+        ),
+        (vec!["--shard", "1/2", "--fresh"], vec![], "--fresh"),
+    ];
+    for (args, vars, expect) in cases {
+        let mut all = vec!["exp.yaml", "--quiet", "--out", "bad"];
+        all.extend(&args);
+        let mut cmd = runner(d, &all);
+        for (k, v) in &vars {
+            cmd.env(k, v);
+        }
+        let (code, stdout, stderr) = output(cmd);
+        assert_eq!(code, 2, "{args:?} {vars:?}: {stdout}{stderr}");
+        assert!(stderr.contains(expect), "{args:?} {vars:?}: {stderr}");
+        assert!(
+            !d.join("bad").join("cells").exists() || cell_files(&d.join("bad")).is_empty(),
+            "nothing computed"
+        );
+    }
+}
+
+#[test]
+fn merge_refuses_other_configurations_and_conflicts_and_lists_missing_cells() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    run_ok(d, &["exp.yaml", "--quiet", "--shard", "1/2", "--out", "a"]);
+    run_ok(d, &["exp.yaml", "--quiet", "--shard", "2/2", "--out", "b"]);
+    // Another seed is another configuration.
+    std::fs::write(
+        d.join("other.yaml"),
+        with_line(2, "seed: 4").replace("logging: none", "logging: solutions"),
+    )
+    .unwrap();
+    run_ok(
+        d,
+        &["other.yaml", "--quiet", "--shard", "2/2", "--out", "c"],
+    );
+
+    let (code, _, stderr) = output(runner(d, &["merge", "a", "c", "--out", "m1"]));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("different configurations"), "{stderr}");
+    assert!(!d.join("m1").exists(), "nothing written");
+
+    // Only one shard: the merge completes, lists what is missing and exits 1.
+    let (code, stdout, stderr) = output(runner(d, &["merge", "a", "--out", "m2"]));
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    let missing: Vec<String> = cell_files(&d.join("b"))
+        .iter()
+        .map(|f| {
+            f.trim_start_matches("cells/")
+                .trim_end_matches(".json")
+                .to_owned()
+        })
+        .collect();
+    assert!(!missing.is_empty());
+    for key in &missing {
+        assert!(stdout.contains(key.as_str()), "{key} not listed: {stdout}");
+    }
+    assert!(
+        stdout.contains(&format!("{} missing", missing.len())),
+        "{stdout}"
+    );
+
+    // The same cell with different contents in two folders is a conflict naming both files.
+    let file = cell_files(&d.join("a")).into_iter().next().unwrap();
+    std::fs::create_dir_all(d.join("x/cells")).unwrap();
+    std::fs::copy(d.join("a/experiment.json"), d.join("x/experiment.json")).unwrap();
+    let text = std::fs::read_to_string(d.join("a").join(&file)).unwrap();
+    let mut record: serde_json::Value = serde_json::from_str(&text).unwrap();
+    record["result"]["n"] = 100_000.into();
+    std::fs::write(
+        d.join("x").join(&file),
+        serde_json::to_string_pretty(&record).unwrap(),
+    )
+    .unwrap();
+    let before = tree(&d.join("m2"));
+    let (code, _, stderr) = output(runner(d, &["merge", "a", "b", "x", "--out", "m2"]));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("conflicting results"), "{stderr}");
+    assert!(
+        // m2 holds a's copy already, so its copy stands for a's.
+        stderr.contains(&format!("m2/{file}")) && stderr.contains(&format!("x/{file}")),
+        "{stderr}"
+    );
+    assert_eq!(
+        tree(&d.join("m2")),
+        before,
+        "a refused merge writes nothing"
+    );
+
+    // A failed record gives way to a final one of the same cell.
+    record["status"] = "failed".into();
+    record["reason"] = "injected".into();
+    std::fs::write(
+        d.join("x").join(&file),
+        serde_json::to_string_pretty(&record).unwrap(),
+    )
+    .unwrap();
+    let (code, stdout, stderr) = output(runner(d, &["merge", "x", "a", "b", "--out", "m3"]));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert_eq!(
+        std::fs::read(d.join("m3").join(&file)).unwrap(),
+        std::fs::read(d.join("a").join(&file)).unwrap()
+    );
+
+    // Not a results folder.
+    std::fs::create_dir_all(d.join("empty")).unwrap();
+    let (code, _, stderr) = output(runner(d, &["merge", "empty", "--out", "m4"]));
+    assert_eq!(code, 2);
+    assert!(stderr.contains("not a results folder"), "{stderr}");
+}
+
+#[test]
+fn a_folder_in_use_refuses_overlapping_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    // A slow run of shard 1/2 holds the folder while the others try.
+    let mut cmd = runner(
+        d,
+        &["exp.yaml", "--quiet", "--shard", "1/2", "--out", "busy"],
+    );
+    cmd.env("RUNNER_FAKE_CELLS", "sleep_ms=400")
+        .stdout(Stdio::null());
+    let mut slow = cmd.spawn().unwrap();
+    let started = std::time::Instant::now();
+    while !d.join("busy/experiment.json").exists() {
+        assert!(started.elapsed().as_secs() < 30, "the shard never started");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    for (args, expect) in [
+        (vec!["--shard", "1/2"], "another run of shard 1/2"),
+        (vec!["--shard", "1/3"], "2-way partition"),
+        (vec![], "in use by another runner"),
+    ] {
+        let mut all = vec!["exp.yaml", "--quiet", "--out", "busy"];
+        all.extend(&args);
+        let (code, _, stderr) = output(runner(d, &all));
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+    }
+    let (code, _, stderr) = output(runner(d, &["merge", "busy", "--out", "busy"]));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("in use"), "{stderr}");
+    assert!(slow.wait().unwrap().success());
+}
