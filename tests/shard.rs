@@ -129,18 +129,32 @@ fn the_full_grid_partition_is_disjoint_complete_and_balanced() {
     assert!(groups.iter().all(|g| g.len() == 9));
     let cost = shard::costs(&plan);
     let total: f64 = cost.iter().sum();
-    let largest = groups
+    let mut group_costs: Vec<f64> = groups
         .iter()
-        .map(|g| g.iter().map(|&i| cost[i]).sum::<f64>())
-        .fold(0.0, f64::max);
-    for count in [1, 2, 3, 4, 5, 6, 8, 12, 18, 30] {
+        .map(|g| g.iter().map(|&i| cost[i]).sum())
+        .collect();
+    group_costs.sort_by(|a, b| b.total_cmp(a));
+    for count in [1, 2, 3, 4, 5, 6, 8, 12, 16, 18, 30] {
         let loads = check_partition(&plan, count);
         let max = loads.iter().copied().fold(0.0, f64::max);
-        // No partition into whole groups beats max(mean, largest group); greedy LPT stays
-        // within 4/3 of the best one.
-        let bound = (total / count as f64).max(largest);
+        // No partition into whole groups beats the mean, the costliest group or, with more
+        // groups than shards, the two groups that must share a shard among the count + 1
+        // costliest. Greedy LPT stays within 4/3 of the best partition; check it against this
+        // lower bound of the best.
+        let mean = total / count as f64;
+        let pair = group_costs
+            .get(count)
+            .map_or(0.0, |&next| group_costs[count - 1] + next);
+        let bound = mean.max(group_costs[0]).max(pair);
+        let what = if bound == mean {
+            "the mean"
+        } else if bound == group_costs[0] {
+            "the costliest group"
+        } else {
+            "two groups sharing a shard"
+        };
         eprintln!(
-            "{count:>2} shards: costliest shard {:.3} of the lower bound, {} empty",
+            "{count:>2} shards: costliest shard {:.3} of the lower bound ({what}), {} empty",
             max / bound,
             loads.iter().filter(|&&l| l == 0.0).count()
         );
@@ -153,12 +167,12 @@ fn the_full_grid_partition_is_disjoint_complete_and_balanced() {
     // in grid order (the obvious alternative) is worse for 4 shards.
     let loads = check_partition(&plan, 4);
     let lpt = loads.iter().copied().fold(0.0, f64::max);
-    let group_costs: Vec<f64> = groups
+    let in_grid_order: Vec<f64> = groups
         .iter()
         .map(|g| g.iter().map(|&i| cost[i]).sum())
         .collect();
-    let contiguous = group_costs
-        .chunks(group_costs.len().div_ceil(4))
+    let contiguous = in_grid_order
+        .chunks(in_grid_order.len().div_ceil(4))
         .map(|c| c.iter().sum::<f64>())
         .fold(0.0, f64::max);
     assert!(lpt < contiguous, "LPT {lpt} vs contiguous {contiguous}");
@@ -337,7 +351,9 @@ fn bad_shards_exit_2_and_say_why() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     experiment(d);
-    let cases: Vec<(Vec<&str>, Vec<(&str, &str)>, &str)> = vec![
+    // (arguments, environment, what the error says)
+    type Case<'a> = (Vec<&'a str>, Vec<(&'a str, &'a str)>, &'a str);
+    let cases: Vec<Case> = vec![
         (vec!["--shard", "4/3"], vec![], "does not exist"),
         (vec!["--shard", "0/3"], vec![], "does not exist"),
         (vec!["--shard", "two"], vec![], "not a shard"),
