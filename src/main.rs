@@ -10,7 +10,9 @@ use minidog::bench;
 use minidog::cell::{self, CellSettings};
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid::{self, RunOptions};
+use minidog::experiment::merge;
 use minidog::experiment::paper::PaperCells;
+use minidog::experiment::shard::Shard;
 use minidog::experiment::{CellComputer, Experiment, Status};
 use minidog::primitives::{Vocabularies, indices};
 use minidog::robot::gait::{self, GaitParams};
@@ -49,6 +51,11 @@ struct RunArgs {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
+    /// Run only shard I of N (e.g. 2/8): disjoint parts of the grid, balanced by estimated cost
+    /// (docs/cluster.md). Default: from SLURM_ARRAY_TASK_ID/COUNT, else from
+    /// JOB_COMPLETION_INDEX with RUNNER_SHARD_COUNT, else the whole grid.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
 }
 
 #[derive(Subcommand)]
@@ -75,6 +82,19 @@ enum Command {
     Check(CheckArgs),
     /// Rebuild table2.md/json, report.md and plots/ from a results folder, without simulating.
     Report(ReportArgs),
+    /// Combine results folders of one experiment (e.g. shards run into separate folders) into
+    /// one, with the summaries a single run would write; lists missing cells.
+    Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Results folders to combine (all of the same configuration).
+    #[arg(required = true, value_name = "DIR")]
+    dirs: Vec<PathBuf>,
+    /// The combined results folder (created if needed; may be one of the inputs).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -93,6 +113,9 @@ struct CheckArgs {
     /// Results folder to look for complete cells (default: results/<experiment name>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Count and estimate only shard I of N, and list its cells.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
 }
 
 #[derive(Args)]
@@ -580,7 +603,8 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     let computer = cell_computer(&exp)?;
     let jobs = args.jobs.map_or(exp.jobs, |j| j as usize);
     let out = default_out(&exp, &args.out);
-    let r = grid::check(&exp, computer.as_ref(), jobs, &out)?;
+    let shard = args.shard.unwrap_or_else(Shard::whole);
+    let r = grid::check(&exp, computer.as_ref(), jobs, &out, shard)?;
     let g = &exp.grid;
     println!("{}: valid", args.experiment.display());
     println!(
@@ -596,6 +620,18 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         g.heads.len(),
         g.grounds.len()
     );
+    if !shard.is_whole() {
+        let keys: Vec<String> = r.selected.iter().map(|c| c.key()).collect();
+        println!(
+            "  shard        {shard}: {} cells: {}",
+            keys.len(),
+            if keys.is_empty() {
+                "none (fewer groups than shards)".to_owned()
+            } else {
+                keys.join(", ")
+            }
+        );
+    }
     println!("  models       {} compiled", r.models);
     if r.sim_seconds > 0.0 {
         println!(
@@ -630,8 +666,11 @@ fn human(seconds: f64) -> String {
 }
 
 /// The command that resumes this run: the same, without --fresh.
-fn resume_command(path: &Path, args: &RunArgs) -> String {
+fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     let mut cmd = format!("runner {}", path.display());
+    if !shard.is_whole() {
+        cmd += &format!(" --shard {shard}");
+    }
     if let Some(j) = args.jobs {
         cmd += &format!(" --jobs {j}");
     }
@@ -641,7 +680,16 @@ fn resume_command(path: &Path, args: &RunArgs) -> String {
     cmd
 }
 
+/// The shard to run: `--shard`, else the cluster job's environment, else the whole grid.
+fn select_shard(flag: Option<Shard>) -> Result<Shard, AnyError> {
+    if let Some(s) = flag {
+        return Ok(s);
+    }
+    Ok(Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or_else(Shard::whole))
+}
+
 fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
+    let shard = select_shard(args.shard)?;
     let exp = Experiment::load(path)?;
     let computer = cell_computer(&exp)?;
     let cancel = Arc::new(AtomicBool::new(false));
@@ -664,6 +712,7 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         fresh: args.fresh,
         quiet: args.quiet,
         cancel,
+        shard,
     };
     let report = grid::run(&exp, computer.as_ref(), &opts)?;
     let diverged = report
@@ -671,10 +720,15 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         .iter()
         .filter(|p| p.status == Status::Diverged)
         .count();
+    let name = if report.shard.is_whole() {
+        exp.name.clone()
+    } else {
+        format!("{}, shard {}", exp.name, report.shard)
+    };
     println!(
         "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier runs, \
          {} computed now); results in {}",
-        exp.name,
+        name,
         report.ok,
         report.total,
         report.failed(),
@@ -703,22 +757,22 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             );
         }
     }
+    // A shard leaves the report to `runner merge` (the array's dependent job): shards that
+    // finish at different times would otherwise race to write it.
     let mut report_failed = false;
-    if !report.interrupted && computer.fingerprint().starts_with("paper-cells") {
-        match minidog::report::write(&report.out) {
-            Ok(written) => print_report_written(&report.out, &written),
-            Err(e) => {
-                eprintln!("error: report: {e}");
-                report_failed = true;
-            }
-        }
+    if !report.interrupted
+        && report.shard.is_whole()
+        && let Err(e) = write_report(&report.out)
+    {
+        eprintln!("error: report: {e}");
+        report_failed = true;
     }
     if report.interrupted {
         eprintln!(
             "interrupted: {} of {} cells not done; resume with: {}",
             report.missing,
             report.total,
-            resume_command(path, args)
+            resume_command(path, args, report.shard)
         );
         return Ok(ExitCode::from(130));
     }
@@ -745,6 +799,54 @@ fn print_report_written(dir: &Path, written: &minidog::report::Written) {
 fn run_report(args: &ReportArgs) -> Result<(), AnyError> {
     let written = minidog::report::write(&args.results)?;
     print_report_written(&args.results, &written);
+    Ok(())
+}
+
+fn run_merge(args: &MergeArgs) -> Result<ExitCode, AnyError> {
+    let r = merge::merge(&args.dirs, &args.out)?;
+    for (path, why) in &r.ignored {
+        eprintln!("warning: ignored {}: {why}", path.display());
+    }
+    println!(
+        "{}: {} of {} cells ok, {} failed, {} diverged, {} missing ({} records copied from {} \
+         folders); results in {}",
+        r.experiment,
+        r.ok,
+        r.total,
+        r.failed,
+        r.diverged,
+        r.missing.len(),
+        r.copied,
+        args.dirs.len(),
+        r.out.display()
+    );
+    if !r.missing.is_empty() {
+        let keys: Vec<String> = r.missing.iter().map(|c| c.key()).collect();
+        println!("\n  missing cells: {}", keys.join(", "));
+    }
+    write_report(&r.out)?;
+    Ok(
+        if r.missing.is_empty() && r.failed == 0 && r.diverged == 0 {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
+}
+
+/// Writes the report of a results folder of the paper's cells (the last step of a grid run
+/// and of `runner merge`); other cell computers (the test fake) have no report.
+fn write_report(dir: &Path) -> Result<(), AnyError> {
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("experiment.json"))?)?;
+    if !meta["computer"]
+        .as_str()
+        .is_some_and(|c| c.starts_with("paper-cells"))
+    {
+        return Ok(());
+    }
+    let written = minidog::report::write(dir)?;
+    print_report_written(dir, &written);
     Ok(())
 }
 
@@ -786,6 +888,7 @@ fn main() -> ExitCode {
         (Some(Command::Learn(args)), _) => done(run_learn(args)),
         (Some(Command::Check(args)), _) => run_check(args),
         (Some(Command::Report(args)), _) => done(run_report(args)),
+        (Some(Command::Merge(args)), _) => run_merge(args),
         (None, Some(path)) => run_experiment(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),
     };
