@@ -232,3 +232,118 @@ pub fn learn(
         cache: learning::bench_cache(&task, &params, cache_seeds, cache_episodes)?,
     })
 }
+
+/// `runner bench grid`: the grid's 2-thread speedup against a raw 2-thread mj_step loop's.
+#[derive(Debug, Clone, Serialize)]
+pub struct GridBench {
+    pub experiment: String,
+    pub cells: usize,
+    /// Raw mj_step loop: steps per second on one thread, and with two threads at once.
+    pub raw_1_steps_per_s: f64,
+    pub raw_2_steps_per_s: f64,
+    /// raw_2 / raw_1: what two threads can give on this machine now.
+    pub raw_scaling: f64,
+    /// Wall time of the whole grid with `--jobs 1` and `--jobs 2`.
+    pub grid_1_s: f64,
+    pub grid_2_s: f64,
+    /// grid_1 / grid_2.
+    pub grid_scaling: f64,
+    /// grid_scaling / raw_scaling (target ≥ 0.95).
+    pub ratio: f64,
+    /// Both runs wrote byte-identical cell files.
+    pub identical: bool,
+}
+
+/// Steps per second of `threads` raw mj_step loops running at once, `steps` each.
+fn raw_loop_rate(model: &Arc<RobotModel>, threads: usize, steps: usize) -> mujoco::Result<f64> {
+    let mut datas = (0..threads)
+        .map(|_| mujoco::Data::new(model.model.clone()))
+        .collect::<mujoco::Result<Vec<_>>>()?;
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        let handles: Vec<_> = datas
+            .iter_mut()
+            .map(|d| s.spawn(move || d.step_raw_loop(steps)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("raw loop thread"))
+            .collect::<mujoco::Result<Vec<()>>>()
+    })?;
+    Ok((threads * steps) as f64 / start.elapsed().as_secs_f64())
+}
+
+/// Runs `experiment` (a YAML file) once with one worker and once with two into temporary
+/// folders, between two rounds of the raw loop on one and two threads (best of each kept).
+pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::error::Error>> {
+    use crate::experiment::Experiment;
+    use crate::experiment::grid::{self as grid_run, RunOptions};
+    use crate::experiment::paper::PaperCells;
+
+    let exp = Experiment::load(experiment)?;
+    let computer = PaperCells::new(&exp)?;
+    let model = Arc::new(RobotModel::load(
+        &MjcfSource::builtin(),
+        Head::Original,
+        Ground::FLAT,
+        PhysicsOverrides::default(),
+    )?);
+    let steps = 150_000;
+    let base = std::env::temp_dir().join(format!("minidog-bench-grid-{}", std::process::id()));
+    let dirs = [base.join("jobs1"), base.join("jobs2")];
+    let mut raw = [0.0f64; 2];
+    let mut wall = [0.0f64; 2];
+    let mut cells = 0;
+    for round in 0..2 {
+        for (k, threads) in [1, 2].into_iter().enumerate() {
+            raw[k] = raw[k].max(raw_loop_rate(&model, threads, steps)?);
+        }
+        if round == 0 {
+            for (k, jobs) in [1, 2].into_iter().enumerate() {
+                let mut opts = RunOptions::new(&dirs[k], jobs);
+                opts.fresh = true;
+                let start = Instant::now();
+                let report = grid_run::run(&exp, &computer, &opts)?;
+                wall[k] = start.elapsed().as_secs_f64();
+                cells = report.total;
+            }
+        }
+    }
+    let identical = same_files(&dirs[0].join("cells"), &dirs[1].join("cells"))?;
+    let _ = std::fs::remove_dir_all(&base);
+    let raw_scaling = raw[1] / raw[0];
+    let grid_scaling = wall[0] / wall[1];
+    Ok(GridBench {
+        experiment: exp.name.clone(),
+        cells,
+        raw_1_steps_per_s: raw[0],
+        raw_2_steps_per_s: raw[1],
+        raw_scaling,
+        grid_1_s: wall[0],
+        grid_2_s: wall[1],
+        grid_scaling,
+        ratio: grid_scaling / raw_scaling,
+        identical,
+    })
+}
+
+/// The two folders hold the same file names with the same bytes.
+fn same_files(a: &std::path::Path, b: &std::path::Path) -> std::io::Result<bool> {
+    let list = |d: &std::path::Path| -> std::io::Result<Vec<std::path::PathBuf>> {
+        let mut v: Vec<_> = std::fs::read_dir(d)?
+            .map(|e| e.map(|e| e.file_name().into()))
+            .collect::<Result<_, _>>()?;
+        v.sort();
+        Ok(v)
+    };
+    let (la, lb) = (list(a)?, list(b)?);
+    if la != lb || la.is_empty() {
+        return Ok(false);
+    }
+    for name in &la {
+        if std::fs::read(a.join(name))? != std::fs::read(b.join(name))? {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}

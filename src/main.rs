@@ -198,6 +198,14 @@ struct LearnArgs {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// The grid's 2-thread speedup against a raw 2-thread mj_step loop's, in one run.
+    Grid {
+        /// The grid to run twice (1 and 2 workers).
+        #[arg(long, default_value = "experiments/bench_grid.yaml")]
+        experiment: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
     /// Learning speed and the share of time spent outside mj_step.
     Learn {
         #[arg(long, default_value = "V5")]
@@ -494,6 +502,28 @@ fn run_indices(json: bool) -> Result<(), AnyError> {
 
 fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
     match command {
+        BenchCommand::Grid { experiment, json } => {
+            let b = bench::grid(experiment)?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!("bench grid: {} ({} cells)", b.experiment, b.cells);
+                println!(
+                    "  raw mj_step loop   1 thread {:.0} steps/s, 2 threads {:.0} steps/s: \
+                     scaling {:.3}",
+                    b.raw_1_steps_per_s, b.raw_2_steps_per_s, b.raw_scaling
+                );
+                println!(
+                    "  grid               --jobs 1 {:.1} s, --jobs 2 {:.1} s: scaling {:.3}",
+                    b.grid_1_s, b.grid_2_s, b.grid_scaling
+                );
+                println!(
+                    "  ratio              {:.3} of the raw scaling (target >= 0.95); \
+                     identical results: {}",
+                    b.ratio, b.identical
+                );
+            }
+        }
         BenchCommand::Learn {
             vocabulary,
             head,

@@ -229,6 +229,87 @@ impl PaperCells {
         }
         Ok(())
     }
+
+    /// Replays a sample of the learner's episodes into the MCAP log: seed 0's greedy
+    /// evaluation episodes (from every initial position) before learning, at a quarter, half
+    /// and three quarters of the episodes, and at the end. They start from the canonical
+    /// initial states and go through the same execution path, so the replay is the episode.
+    fn log_learning(
+        &self,
+        vocabulary: &Vocabulary,
+        model: &Arc<RobotModel>,
+        states: &States,
+        learning: &LearningResult,
+        ctx: &CellContext<'_>,
+    ) -> Result<(), CellError> {
+        let Some(run) = learning.runs.first() else {
+            return Ok(());
+        };
+        let Some(mut log) = ctx.log(LogKind::Solution)? else {
+            return Ok(());
+        };
+        ctx.phase("logging learning episodes");
+        let n = run.evaluations.len();
+        let mut picks: Vec<usize> = [0, n / 4, n / 2, 3 * n / 4, n.saturating_sub(1)]
+            .into_iter()
+            .filter(|&k| k < n)
+            .collect();
+        picks.dedup();
+        let rewards = self.learning.rewards;
+        // Sequence ids after the solutions' (those count from 0).
+        let mut id = 1_000_000;
+        for k in picks {
+            let evaluation = &run.evaluations[k];
+            for greedy in &evaluation.runs {
+                let Some(state) = states.get(&greedy.posture) else {
+                    continue;
+                };
+                let mut robot = Robot::new(model.clone(), self.settings.servo)?;
+                robot.restore(&state.state)?;
+                log.begin_sequence(
+                    id,
+                    &format!(
+                        "learning seed 0, greedy after {} episodes, from {}: {:?}",
+                        evaluation.after_episodes, greedy.posture, greedy.ending
+                    ),
+                )?;
+                let last = greedy.actions.len().saturating_sub(1);
+                let mut failure = None;
+                for (step, &index) in greedy.actions.iter().enumerate() {
+                    let reward = if step < last {
+                        rewards.otherwise
+                    } else {
+                        match greedy.ending {
+                            learning::Ending::Running => rewards.running,
+                            learning::Ending::Standing => rewards.standing,
+                            _ => rewards.failure,
+                        }
+                    };
+                    let scalars = FrameScalars {
+                        primitive: Some(index),
+                        episode: Some(evaluation.after_episodes as u64),
+                        reward,
+                    };
+                    execute_observed(
+                        &mut robot,
+                        &vocabulary.primitives()[index].motors,
+                        self.settings.hold_s,
+                        |r| {
+                            if failure.is_none() {
+                                failure = log.frame(r, &scalars).err();
+                            }
+                        },
+                    )?;
+                }
+                if let Some(e) = failure {
+                    return Err(e.into());
+                }
+                log.end_sequence();
+                id += 1;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl CellComputer for PaperCells {
@@ -283,6 +364,9 @@ impl CellComputer for PaperCells {
         };
         ctx.check_cancelled()?;
         self.log_solutions(vocabulary, &model, &states, &doc, ctx)?;
+        if let Some(l) = &learning {
+            self.log_learning(vocabulary, &model, &states, l, ctx)?;
+        }
         CellOutput::ok(PaperCellResult {
             cell: doc,
             learning,

@@ -216,6 +216,39 @@ fn flx_raises_bdi(table: &Table2) -> Claim {
     )
 }
 
+/// One vocabulary's stable sequences, each written "a → b → c".
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StabilityLists {
+    pub position_stable: Vec<String>,
+    pub form_stable: Vec<String>,
+    pub form_and_position_stable: Vec<String>,
+}
+
+/// The stability classes of every vocabulary's flat solutions across the grid's heads.
+pub fn stability_lists(results: &GridResults) -> BTreeMap<String, StabilityLists> {
+    results
+        .vocabularies
+        .iter()
+        .map(|v| {
+            let st = stability(&solutions(results, v));
+            let pick = |f: fn(&crate::robustness::Stability) -> bool| {
+                st.iter()
+                    .filter(|(_, s)| f(s))
+                    .map(|(seq, _)| seq.join(" → "))
+                    .collect()
+            };
+            (
+                v.clone(),
+                StabilityLists {
+                    position_stable: pick(|s| s.position_stable),
+                    form_stable: pick(|s| s.form_stable),
+                    form_and_position_stable: pick(|s| s.form_and_position_stable),
+                },
+            )
+        })
+        .collect()
+}
+
 /// Stability classes of every vocabulary's flat solutions.
 fn stability_counts(results: &GridResults) -> BTreeMap<String, (usize, usize, usize)> {
     results

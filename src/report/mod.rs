@@ -189,6 +189,8 @@ pub struct ReportDocument {
     #[serde(flatten)]
     pub table: Table2,
     pub claims: Vec<Claim>,
+    /// Per vocabulary, its flat solutions by stability class (docs/report.md).
+    pub stability: BTreeMap<String, claims::StabilityLists>,
 }
 
 /// The files a report wrote, relative to the results folder.
@@ -203,6 +205,7 @@ pub struct Written {
 pub fn build(results: &GridResults) -> ReportDocument {
     let table = table2::table2(results);
     let claims = claims::check(results, &table);
+    let stability = claims::stability_lists(results);
     ReportDocument {
         experiment: results.experiment.experiment.clone(),
         config_hash: results.experiment.config_hash.clone(),
@@ -211,6 +214,7 @@ pub fn build(results: &GridResults) -> ReportDocument {
         full_paper_grid: results.is_full_paper_grid(),
         table,
         claims,
+        stability,
     }
 }
 
