@@ -3,6 +3,8 @@
 
 mod common;
 
+use std::path::Path;
+
 use common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
 use minidog::experiment::fake::FakeCells;
@@ -205,29 +207,10 @@ fn inline_vocabularies_are_accepted() {
     );
 }
 
-/// Copies a shipped experiment next to the stand-in vocabularies and the real gait.
+/// Loads a shipped experiment where it is (with the real gait and vocabularies).
 fn shipped(name: &str) -> Experiment {
-    let dir = tempfile::tempdir().unwrap();
     let root = env!("CARGO_MANIFEST_DIR");
-    let text = std::fs::read_to_string(format!("{root}/experiments/{name}")).unwrap();
-    std::fs::copy(
-        format!("{root}/experiments/gait.yaml"),
-        dir.path().join("gait.yaml"),
-    )
-    .unwrap();
-    let path = dir.path().join(name);
-    std::fs::write(&path, text).unwrap();
-    let names: String = (1..=6)
-        .map(|i| {
-            format!("  - {{ name: V{i}, primitives: [{{ name: stand, motors: \"000000\" }}] }}\n")
-        })
-        .collect();
-    std::fs::write(
-        dir.path().join("vocabularies.yaml"),
-        format!("vocabularies:\n{names}"),
-    )
-    .unwrap();
-    Experiment::load(&path).unwrap()
+    Experiment::load(Path::new(&format!("{root}/experiments/{name}"))).unwrap()
 }
 
 #[test]

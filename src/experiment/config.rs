@@ -12,8 +12,10 @@ use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_saphyr::{Location, Spanned};
 
+use crate::primitives::{Vocabularies, VocabularyError};
 use crate::robot::gait::GaitParams;
 use crate::robot::knockdown::KnockdownParams;
+use crate::robot::model::{MjcfSource, PhysicsOverrides};
 use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
 use crate::robot::{Ground, Head};
@@ -204,6 +206,73 @@ macro_rules! bounded_int {
 bounded_int!(Jobs, 1, 512, "worker threads");
 bounded_int!(Depth, 1, 12, "primitives per sequence");
 bounded_int!(Count, 1, 1_000_000_000, "repetitions");
+bounded_int!(MemoryBytes, 1024, 1 << 36, "bytes");
+
+/// A random seed: any whole number from 0 to 2^64 − 1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+struct Seed(u64);
+
+impl<'de> Deserialize<'de> for Seed {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let valid = format!("valid: a whole number from 0 to {}", u64::MAX);
+        match number(d, &valid)? {
+            Num::Int(i) if (0..=u64::MAX as i128).contains(&i) => Ok(Seed(i as u64)),
+            Num::Int(i) => Err(D::Error::custom(format!("{i} is out of range; {valid}"))),
+            Num::Float(f) => Err(D::Error::custom(format!(
+                "{f} is not a whole number; {valid}"
+            ))),
+        }
+    }
+}
+
+/// A yes/no setting: `true` or `false`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+struct Flag(bool);
+
+struct FlagVisitor;
+
+impl serde::de::Visitor<'_> for FlagVisitor {
+    type Value = Flag;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("true or false")
+    }
+    fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Flag, E> {
+        Ok(Flag(v))
+    }
+    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Flag, E> {
+        Err(E::custom(format!(
+            "'{v}' is not true or false; valid: true, false"
+        )))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Flag, E> {
+        Err(E::custom(format!(
+            "{v} is not true or false; valid: true, false"
+        )))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Flag, E> {
+        Err(E::custom(format!(
+            "{v} is not true or false; valid: true, false"
+        )))
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Flag, E> {
+        Err(E::custom(format!(
+            "{v} is not true or false; valid: true, false"
+        )))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<Flag, E> {
+        Err(E::custom(
+            "an empty value is not true or false; valid: true, false",
+        ))
+    }
+}
+
+impl<'de> Deserialize<'de> for Flag {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(FlagVisitor)
+    }
+}
 
 /// A name that is safe as a file-name component: letters, digits, `_`, `-`, `.`.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -239,7 +308,7 @@ impl<'de> Deserialize<'de> for Name {
 #[serde(deny_unknown_fields)]
 struct ExperimentFile {
     name: Name,
-    seed: u64,
+    seed: Seed,
     #[serde(default)]
     jobs: Option<Jobs>,
     grid: GridFile,
@@ -257,6 +326,31 @@ struct ExperimentFile {
     #[serde(default)]
     logging: LogLevel,
     vocabularies: Spanned<serde_json::Value>,
+    #[serde(default)]
+    mjcf: Option<Spanned<PathBuf>>,
+    #[serde(default)]
+    physics: Option<PhysicsFile>,
+}
+
+/// `physics:` — overrides of the MJCF's physics for every head, and per head.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PhysicsFile {
+    #[serde(default)]
+    timestep: Option<Seconds>,
+    #[serde(default)]
+    memory_bytes: Option<MemoryBytes>,
+    #[serde(default)]
+    heads: BTreeMap<Head, PhysicsHeadFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PhysicsHeadFile {
+    #[serde(default)]
+    timestep: Option<Seconds>,
+    #[serde(default)]
+    memory_bytes: Option<MemoryBytes>,
 }
 
 /// Field-by-field replacements of a parameter struct's defaults.
@@ -281,7 +375,7 @@ struct SearchFile {
 #[serde(deny_unknown_fields)]
 struct LearningFile {
     #[serde(default = "yes")]
-    enabled: bool,
+    enabled: Flag,
     #[serde(default)]
     epsilon: Option<Unit>,
     #[serde(default)]
@@ -298,8 +392,8 @@ struct LearningFile {
     grounds: Option<Vec<Spanned<Ground>>>,
 }
 
-fn yes() -> bool {
-    true
+fn yes() -> Flag {
+    Flag(true)
 }
 
 // ---- the resolved experiment ----
@@ -370,7 +464,56 @@ impl LearningConfig {
     }
 }
 
-/// The vocabularies document: kept as data here; `primitives` parses it.
+/// Physics settings that replace the MJCF's: the integration timestep and the size of each
+/// simulation's arena (MuJoCo's `<size memory>`). `None` keeps the MJCF's value.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PhysicsSettings {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timestep: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub memory_bytes: Option<u64>,
+}
+
+impl PhysicsSettings {
+    /// `self` with the fields `other` sets replaced.
+    fn then(self, other: PhysicsSettings) -> PhysicsSettings {
+        PhysicsSettings {
+            timestep: other.timestep.or(self.timestep),
+            memory_bytes: other.memory_bytes.or(self.memory_bytes),
+        }
+    }
+}
+
+/// The `physics:` section: settings for every head, and per head (which win).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct PhysicsConfig {
+    #[serde(flatten)]
+    pub all: PhysicsSettings,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub heads: BTreeMap<Head, PhysicsSettings>,
+}
+
+impl PhysicsConfig {
+    pub fn is_default(&self) -> bool {
+        *self == PhysicsConfig::default()
+    }
+
+    /// The overrides models of `head` are compiled with.
+    pub fn overrides(&self, head: Head) -> PhysicsOverrides {
+        let s = self
+            .heads
+            .get(&head)
+            .map_or(self.all, |h| self.all.then(*h));
+        PhysicsOverrides {
+            timestep: s.timestep,
+            memory_bytes: s.memory_bytes,
+            ..PhysicsOverrides::default()
+        }
+    }
+}
+
+/// The vocabularies document: kept as data here (checked with `primitives`' own parser, so a
+/// bad vocabulary is reported with its location when the experiment is loaded).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VocabularyDoc {
     /// The included file, or `None` when written inline in the experiment file.
@@ -420,6 +563,14 @@ pub struct Experiment {
     pub learning: LearningConfig,
     pub logging: LogLevel,
     pub vocabularies: VocabularyDoc,
+    /// The MJCF the models are built from: the built-in `mjcf/`, or the folder `mjcf:` names
+    /// (its texts are part of the config hash, its path is not).
+    #[serde(skip)]
+    pub mjcf: MjcfSource,
+    /// Physics overrides (`physics:`); absent from the canonical form when empty, so files
+    /// without the section keep their config hash.
+    #[serde(skip_serializing_if = "PhysicsConfig::is_default")]
+    pub physics: PhysicsConfig,
 }
 
 /// Default worker threads when neither the file nor the command line says.
@@ -441,6 +592,7 @@ impl Experiment {
         let base = path.parent().unwrap_or(Path::new("."));
         let grid = resolve_grid(path, &file.grid)?;
         let vocabularies = resolve_vocabularies(path, base, &file.vocabularies)?;
+        check_vocabularies(path, &file.vocabularies, &vocabularies)?;
         if let Some(outline) = vocabularies.outline() {
             let defined: Vec<&str> = outline.iter().map(|(n, _)| n.as_str()).collect();
             for v in &file.grid.vocabularies.value {
@@ -478,9 +630,38 @@ impl Experiment {
             }
         };
         let learning = resolve_learning(path, file.learning.as_ref(), &grid)?;
+        let mjcf = match &file.mjcf {
+            None => MjcfSource::builtin(),
+            Some(dir) => MjcfSource::from_dir(&base.join(&dir.value)).map_err(|e| {
+                ConfigError::at(
+                    path,
+                    dir.referenced,
+                    format!(
+                        "mjcf: {e}; valid: a folder laid out like mjcf/ (minidog6m.xml, \
+                         heads/original.xml, heads/vertical.xml, heads/round.xml), relative to \
+                         this file"
+                    ),
+                )
+            })?,
+        };
+        let physics = file.physics.map_or_else(PhysicsConfig::default, |p| {
+            let settings =
+                |timestep: Option<Seconds>, memory: Option<MemoryBytes>| PhysicsSettings {
+                    timestep: timestep.map(|s| s.0),
+                    memory_bytes: memory.map(|m| m.0),
+                };
+            PhysicsConfig {
+                all: settings(p.timestep, p.memory_bytes),
+                heads: p
+                    .heads
+                    .into_iter()
+                    .map(|(h, f)| (h, settings(f.timestep, f.memory_bytes)))
+                    .collect(),
+            }
+        });
         Ok(Experiment {
             name: file.name.0,
-            seed: file.seed,
+            seed: file.seed.0,
             jobs: file.jobs.map_or(DEFAULT_JOBS, |j| j.0 as usize),
             file: path.to_owned(),
             grid,
@@ -495,6 +676,8 @@ impl Experiment {
             learning,
             logging: file.logging,
             vocabularies,
+            mjcf,
+            physics,
         })
     }
 
@@ -552,7 +735,10 @@ fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
                     format!(
                         "grid.{name}: '{text}' is listed twice; each cell must be unique, so \
                          list each {} once",
-                        name.trim_end_matches('s')
+                        match name {
+                            "vocabularies" => "vocabulary",
+                            other => other.trim_end_matches('s'),
+                        }
                     ),
                 ));
             }
@@ -636,6 +822,72 @@ fn resolve_vocabularies(
     }
 }
 
+/// Parses the vocabularies the way the cells will, so a broken rule (wrong number of motors, a
+/// bad motor symbol, too few primitives, a duplicate) is reported now, where it is written.
+fn check_vocabularies(
+    path: &Path,
+    value: &Spanned<serde_json::Value>,
+    doc: &VocabularyDoc,
+) -> Result<(), ConfigError> {
+    let Err(err) = Vocabularies::from_yaml(&doc.yaml) else {
+        return Ok(());
+    };
+    // Included: locations are in that file. Inline: the text was regenerated, so point at the
+    // experiment file's `vocabularies:`.
+    let (file, fallback) = match &doc.source {
+        Some(file) => (file.as_path(), Location::UNKNOWN),
+        None => (path, value.referenced),
+    };
+    match &err {
+        VocabularyError::Yaml(e) if doc.source.is_some() => Err(ConfigError::yaml(file, e)),
+        VocabularyError::Yaml(e) => {
+            let (ConfigError::At { message, .. } | ConfigError::File { message, .. }) =
+                ConfigError::yaml(file, e);
+            Err(ConfigError::at(
+                path,
+                fallback,
+                format!("vocabularies: {message}"),
+            ))
+        }
+        other => {
+            // Rules about one vocabulary: point at its name.
+            #[derive(Deserialize)]
+            struct Named {
+                name: Spanned<String>,
+            }
+            #[derive(Deserialize)]
+            struct Outline {
+                vocabularies: Vec<Named>,
+            }
+            let name = match other {
+                VocabularyError::Size { vocabulary, .. }
+                | VocabularyError::BadName { vocabulary, .. }
+                | VocabularyError::DuplicatePrimitive { vocabulary, .. }
+                | VocabularyError::DuplicateMotors { vocabulary, .. }
+                | VocabularyError::DuplicateVocabulary(vocabulary) => Some(vocabulary.as_str()),
+                _ => None,
+            };
+            let location = match (&doc.source, name) {
+                (Some(_), Some(name)) => serde_saphyr::from_str::<Outline>(&doc.yaml)
+                    .ok()
+                    .and_then(|o| {
+                        o.vocabularies
+                            .into_iter()
+                            .rfind(|v| v.name.value == name)
+                            .map(|v| v.name.referenced)
+                    })
+                    .unwrap_or(Location::UNKNOWN),
+                _ => fallback,
+            };
+            Err(ConfigError::at(
+                file,
+                location,
+                format!("vocabularies: {other}"),
+            ))
+        }
+    }
+}
+
 fn resolve_learning(
     path: &Path,
     learning: Option<&Spanned<LearningFile>>,
@@ -655,7 +907,7 @@ fn resolve_learning(
     };
     let l = &spanned.value;
     let need = |field: &str, v: Option<Count>| -> Result<u64, ConfigError> {
-        match (v, l.enabled) {
+        match (v, l.enabled.0) {
             (Some(c), _) => Ok(c.0),
             (None, false) => Ok(0),
             (None, true) => Err(ConfigError::at(
@@ -696,7 +948,7 @@ fn resolve_learning(
         }
     };
     Ok(LearningConfig {
-        enabled: l.enabled,
+        enabled: l.enabled.0,
         epsilon: l.epsilon.map_or(LearningConfig::PAPER_EPSILON, |u| u.0),
         alpha: l.alpha.map_or(LearningConfig::PAPER_ALPHA, |u| u.0),
         gamma: l.gamma.map_or(LearningConfig::PAPER_GAMMA, |u| u.0),

@@ -226,6 +226,8 @@ pub trait CellComputer: Sync {
 /// The robot models of the grid, compiled once per (head, ground) on first use and shared.
 pub struct ModelCache {
     source: MjcfSource,
+    /// Physics overrides per head (the experiment's `physics:`); default for heads not listed.
+    physics: Vec<(Head, PhysicsOverrides)>,
     slots: Vec<(Head, Ground, ModelSlot)>,
 }
 
@@ -238,11 +240,31 @@ impl ModelCache {
             .iter()
             .flat_map(|&h| grounds.iter().map(move |&g| (h, g, OnceLock::new())))
             .collect();
-        ModelCache { source, slots }
+        ModelCache {
+            source,
+            physics: Vec::new(),
+            slots,
+        }
     }
 
+    /// The grid's models from the experiment's MJCF, with its physics overrides.
     pub fn for_experiment(exp: &Experiment) -> ModelCache {
-        ModelCache::new(MjcfSource::builtin(), &exp.grid.heads, &exp.grid.grounds)
+        let mut cache = ModelCache::new(exp.mjcf.clone(), &exp.grid.heads, &exp.grid.grounds);
+        cache.physics = exp
+            .grid
+            .heads
+            .iter()
+            .map(|&h| (h, exp.physics.overrides(h)))
+            .collect();
+        cache
+    }
+
+    /// The physics overrides models of `head` are compiled with.
+    pub fn overrides(&self, head: Head) -> PhysicsOverrides {
+        self.physics
+            .iter()
+            .find(|(h, _)| *h == head)
+            .map_or_else(PhysicsOverrides::default, |(_, o)| *o)
     }
 
     /// The model of a (head, ground) of the grid.
@@ -257,7 +279,7 @@ impl ModelCache {
                 ))
             })?;
         slot.get_or_init(|| {
-            RobotModel::load(&self.source, head, ground, PhysicsOverrides::default())
+            RobotModel::load(&self.source, head, ground, self.overrides(head))
                 .map(Arc::new)
                 .map_err(|e| e.to_string())
         })
@@ -346,6 +368,10 @@ impl<'a> CellContext<'a> {
     /// The MJCF source of the grid's models.
     pub fn mjcf(&self) -> &MjcfSource {
         self.models.source()
+    }
+    /// The physics overrides this cell's model was compiled with (for variants of it).
+    pub fn physics(&self) -> PhysicsOverrides {
+        self.models.overrides(self.cell.head)
     }
     /// The stored record of [`CellComputer::prerequisite`]'s cell (any status but failed: a
     /// failed prerequisite fails this cell before it starts).

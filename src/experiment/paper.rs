@@ -20,8 +20,18 @@ use crate::robot::{Head, Posture, Robot};
 
 type States = BTreeMap<Posture, InitialState>;
 
-/// A value computed once per (head, ground name), shared by every worker; errors kept as text.
-type PerModel<T> = Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<T>, String>>>>>;
+/// A value computed once per (head, ground name), shared by every worker; errors are kept (a
+/// divergence stays a divergence for every cell that needs the value).
+type PerModel<T> = Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<T>, CellError>>>>>;
+
+/// A simulation error of a shared computation, prefixed with what was being computed.
+fn shared_error(what: &str, e: crate::mujoco::Error) -> CellError {
+    match CellError::from(e) {
+        CellError::Diverged(r) => CellError::Diverged(format!("{what}: {r}")),
+        CellError::Failed(r) => CellError::Failed(format!("{what}: {r}")),
+        CellError::Cancelled => CellError::Cancelled,
+    }
+}
 
 /// A cell's JSON: the search document and, where configured, the learning results.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -102,7 +112,7 @@ impl PaperCells {
     fn shared<T>(
         map: &PerModel<T>,
         key: (Head, String),
-        make: impl FnOnce() -> Result<T, String>,
+        make: impl FnOnce() -> Result<T, CellError>,
     ) -> Result<Arc<T>, CellError> {
         let slot = map
             .lock()
@@ -110,9 +120,7 @@ impl PaperCells {
             .entry(key)
             .or_default()
             .clone();
-        slot.get_or_init(|| make().map(Arc::new))
-            .clone()
-            .map_err(CellError::failed)
+        slot.get_or_init(|| make().map(Arc::new)).clone()
     }
 
     fn initial_states(
@@ -123,7 +131,7 @@ impl PaperCells {
         let key = (model.head, model.ground.name());
         Self::shared(&self.initial, key, || {
             cell::initial_states(model, &exp.gait, &self.settings, exp.seed)
-                .map_err(|e| format!("knockdown: {e}"))
+                .map_err(|e| shared_error("knockdown", e))
         })
     }
 
@@ -136,7 +144,7 @@ impl PaperCells {
         let key = (model.head, model.ground.name());
         Self::shared(&self.banks, key, || {
             cell::start_bank(model, &exp.gait, &self.settings, exp.seed, states)
-                .map_err(|e| format!("start bank: {e}"))
+                .map_err(|e| shared_error("start bank", e))
         })
     }
 
@@ -335,7 +343,7 @@ fn half_timestep(
 ) -> Result<Option<Arc<RobotModel>>, CellError> {
     let overrides = PhysicsOverrides {
         timestep: Some(model.model.timestep() / 2.0),
-        ..PhysicsOverrides::default()
+        ..ctx.physics()
     };
     Ok(Some(Arc::new(RobotModel::load(
         ctx.mjcf(),

@@ -309,6 +309,16 @@ impl Model {
     pub fn set_timestep(&mut self, dt: f64) {
         self.raw_mut().opt.timestep = dt;
     }
+    /// Bytes of the arena (MuJoCo's `<size memory>`: stack, contacts, constraints) that each
+    /// `Data` made from this model gets. Too small an arena is a MuJoCo error in the first call
+    /// that needs the space (fault-injection studies use it).
+    pub fn arena_bytes(&self) -> u64 {
+        self.raw().narena as u64
+    }
+    /// Changes the arena size of `Data` made from now on (only before the model is shared).
+    pub fn set_arena_bytes(&mut self, bytes: u64) {
+        self.raw_mut().narena = bytes.min(i64::MAX as u64) as ffi::mjtSize;
+    }
     pub fn gravity(&self) -> [f64; 3] {
         self.raw().opt.gravity
     }

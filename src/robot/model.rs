@@ -30,7 +30,7 @@ pub enum ModelError {
 }
 
 /// The MJCF texts: the robot body file and one file per head.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MjcfSource {
     origin: String,
     robot: String,
@@ -89,6 +89,8 @@ pub struct PhysicsOverrides {
     pub friction_scale: f64,
     /// Replaces gravity (m/s²); zero gravity lets tests swing the motors freely.
     pub gravity: Option<[f64; 3]>,
+    /// Replaces the arena size of the model's `Data` (MuJoCo's `<size memory>`), bytes.
+    pub memory_bytes: Option<u64>,
 }
 
 impl Default for PhysicsOverrides {
@@ -97,6 +99,7 @@ impl Default for PhysicsOverrides {
             timestep: None,
             friction_scale: 1.0,
             gravity: None,
+            memory_bytes: None,
         }
     }
 }
@@ -157,6 +160,9 @@ impl RobotModel {
         }
         if let Some(g) = overrides.gravity {
             model.set_gravity(g);
+        }
+        if let Some(bytes) = overrides.memory_bytes {
+            model.set_arena_bytes(bytes);
         }
         if overrides.friction_scale != 1.0 {
             model.scale_friction(overrides.friction_scale);
