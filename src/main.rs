@@ -49,6 +49,10 @@ struct RunArgs {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
+    /// Start even if the estimated time exceeds two days (such runs are refused otherwise;
+    /// `runner check` prints the estimate).
+    #[arg(long)]
+    allow_long_run: bool,
 }
 
 #[derive(Subcommand)]
@@ -575,7 +579,7 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         );
         println!(
             "  time         about {} with {} jobs (simulation runs {:.0}x real time per thread here)",
-            human(r.wall_seconds),
+            grid::human_duration(r.wall_seconds),
             r.jobs,
             r.speed
         );
@@ -591,15 +595,6 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn human(seconds: f64) -> String {
-    let s = seconds.round() as u64;
-    match s {
-        0..60 => format!("{s} s"),
-        60..3600 => format!("{} min", (s + 30) / 60),
-        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
-    }
-}
-
 /// The command that resumes this run: the same, without --fresh.
 fn resume_command(path: &Path, args: &RunArgs) -> String {
     let mut cmd = format!("runner {}", path.display());
@@ -608,6 +603,9 @@ fn resume_command(path: &Path, args: &RunArgs) -> String {
     }
     if let Some(out) = &args.out {
         cmd += &format!(" --out {}", out.display());
+    }
+    if args.allow_long_run {
+        cmd += " --allow-long-run";
     }
     cmd
 }
@@ -635,6 +633,7 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         fresh: args.fresh,
         quiet: args.quiet,
         cancel,
+        allow_long_run: args.allow_long_run,
     };
     let report = grid::run(&exp, computer.as_ref(), &opts)?;
     let diverged = report
@@ -665,14 +664,31 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             .max(4);
         println!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
         for p in &report.problems {
+            // One row per cell: a multi-line reason (MuJoCo's) is joined.
+            let reason: Vec<&str> = p
+                .reason
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
             println!(
                 "  {:<w$}  {:<8}  {}, {}",
                 p.cell.key(),
                 p.status.name(),
-                p.reason,
+                reason.join("; "),
                 p.file.display()
             );
         }
+    }
+    if let Some(e) = &report.store_failure {
+        eprintln!(
+            "error: {e}\nno new cells were started after that; make room (or fix the folder) and \
+             resume with: {}",
+            resume_command(path, args)
+        );
+    }
+    if let Some(e) = &report.summary_error {
+        eprintln!("error: the summaries could not be written: {e}");
     }
     if report.interrupted {
         eprintln!(
@@ -683,11 +699,13 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         );
         return Ok(ExitCode::from(130));
     }
-    Ok(if report.problems.is_empty() && report.missing == 0 {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(
+        if report.problems.is_empty() && report.missing == 0 && report.summary_error.is_none() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
 }
 
 /// Sends `log` records (MuJoCo's warnings among them) to stderr.

@@ -62,6 +62,62 @@ pub enum RunError {
     Store(#[from] StoreError),
     #[error("{0}")]
     Setup(String),
+    #[error("{}: mjcf: {message}", file.display())]
+    Model { file: PathBuf, message: String },
+    #[error(
+        "{}: this run would take about {} with {jobs} jobs ({sim_seconds:.0} s simulated in {cells} \
+         cells, at {speed:.0}x real time per thread here); that is more than the {} a run may \
+         take unasked. Lower search.depth (now {depth}) or shrink the grid, or start it anyway \
+         with --allow-long-run",
+        file.display(), human_duration(*wall_seconds), human_duration(LONG_RUN_S)
+    )]
+    TooLong {
+        file: PathBuf,
+        wall_seconds: f64,
+        sim_seconds: f64,
+        cells: usize,
+        jobs: usize,
+        speed: f64,
+        depth: usize,
+    },
+}
+
+/// Estimated wall time above which a run is refused unless asked for (`allow_long_run`).
+pub const LONG_RUN_S: f64 = 48.0 * 3600.0;
+
+/// `3 s`, `12 min`, `5 h 02 min`, `3.5 days`.
+pub fn human_duration(seconds: f64) -> String {
+    if !seconds.is_finite() {
+        return "forever".into();
+    }
+    let s = seconds.round() as u64;
+    match s {
+        0..60 => format!("{s} s"),
+        60..3600 => format!("{} min", (s + 30) / 60),
+        3600..172_800 => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
+        _ if seconds < 1e3 * 365.25 * 86400.0 => format!("{:.1} days", seconds / 86400.0),
+        _ => format!("{:.1e} years", seconds / (365.25 * 86400.0)),
+    }
+}
+
+/// Compiles each head of the grid from the experiment's MJCF (without physics overrides) and
+/// resolves every name MiniDog6M needs, so a missing, malformed or incomplete model is a bad
+/// input reported before anything is written, not a failure of every cell.
+pub fn validate_models(exp: &Experiment) -> Result<(), RunError> {
+    let ground = exp.grid.grounds[0];
+    for &head in &exp.grid.heads {
+        crate::robot::model::RobotModel::load(
+            &exp.mjcf,
+            head,
+            ground,
+            crate::robot::model::PhysicsOverrides::default(),
+        )
+        .map_err(|e| RunError::Model {
+            file: exp.file.clone(),
+            message: e.to_string(),
+        })?;
+    }
+    Ok(())
 }
 
 /// The cells of an experiment, in grid order.
@@ -165,6 +221,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Set (by Ctrl-C) to stop handing out cells.
     pub cancel: Arc<AtomicBool>,
+    /// Start even if the estimate exceeds [`LONG_RUN_S`].
+    pub allow_long_run: bool,
 }
 
 impl RunOptions {
@@ -175,6 +233,7 @@ impl RunOptions {
             fresh: false,
             quiet: true,
             cancel: Arc::new(AtomicBool::new(false)),
+            allow_long_run: false,
         }
     }
 }
@@ -203,6 +262,11 @@ pub struct RunReport {
     /// Cells without a result (interrupted).
     pub missing: usize,
     pub interrupted: bool,
+    /// The first result that could not be stored (a full disk, a broken folder): the run
+    /// stopped handing out cells after it.
+    pub store_failure: Option<String>,
+    /// Why `summary.json`/`summary.csv` could not be written (e.g. a full disk), if so.
+    pub summary_error: Option<String>,
 }
 
 impl RunReport {
@@ -268,6 +332,26 @@ pub fn run(
     let models = ModelCache::for_experiment(exp);
     let hash = config_hash(exp, &models, computer);
     let plan = plan(exp, computer)?;
+    validate_models(exp)?;
+    if !opts.allow_long_run {
+        let jobs = opts.jobs.clamp(1, 512).min(plan.cells.len());
+        // At real time or faster, the estimate stays below the limit: no need to measure.
+        if lower_bound_s(&plan, jobs) > LONG_RUN_S {
+            let speed = measure_speed(exp, &models)?;
+            let wall_seconds = lower_bound_s(&plan, jobs) / speed;
+            if wall_seconds > LONG_RUN_S {
+                return Err(RunError::TooLong {
+                    file: exp.file.clone(),
+                    wall_seconds,
+                    sim_seconds: plan.sim_seconds(),
+                    cells: plan.cells.len(),
+                    jobs,
+                    speed,
+                    depth: exp.search.depth,
+                });
+            }
+        }
+    }
     let store = Store::open(
         &opts.out,
         &experiment_record(exp, &hash, computer),
@@ -430,12 +514,14 @@ pub fn run(
         finish(&store, &progress, worker, i, rec, cost(i), &problems_io)
     };
 
+    // Set when a result cannot be stored: computing more cells would only lose them too.
+    let halted = AtomicBool::new(false);
     let worker_loop = |worker: usize| {
         loop {
             let (i, prerequisite) = {
                 let mut s = shared.0.lock().unwrap();
                 loop {
-                    if opts.cancel.load(Ordering::Relaxed) {
+                    if opts.cancel.load(Ordering::Relaxed) || halted.load(Ordering::Relaxed) {
                         return;
                     }
                     if let Some(Ready(_, i)) = s.ready.pop() {
@@ -459,11 +545,15 @@ pub fn run(
             let outcome = run_cell(i, worker, prerequisite);
             let mut s = shared.0.lock().unwrap();
             s.running -= 1;
-            if let Outcome::Stored(rec) = outcome {
-                s.records[i] = Some(Arc::new(rec));
-                for &j in &dependents[i] {
-                    s.ready.push(Ready(plan.cells[j].priority, j));
+            match outcome {
+                Outcome::Stored(rec) => {
+                    s.records[i] = Some(Arc::new(rec));
+                    for &j in &dependents[i] {
+                        s.ready.push(Ready(plan.cells[j].priority, j));
+                    }
                 }
+                Outcome::Unstored => halted.store(true, Ordering::Relaxed),
+                Outcome::Cancelled => {}
             }
             drop(s);
             shared.1.notify_all();
@@ -501,31 +591,40 @@ pub fn run(
         .into_iter()
         .map(|r| r.map(|r| (*r).clone()))
         .collect();
-    store.write_summary(&plan.ids(), &records)?;
+    // A full disk must not hide the cells' outcomes: report it with them.
+    let summary_error = store
+        .write_summary(&plan.ids(), &records)
+        .err()
+        .map(|e| e.to_string());
     let unstored = problems_io.into_inner().unwrap();
     let mut problems = Vec::new();
     for (i, r) in records.iter().enumerate() {
         if let Some(r) = r
             && r.status != Status::Ok
         {
-            problems.push(Problem {
-                cell: r.cell.clone(),
-                status: r.status,
-                reason: r.reason.clone().unwrap_or_default(),
-                file: store.cell_path(&plan.cells[i].id),
-            });
+            problems.push((i, r.status, r.reason.clone().unwrap_or_default()));
         }
     }
-    for (i, reason) in &unstored {
-        problems.push(Problem {
-            cell: plan.cells[*i].id.clone(),
-            status: Status::Failed,
-            reason: reason.clone(),
-            file: store.cell_path(&plan.cells[*i].id),
-        });
-    }
+    let store_failure = unstored.first().map(|(_, reason)| reason.clone());
+    problems.extend(
+        unstored
+            .iter()
+            .map(|(i, r)| (*i, Status::Failed, r.clone())),
+    );
+    problems.sort_by_key(|p| p.0);
+    let problems: Vec<Problem> = problems
+        .into_iter()
+        .map(|(i, status, reason)| Problem {
+            cell: plan.cells[i].id.clone(),
+            status,
+            reason,
+            file: store.cell_path(&plan.cells[i].id),
+        })
+        .collect();
     let done = records.iter().filter(|r| r.is_some()).count();
-    let missing = n - done;
+    // Cells never finished (interrupted, or not started after a store failure); a cell whose
+    // result could not be stored counts as failed, not here.
+    let missing = n - done - unstored.len();
     Ok(RunReport {
         out: opts.out.clone(),
         config_hash: hash,
@@ -539,6 +638,8 @@ pub fn run(
         problems,
         missing,
         interrupted: missing > 0 && opts.cancel.load(Ordering::Relaxed),
+        store_failure,
+        summary_error,
     })
 }
 
@@ -591,6 +692,29 @@ pub struct CheckReport {
 /// Simulated seconds the speed measurement runs.
 const SPEED_PROBE_S: f64 = 1.0;
 
+/// Simulated seconds per wall-clock second on one thread, measured on the grid's first model.
+fn measure_speed(exp: &Experiment, models: &ModelCache) -> Result<f64, RunError> {
+    let setup = |e: &dyn std::fmt::Display| RunError::Setup(e.to_string());
+    let model = models
+        .get(exp.grid.heads[0], exp.grid.grounds[0])
+        .map_err(|e| setup(&e))?;
+    let mut robot = Robot::new(model, exp.servo).map_err(|e| setup(&e))?;
+    let t0 = Instant::now();
+    robot.advance(SPEED_PROBE_S).map_err(|e| setup(&e))?;
+    Ok(robot.time() / t0.elapsed().as_secs_f64().max(1e-9))
+}
+
+/// Simulated seconds of the longest worker with `jobs` workers, at best: cells cannot be split,
+/// so the costliest cell bounds the time from below.
+fn lower_bound_s(plan: &Plan, jobs: usize) -> f64 {
+    let longest = plan
+        .cells
+        .iter()
+        .map(|c| c.estimate.sim_seconds)
+        .fold(0.0, f64::max);
+    (plan.sim_seconds() / jobs.max(1) as f64).max(longest)
+}
+
 /// Validates everything a run needs without running cells: the plan, every model, and the
 /// simulation speed (measured on one model) for the time estimate.
 pub fn check(
@@ -603,32 +727,19 @@ pub fn check(
     let models = ModelCache::for_experiment(exp);
     let hash = config_hash(exp, &models, computer);
     let plan = plan(exp, computer)?;
-    let mut first = None;
+    validate_models(exp)?;
     let mut count = 0;
     for &h in &exp.grid.heads {
         for &g in &exp.grid.grounds {
-            let m = models
+            models
                 .get(h, g)
-                .map_err(|e| RunError::Setup(e.to_string()))?;
-            first.get_or_insert(m);
+                .map_err(|e| RunError::Setup(format!("model of head {h}, ground {g}: {e}")))?;
             count += 1;
         }
     }
-    let model = first.expect("the grid has at least one head and ground");
-    let mut robot = Robot::new(model, exp.servo).map_err(|e| RunError::Setup(e.to_string()))?;
-    let t0 = Instant::now();
-    robot
-        .advance(SPEED_PROBE_S)
-        .map_err(|e| RunError::Setup(e.to_string()))?;
-    let speed = robot.time() / t0.elapsed().as_secs_f64().max(1e-9);
+    let speed = measure_speed(exp, &models)?;
     let jobs = jobs.clamp(1, 512).min(plan.cells.len());
-    // Cells cannot be split, so the costliest cell bounds the time from below.
-    let longest = plan
-        .cells
-        .iter()
-        .map(|c| c.estimate.sim_seconds)
-        .fold(0.0, f64::max);
-    let wall_seconds = (plan.sim_seconds() / jobs as f64).max(longest) / speed;
+    let wall_seconds = lower_bound_s(&plan, jobs) / speed;
     let done = Store::count_complete(out, &hash, &plan.ids());
     Ok(CheckReport {
         cells: plan.cells.len(),

@@ -109,6 +109,58 @@ static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 /// Temporary files start with `.` and contain this, so leftovers are recognised and removed.
 const TEMP_MARK: &str = ".tmp-";
 
+/// Test hooks for the reliability tests (docs/reliability.md), read once from the environment:
+/// `RUNNER_FAULT_WRITE_LIMIT=N` lets this process write N bytes of result files in all and fails
+/// the write that goes past it like a full disk (after writing what fits); and
+/// `RUNNER_FAULT_WRITE_DELAY_MS=N` pauses N ms in the middle of every result file, so a test
+/// can kill the runner while a file is half written.
+struct Faults {
+    write_limit: Option<u64>,
+    write_delay: std::time::Duration,
+}
+
+fn faults() -> &'static Faults {
+    static FAULTS: std::sync::OnceLock<Faults> = std::sync::OnceLock::new();
+    FAULTS.get_or_init(|| {
+        let var = |name: &str| std::env::var(name).ok().and_then(|v| v.trim().parse().ok());
+        Faults {
+            write_limit: var("RUNNER_FAULT_WRITE_LIMIT"),
+            write_delay: std::time::Duration::from_millis(
+                var("RUNNER_FAULT_WRITE_DELAY_MS").unwrap_or(0),
+            ),
+        }
+    })
+}
+
+/// Bytes written through [`atomic_write`] so far (for `RUNNER_FAULT_WRITE_LIMIT`).
+static WRITTEN: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to `f`, honouring the test hooks.
+fn write_contents(f: &mut File, bytes: &[u8]) -> std::io::Result<()> {
+    let faults = faults();
+    let allowed = match faults.write_limit {
+        None => bytes.len(),
+        Some(limit) => {
+            let before = WRITTEN.fetch_add(bytes.len() as u64, Ordering::SeqCst);
+            limit.saturating_sub(before).min(bytes.len() as u64) as usize
+        }
+    };
+    let (first, rest) = bytes[..allowed].split_at(allowed / 2);
+    f.write_all(first)?;
+    if !faults.write_delay.is_zero() {
+        f.flush()?;
+        std::thread::sleep(faults.write_delay);
+    }
+    f.write_all(rest)?;
+    if allowed < bytes.len() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::StorageFull,
+            "No space left on device (RUNNER_FAULT_WRITE_LIMIT)",
+        ));
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to `path` atomically: temp file in the same folder, fsync, rename, fsync dir.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     let dir = path.parent().unwrap_or(Path::new("."));
@@ -117,7 +169,7 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     let tmp = dir.join(format!(".{name}{TEMP_MARK}{}-{n}", std::process::id()));
     let result = (|| {
         let mut f = File::create(&tmp)?;
-        f.write_all(bytes)?;
+        write_contents(&mut f, bytes)?;
         f.sync_all()?;
         drop(f);
         std::fs::rename(&tmp, path)
@@ -163,7 +215,17 @@ impl Store {
     /// refuses another configuration's results unless `fresh`, which discards them. Removes
     /// temporary files and unfinished logs an interrupted run left behind.
     pub fn open(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<Store, StoreError> {
-        std::fs::create_dir_all(out).map_err(io_err(out))?;
+        // Refuse before creating anything (not even the folder or its lock file); checked
+        // again under the lock below.
+        if out.is_dir() {
+            Store::check_folder(out, record, fresh)?;
+        }
+        std::fs::create_dir_all(out).map_err(|e| StoreError::Io {
+            path: out.to_owned(),
+            message: format!(
+                "cannot create the results folder: {e}; choose another with --out DIR"
+            ),
+        })?;
         let lock_path = out.join(".lock");
         let lock = File::options()
             .create(true)
@@ -177,6 +239,24 @@ impl Store {
                 lock: lock_path,
             });
         }
+        Store::check_folder(out, record, fresh)?;
+        let store = Store {
+            out: out.to_owned(),
+            experiment: record.experiment.clone(),
+            hash: record.config_hash.clone(),
+            _lock: lock,
+        };
+        store.clean(fresh)?;
+        let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
+        bytes.push(b'\n');
+        atomic_write(&out.join("experiment.json"), &bytes)?;
+        std::fs::create_dir_all(store.cells_dir()).map_err(io_err(&store.cells_dir()))?;
+        Ok(store)
+    }
+
+    /// Whether `out` may take this configuration's results: it holds the same configuration's
+    /// (or, with `fresh`, any configuration's) results, or nothing but runner files.
+    fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<(), StoreError> {
         let meta_path = out.join("experiment.json");
         match std::fs::read(&meta_path) {
             Ok(bytes) => {
@@ -208,18 +288,7 @@ impl Store {
             }
             Err(e) => return Err(io_err(&meta_path)(e)),
         }
-        let store = Store {
-            out: out.to_owned(),
-            experiment: record.experiment.clone(),
-            hash: record.config_hash.clone(),
-            _lock: lock,
-        };
-        store.clean(fresh)?;
-        let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
-        bytes.push(b'\n');
-        atomic_write(&meta_path, &bytes)?;
-        std::fs::create_dir_all(store.cells_dir()).map_err(io_err(&store.cells_dir()))?;
-        Ok(store)
+        Ok(())
     }
 
     /// Removes leftovers of interrupted runs; with `fresh`, every result too.
