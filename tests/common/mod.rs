@@ -93,3 +93,70 @@ pub fn assert_same_tree(a: &Path, b: &Path) {
         );
     }
 }
+
+/// The `runner` binary in `dir`, with the fake cell computer (`Some(spec)`) or the real one.
+pub fn runner(dir: &Path, args: &[&str], fake: Option<&str>) -> std::process::Command {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_runner"));
+    cmd.current_dir(dir)
+        .args(args)
+        .stdin(std::process::Stdio::null());
+    match fake {
+        Some(spec) => cmd.env("RUNNER_FAKE_CELLS", spec),
+        None => cmd.env_remove("RUNNER_FAKE_CELLS"),
+    };
+    cmd
+}
+
+/// Runs a command to the end: exit code (-1 for a signal), stdout, stderr.
+pub fn output(mut cmd: std::process::Command) -> (i32, String, String) {
+    let out = cmd.output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// Reads an MCAP file back completely: every chunk's CRC, every message, and the summary's
+/// message count equal to the messages read. Returns the message count.
+pub fn assert_mcap_complete(path: &Path) -> u64 {
+    let bytes = std::fs::read(path).unwrap();
+    let what = path.display();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap_or_else(|e| panic!("{what}: {e}"))
+        .unwrap_or_else(|| panic!("{what}: no summary section"));
+    let options = enumset::EnumSet::only(mcap::read::Options::ValidateChunkCrcs);
+    let mut n = 0;
+    for m in mcap::read::MessageStream::new_with_options(&bytes, options)
+        .unwrap_or_else(|e| panic!("{what}: {e}"))
+    {
+        m.unwrap_or_else(|e| panic!("{what}: message {n}: {e}"));
+        n += 1;
+    }
+    let stats = summary
+        .stats
+        .unwrap_or_else(|| panic!("{what}: no statistics"));
+    assert_eq!(stats.message_count, n, "{what}: messages read vs counted");
+    n
+}
+
+/// The stored cell records under `out/cells` (final names only), each checked to parse as a
+/// complete record: a file under its final name is never half written.
+pub fn complete_records(out: &Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(out.join("cells")) else {
+        return Vec::new();
+    };
+    let mut names = Vec::new();
+    for e in entries {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') || !name.ends_with(".json") {
+            continue;
+        }
+        let bytes = std::fs::read(out.join("cells").join(&name)).unwrap();
+        let record: Result<minidog::experiment::CellRecord, _> = serde_json::from_slice(&bytes);
+        assert!(record.is_ok(), "{name} is not a complete record");
+        names.push(name);
+    }
+    names.sort();
+    names
+}
