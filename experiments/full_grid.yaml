@@ -38,3 +38,6 @@ logging: solutions
 # knockdown: { force_n: [5, 25] }
 # servo: { speed_rad_s: 6.98 }
 # criteria: { run_s: 2.0 }
+# Another MJCF folder and physics overrides (all heads, or one), e.g.
+# mjcf: ../mjcf
+# physics: { timestep: 0.002, heads: { round: { timestep: 0.001 } } }

@@ -60,6 +60,12 @@ fn mjcf(from: &str, to: &str) -> Vec<(&'static str, String)> {
     ]
 }
 
+/// The repository's gait file.
+fn gait() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/gait.yaml"))
+        .unwrap()
+}
+
 fn cases() -> Vec<Case> {
     vec![
         // ---- YAML syntax ----
@@ -117,6 +123,22 @@ fn cases() -> Vec<Case> {
             "unknown key in physics",
             exp(15, "physics:\n  timestp: 0.001"),
             &["exp.yaml:16:3", "timestp", "timestep", "memory_bytes"],
+        ),
+        case(
+            "unknown key in one head's physics",
+            exp(
+                15,
+                "physics:\n  heads:\n    round: { timestep: 0.001, arena: 5 }",
+            ),
+            &["exp.yaml:17:", "arena", "memory_bytes"],
+        ),
+        case(
+            "unknown key in the gait file",
+            vec![
+                ("exp.yaml", with_line(15, "gait: gait.yaml")),
+                ("gait.yaml", format!("{}stride: 3\n", gait())),
+            ],
+            &["gait.yaml:", "stride", "expected one of"],
         ),
         case(
             "unknown key in a vocabulary",
@@ -244,6 +266,16 @@ fn cases() -> Vec<Case> {
             "slope too steep",
             exp(6, "  grounds: [flat, up75]"),
             &["exp.yaml:6:", "up75", "below 60"],
+        ),
+        case(
+            "negative slope",
+            exp(6, "  grounds: [flat, up-10]"),
+            &["exp.yaml:6:", "up-10", "valid grounds"],
+        ),
+        case(
+            "NaN seed",
+            exp(2, "seed: .nan"),
+            &["exp.yaml:2:7", "valid: a whole number"],
         ),
         case(
             "negative seed",

@@ -3,6 +3,22 @@
 //! Every error names the file, line and column, the offending value and what would be valid.
 //! Values are range-checked while they are deserialised (the newtypes below), so serde-saphyr
 //! attaches the location of the value itself; checks across values use [`Spanned`] locations.
+//!
+//! Besides the grid, search, learning and parameter overrides (README), two optional keys serve
+//! studies of the model itself and fault injection:
+//!
+//! ```yaml
+//! mjcf: my_mjcf            # a folder laid out like mjcf/ (minidog6m.xml, heads/*.xml),
+//!                          # relative to this file; default: the built-in models
+//! physics:                 # replaces the MJCF's values; heads override the common ones
+//!   timestep: 0.002        # s, positive and finite
+//!   memory_bytes: 4194304  # arena of each simulation (MuJoCo's <size memory>), 1024 to 2^36
+//!   heads:
+//!     round: { timestep: 0.5 }
+//! ```
+//!
+//! The folder's texts are part of the config hash (its path is not); `physics:` is part of the
+//! canonical form only when it changes something, so files without it keep their hash.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
