@@ -56,6 +56,10 @@ struct RunArgs {
     /// JOB_COMPLETION_INDEX with RUNNER_SHARD_COUNT, else the whole grid.
     #[arg(long, value_name = "I/N")]
     shard: Option<Shard>,
+    /// Start even if the estimated time exceeds two days (such runs are refused otherwise;
+    /// `runner check` prints the estimate).
+    #[arg(long)]
+    allow_long_run: bool,
 }
 
 #[derive(Subcommand)]
@@ -670,7 +674,7 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         );
         println!(
             "  time         about {} with {} jobs (simulation runs {:.0}x real time per thread here)",
-            human(r.wall_seconds),
+            grid::human_duration(r.wall_seconds),
             r.jobs,
             r.speed
         );
@@ -686,15 +690,6 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn human(seconds: f64) -> String {
-    let s = seconds.round() as u64;
-    match s {
-        0..60 => format!("{s} s"),
-        60..3600 => format!("{} min", (s + 30) / 60),
-        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
-    }
-}
-
 /// The command that resumes this run: the same, without --fresh.
 fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     let mut cmd = format!("runner {}", path.display());
@@ -706,6 +701,9 @@ fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     }
     if let Some(out) = &args.out {
         cmd += &format!(" --out {}", out.display());
+    }
+    if args.allow_long_run {
+        cmd += " --allow-long-run";
     }
     cmd
 }
@@ -743,6 +741,7 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         quiet: args.quiet,
         cancel,
         shard,
+        allow_long_run: args.allow_long_run,
     };
     let report = grid::run(&exp, computer.as_ref(), &opts)?;
     let diverged = report
@@ -778,14 +777,31 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             .max(4);
         println!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
         for p in &report.problems {
+            // One row per cell: a multi-line reason (MuJoCo's) is joined.
+            let reason: Vec<&str> = p
+                .reason
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
             println!(
                 "  {:<w$}  {:<8}  {}, {}",
                 p.cell.key(),
                 p.status.name(),
-                p.reason,
+                reason.join("; "),
                 p.file.display()
             );
         }
+    }
+    if let Some(e) = &report.store_failure {
+        eprintln!(
+            "error: {e}\nno new cells were started after that; make room (or fix the folder) and \
+             resume with: {}",
+            resume_command(path, args, report.shard)
+        );
+    }
+    if let Some(e) = &report.summary_error {
+        eprintln!("error: the summaries could not be written: {e}");
     }
     // A shard leaves the report to `runner merge` (the array's dependent job): shards that
     // finish at different times would otherwise race to write it.
@@ -807,7 +823,11 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         return Ok(ExitCode::from(130));
     }
     Ok(
-        if report.problems.is_empty() && report.missing == 0 && !report_failed {
+        if report.problems.is_empty()
+            && report.missing == 0
+            && report.summary_error.is_none()
+            && !report_failed
+        {
             ExitCode::SUCCESS
         } else {
             ExitCode::from(1)

@@ -131,6 +131,58 @@ fn process_token() -> &'static str {
     })
 }
 
+/// Test hooks for the reliability tests (docs/reliability.md), read once from the environment:
+/// `RUNNER_FAULT_WRITE_LIMIT=N` lets this process write N bytes of result files in all and fails
+/// the write that goes past it like a full disk (after writing what fits); and
+/// `RUNNER_FAULT_WRITE_DELAY_MS=N` pauses N ms in the middle of every result file, so a test
+/// can kill the runner while a file is half written.
+struct Faults {
+    write_limit: Option<u64>,
+    write_delay: std::time::Duration,
+}
+
+fn faults() -> &'static Faults {
+    static FAULTS: OnceLock<Faults> = OnceLock::new();
+    FAULTS.get_or_init(|| {
+        let var = |name: &str| std::env::var(name).ok().and_then(|v| v.trim().parse().ok());
+        Faults {
+            write_limit: var("RUNNER_FAULT_WRITE_LIMIT"),
+            write_delay: std::time::Duration::from_millis(
+                var("RUNNER_FAULT_WRITE_DELAY_MS").unwrap_or(0),
+            ),
+        }
+    })
+}
+
+/// Bytes written through [`atomic_write`] so far (for `RUNNER_FAULT_WRITE_LIMIT`).
+static WRITTEN: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to `f`, honouring the test hooks.
+fn write_contents(f: &mut File, bytes: &[u8]) -> std::io::Result<()> {
+    let faults = faults();
+    let allowed = match faults.write_limit {
+        None => bytes.len(),
+        Some(limit) => {
+            let before = WRITTEN.fetch_add(bytes.len() as u64, Ordering::SeqCst);
+            limit.saturating_sub(before).min(bytes.len() as u64) as usize
+        }
+    };
+    let (first, rest) = bytes[..allowed].split_at(allowed / 2);
+    f.write_all(first)?;
+    if !faults.write_delay.is_zero() {
+        f.flush()?;
+        std::thread::sleep(faults.write_delay);
+    }
+    f.write_all(rest)?;
+    if allowed < bytes.len() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::StorageFull,
+            "No space left on device (RUNNER_FAULT_WRITE_LIMIT)",
+        ));
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to `path` atomically: temp file in the same folder, fsync, rename, fsync dir.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     let dir = path.parent().unwrap_or(Path::new("."));
@@ -139,7 +191,7 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     let tmp = dir.join(format!(".{name}{TEMP_MARK}{}-{n}", process_token()));
     let result = (|| {
         let mut f = File::create(&tmp)?;
-        f.write_all(bytes)?;
+        write_contents(&mut f, bytes)?;
         f.sync_all()?;
         drop(f);
         std::fs::rename(&tmp, path)
@@ -216,13 +268,65 @@ fn held_elsewhere(file: &File) -> bool {
     }
 }
 
+/// Refuses another configuration's results (unless `fresh`) and folders that are not results.
+fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<(), StoreError> {
+    let meta_path = out.join("experiment.json");
+    let compare = |bytes: &[u8]| {
+        let stored = serde_json::from_slice::<ExperimentRecord>(bytes)
+            .map(|r| r.config_hash)
+            .unwrap_or_else(|_| "unreadable".into());
+        if stored != record.config_hash && !fresh {
+            return Err(StoreError::OtherConfig {
+                path: out.to_owned(),
+                stored,
+                current: record.config_hash.clone(),
+            });
+        }
+        Ok(())
+    };
+    match std::fs::read(&meta_path) {
+        Ok(bytes) => compare(&bytes),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let ours = |name: &str| {
+                matches!(name, "cells" | "logs")
+                    || name.starts_with(LOCK_PREFIX)
+                    || (name.starts_with('.') && name.contains(TEMP_MARK))
+            };
+            let foreign = std::fs::read_dir(out)
+                .map_err(io_err(out))?
+                .filter_map(Result::ok)
+                .any(|e| !ours(&e.file_name().to_string_lossy()));
+            if foreign {
+                return Err(StoreError::NotResults {
+                    path: out.to_owned(),
+                });
+            }
+            Ok(())
+        }
+        Err(e) => Err(io_err(&meta_path)(e)),
+    }
+}
+
+/// Creates the results folder, with a message that says what to do if it cannot be.
+fn create_results_dir(out: &Path) -> Result<(), StoreError> {
+    std::fs::create_dir_all(out).map_err(|e| StoreError::Io {
+        path: out.to_owned(),
+        message: format!("cannot create the results folder: {e}; choose another with --out DIR"),
+    })
+}
+
 impl Store {
     /// Opens (creating if needed) `out` for an experiment with config hash `record.config_hash`:
     /// refuses another configuration's results unless `fresh`, which discards them. Removes
     /// temporary files and unfinished logs an interrupted run left behind. Holds the folder
     /// exclusively: no other run or shard may use it meanwhile.
     pub fn open(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<Store, StoreError> {
-        std::fs::create_dir_all(out).map_err(io_err(out))?;
+        // Refuse before creating anything (not even the folder or its lock file); checked
+        // again under the lock below.
+        if out.is_dir() {
+            check_folder(out, record, fresh)?;
+        }
+        create_results_dir(out)?;
         let lock_path = out.join(LOCK_PREFIX);
         let lock = open_lock(&lock_path)?;
         if lock.try_lock().is_err() {
@@ -238,7 +342,7 @@ impl Store {
             shard: None,
             _locks: vec![lock],
         };
-        store.check_meta(record, fresh)?;
+        check_folder(out, record, fresh)?;
         store.clean(fresh, None)?;
         store.write_meta(record)?;
         Ok(store)
@@ -255,7 +359,10 @@ impl Store {
         shard: Shard,
         cells: &[CellId],
     ) -> Result<Store, StoreError> {
-        std::fs::create_dir_all(out).map_err(io_err(out))?;
+        if out.is_dir() {
+            check_folder(out, record, false)?;
+        }
+        create_results_dir(out)?;
         let busy = |lock: PathBuf, why: String| StoreError::Busy {
             path: out.to_owned(),
             lock,
@@ -309,7 +416,7 @@ impl Store {
         };
         {
             let _meta = store.lock_meta()?;
-            store.check_meta(record, false)?;
+            check_folder(out, record, false)?;
             store.clean_root_temps()?;
             store.write_meta(record)?;
         }
@@ -327,46 +434,6 @@ impl Store {
         let lock = open_lock(&path)?;
         lock.lock().map_err(io_err(&path))?;
         Ok(Some(lock))
-    }
-
-    /// Refuses another configuration's results (unless `fresh`) and folders that are not results.
-    fn check_meta(&self, record: &ExperimentRecord, fresh: bool) -> Result<(), StoreError> {
-        let out = &self.out;
-        let meta_path = out.join("experiment.json");
-        let compare = |bytes: &[u8]| {
-            let stored = serde_json::from_slice::<ExperimentRecord>(bytes)
-                .map(|r| r.config_hash)
-                .unwrap_or_else(|_| "unreadable".into());
-            if stored != record.config_hash && !fresh {
-                return Err(StoreError::OtherConfig {
-                    path: out.to_owned(),
-                    stored,
-                    current: record.config_hash.clone(),
-                });
-            }
-            Ok(())
-        };
-        match std::fs::read(&meta_path) {
-            Ok(bytes) => compare(&bytes),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                let ours = |name: &str| {
-                    matches!(name, "cells" | "logs")
-                        || name.starts_with(LOCK_PREFIX)
-                        || (name.starts_with('.') && name.contains(TEMP_MARK))
-                };
-                let foreign = std::fs::read_dir(out)
-                    .map_err(io_err(out))?
-                    .filter_map(Result::ok)
-                    .any(|e| !ours(&e.file_name().to_string_lossy()));
-                if foreign {
-                    return Err(StoreError::NotResults {
-                        path: out.to_owned(),
-                    });
-                }
-                Ok(())
-            }
-            Err(e) => Err(io_err(&meta_path)(e)),
-        }
     }
 
     fn write_meta(&self, record: &ExperimentRecord) -> Result<(), StoreError> {
