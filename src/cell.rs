@@ -180,7 +180,8 @@ fn robot_at(
 }
 
 /// Replays one sequence from `state` on `model` and judges it, adding its mj_step calls to
-/// `steps`: the one replay path of the sensitivity and robustness checks.
+/// `steps`: the one replay path of the sensitivity and robustness checks. A replay whose
+/// simulation diverges did not stand the robot up: it counts as a failure, not an error.
 fn replay_from(
     model: &Arc<RobotModel>,
     state: &InitialState,
@@ -193,14 +194,18 @@ fn replay_from(
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
     let mut robot = robot_at(model, settings.servo, state)?;
-    let ok = replay(
+    let ok = match replay(
         &mut robot,
         vocabulary.primitives(),
         &exec,
         sequence,
         &settings.criteria,
         gait,
-    )?;
+    ) {
+        Ok(ok) => ok,
+        Err(mujoco::Error::Diverged { .. }) => false,
+        Err(e) => return Err(e),
+    };
     *steps += robot.steps();
     Ok(ok)
 }

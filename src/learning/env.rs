@@ -17,7 +17,7 @@ use super::qlambda::{Environment, Transition};
 use super::rbf::Dimension;
 use crate::mujoco;
 use crate::robot::gait::GaitParams;
-use crate::robot::initial::InitialState;
+use crate::robot::initial::{Divergences, InitialState};
 use crate::robot::knockdown::{KnockdownParams, knock_down, trial_seed};
 use crate::robot::model::RobotModel;
 use crate::robot::servo::ServoParams;
@@ -166,9 +166,14 @@ impl StartBank {
         canonical: &BTreeMap<Posture, InitialState>,
     ) -> mujoco::Result<StartBank> {
         let mut states = Vec::new();
+        let mut divergences = Divergences::default();
         for trial in 0..trials {
             let mut robot = Robot::new(model.clone(), servo)?;
-            let outcome = knock_down(&mut robot, gait, knockdown, trial_seed(seed, trial))?;
+            // A diverged knockdown did not come to rest (as in `canonical_initial_states`).
+            let result = knock_down(&mut robot, gait, knockdown, trial_seed(seed, trial));
+            let Some(outcome) = divergences.note(result)? else {
+                continue;
+            };
             if outcome.settled && outcome.posture != Posture::Upright {
                 states.push(StartState {
                     trial,
@@ -177,6 +182,7 @@ impl StartBank {
                 });
             }
         }
+        divergences.unless_all()?;
         for (&posture, initial) in canonical {
             if initial.trial >= trials {
                 states.push(StartState {
