@@ -64,4 +64,52 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
             "{cell}"
         );
     }
+
+    // The report was written at the end of the run, and `runner report` rebuilds it exactly.
+    for file in ["table2.json", "table2.md", "report.md"] {
+        assert!(one.join(file).is_file(), "{file} missing");
+    }
+    let table: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("table2.json")).unwrap()).unwrap();
+    for key in ["columns", "ours", "paper", "values", "spearman", "kendall", "claims"] {
+        assert!(!table[key].is_null(), "table2.json: {key} missing");
+    }
+    assert_eq!(table["columns"].as_array().unwrap().len(), 11);
+    assert_eq!(table["claims"].as_array().unwrap().len(), 13);
+    let before = std::fs::read(one.join("table2.json")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+        .arg("report")
+        .arg(&one)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(one.join("table2.json")).unwrap(), before);
+
+    // The results themselves are held fixed: optimisations must not change them (regenerate
+    // tests/reference/smoke_results.json only for a documented change of method).
+    let mut results = serde_json::Map::new();
+    for cell in [
+        "V1_original_flat",
+        "V1_original_up22",
+        "V4_original_flat",
+        "V4_original_up22",
+    ] {
+        let text = std::fs::read_to_string(one.join(format!("cells/{cell}.json"))).unwrap();
+        let record: serde_json::Value = serde_json::from_str(&text).unwrap();
+        results.insert(cell.to_owned(), record["result"].clone());
+    }
+    let ours = serde_json::Value::Object(results);
+    let reference_path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/smoke_results.json");
+    if std::env::var_os("MINIDOG_BLESS").is_some() {
+        let mut text = serde_json::to_string_pretty(&ours).unwrap();
+        text.push('\n');
+        std::fs::write(&reference_path, text).unwrap();
+    }
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&reference_path).unwrap()).unwrap();
+    assert!(
+        ours == reference,
+        "the smoke grid's results differ from tests/reference/smoke_results.json"
+    );
 }
