@@ -71,7 +71,9 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     }
     let table: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("table2.json")).unwrap()).unwrap();
-    for key in ["columns", "ours", "paper", "values", "spearman", "kendall", "claims"] {
+    for key in [
+        "columns", "ours", "paper", "values", "spearman", "kendall", "claims",
+    ] {
         assert!(!table[key].is_null(), "table2.json: {key} missing");
     }
     assert_eq!(table["columns"].as_array().unwrap().len(), 11);
@@ -84,6 +86,23 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read(one.join("table2.json")).unwrap(), before);
+
+    // The flat cells' logs hold the solutions and a sample of the learner's greedy episodes.
+    let bytes = std::fs::read(one.join("logs/V1_original_flat.mcap")).unwrap();
+    let labels: Vec<String> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .filter(|m| m.channel.topic == "/sequence")
+        .map(|m| String::from_utf8_lossy(&m.data).into_owned())
+        .collect();
+    let learning = labels
+        .iter()
+        .filter(|l| l.contains("learning seed 0"))
+        .count();
+    assert!(
+        learning >= 4,
+        "{learning} learning episodes logged: {labels:?}"
+    );
 
     // The results themselves are held fixed: optimisations must not change them (regenerate
     // tests/reference/smoke_results.json only for a documented change of method).

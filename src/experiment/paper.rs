@@ -11,7 +11,7 @@ use super::{
     CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, Experiment, LogKind,
 };
 use crate::cell::{self, CellDocument, CellSettings};
-use crate::experiment::log::FrameScalars;
+use crate::experiment::log::{CellLog, FrameScalars};
 use crate::learning::{self, LearningParams, LearningResult, LearningTask, StartBank};
 use crate::primitives::{NamedPrimitive, Vocabularies, Vocabulary, execute, execute_observed};
 use crate::robot::initial::InitialState;
@@ -202,36 +202,25 @@ impl PaperCells {
                 continue;
             };
             for sequence in &result.solutions {
-                let mut robot = Robot::new(model.clone(), self.settings.servo)?;
-                robot.restore(&state.state)?;
-                log.begin_sequence(id, &format!("{posture}: {}", sequence.join(" → ")))?;
-                let mut failure = None;
-                for name in sequence {
-                    let index = vocabulary
-                        .primitives()
-                        .iter()
-                        .position(|p| &p.name == name)
-                        .expect("own solution");
-                    let scalars = FrameScalars {
-                        primitive: Some(index),
-                        episode: None,
-                        reward: 0.0,
-                    };
-                    execute_observed(
-                        &mut robot,
-                        &vocabulary.primitives()[index].motors,
-                        self.settings.hold_s,
-                        |r| {
-                            if failure.is_none() {
-                                failure = log.frame(r, &scalars).err();
-                            }
-                        },
-                    )?;
-                }
-                if let Some(e) = failure {
-                    return Err(e.into());
-                }
-                log.end_sequence();
+                let actions: Vec<usize> = sequence
+                    .iter()
+                    .map(|name| {
+                        vocabulary
+                            .primitives()
+                            .iter()
+                            .position(|p| &p.name == name)
+                            .expect("own solution")
+                    })
+                    .collect();
+                let label = format!("{posture}: {}", sequence.join(" → "));
+                let scalars = |_, index| FrameScalars {
+                    primitive: Some(index),
+                    episode: None,
+                    reward: 0.0,
+                };
+                self.replay_logged(
+                    &mut log, id, &label, vocabulary, model, state, &actions, scalars,
+                )?;
                 id += 1;
             }
         }
@@ -272,18 +261,12 @@ impl PaperCells {
                 let Some(state) = states.get(&greedy.posture) else {
                     continue;
                 };
-                let mut robot = Robot::new(model.clone(), self.settings.servo)?;
-                robot.restore(&state.state)?;
-                log.begin_sequence(
-                    id,
-                    &format!(
-                        "learning seed 0, greedy after {} episodes, from {}: {:?}",
-                        evaluation.after_episodes, greedy.posture, greedy.ending
-                    ),
-                )?;
+                let label = format!(
+                    "learning seed 0, greedy after {} episodes, from {}: {:?}",
+                    evaluation.after_episodes, greedy.posture, greedy.ending
+                );
                 let last = greedy.actions.len().saturating_sub(1);
-                let mut failure = None;
-                for (step, &index) in greedy.actions.iter().enumerate() {
+                let scalars = |step: usize, index| {
                     let reward = if step < last {
                         rewards.otherwise
                     } else {
@@ -293,29 +276,57 @@ impl PaperCells {
                             _ => rewards.failure,
                         }
                     };
-                    let scalars = FrameScalars {
+                    FrameScalars {
                         primitive: Some(index),
                         episode: Some(evaluation.after_episodes as u64),
                         reward,
-                    };
-                    execute_observed(
-                        &mut robot,
-                        &vocabulary.primitives()[index].motors,
-                        self.settings.hold_s,
-                        |r| {
-                            if failure.is_none() {
-                                failure = log.frame(r, &scalars).err();
-                            }
-                        },
-                    )?;
-                }
-                if let Some(e) = failure {
-                    return Err(e.into());
-                }
-                log.end_sequence();
+                    }
+                };
+                let actions = &greedy.actions;
+                self.replay_logged(
+                    &mut log, id, &label, vocabulary, model, state, actions, scalars,
+                )?;
                 id += 1;
             }
         }
+        Ok(())
+    }
+
+    /// Executes `actions` from `state` through the one primitive path, logging every control
+    /// tick as sequence `id`; `scalars(step, action)` gives the plotted numbers of each step.
+    #[allow(clippy::too_many_arguments)]
+    fn replay_logged(
+        &self,
+        log: &mut CellLog,
+        id: u64,
+        label: &str,
+        vocabulary: &Vocabulary,
+        model: &Arc<RobotModel>,
+        state: &InitialState,
+        actions: &[usize],
+        scalars: impl Fn(usize, usize) -> FrameScalars,
+    ) -> Result<(), CellError> {
+        let mut robot = Robot::new(model.clone(), self.settings.servo)?;
+        robot.restore(&state.state)?;
+        log.begin_sequence(id, label)?;
+        let mut failure = None;
+        for (step, &index) in actions.iter().enumerate() {
+            let frame = scalars(step, index);
+            execute_observed(
+                &mut robot,
+                &vocabulary.primitives()[index].motors,
+                self.settings.hold_s,
+                |r| {
+                    if failure.is_none() {
+                        failure = log.frame(r, &frame).err();
+                    }
+                },
+            )?;
+        }
+        if let Some(e) = failure {
+            return Err(e.into());
+        }
+        log.end_sequence();
         Ok(())
     }
 }

@@ -121,16 +121,16 @@ pub fn write_all(
             write_plot(dir, &curves, &mut written)?;
         }
     }
-    let bdi = BdiBars::new(results, doc);
-    if !bdi.bars.is_empty() {
+    let bdi = bdi_bars(results, doc);
+    if !bdi.is_empty() {
         write_plot(dir, &bdi, &mut written)?;
     }
     let heat = RobustnessHeat::new(results);
     if !heat.rows.is_empty() && !heat.grounds.is_empty() {
         write_plot(dir, &heat, &mut written)?;
     }
-    let knock = KnockdownBars::new(results);
-    if !knock.heads.is_empty() {
+    let knock = knockdown_bars(results);
+    if !knock.is_empty() {
         write_plot(dir, &knock, &mut written)?;
     }
     Ok(written)
@@ -220,48 +220,95 @@ impl Plot for LearningCurves {
     }
 }
 
-/// BDI per vocabulary, one bar per head.
-struct BdiBars {
-    vocabularies: Vec<String>,
-    heads: Vec<Head>,
-    /// (vocabulary index, head index, BDI).
-    bars: Vec<(usize, usize, f64)>,
+/// Bars in groups: one group per x label, one bar per series in each group.
+struct GroupedBars {
+    name: &'static str,
+    caption: &'static str,
+    y_desc: &'static str,
+    groups: Vec<String>,
+    /// (series label, one value per group; `None`: no bar).
+    series: Vec<(String, Vec<Option<f64>>)>,
 }
 
-impl BdiBars {
-    fn new(results: &GridResults, doc: &ReportDocument) -> BdiBars {
-        let mut bars = Vec::new();
-        for (i, v) in results.vocabularies.iter().enumerate() {
-            for (j, &h) in results.heads.iter().enumerate() {
-                if let Some(b) = doc
-                    .table
-                    .values
-                    .get(v)
-                    .and_then(|r| r.bdi.get(head_letter(h)))
-                {
-                    bars.push((i, j, *b));
-                }
-            }
-        }
-        BdiBars {
-            vocabularies: results.vocabularies.clone(),
-            heads: results.heads.clone(),
-            bars,
-        }
+impl GroupedBars {
+    fn is_empty(&self) -> bool {
+        self.series
+            .iter()
+            .all(|(_, v)| v.iter().all(Option::is_none))
     }
 }
 
-impl Plot for BdiBars {
+/// BDI per vocabulary, one bar per head.
+fn bdi_bars(results: &GridResults, doc: &ReportDocument) -> GroupedBars {
+    let series = results
+        .heads
+        .iter()
+        .map(|&h| {
+            let values = results
+                .vocabularies
+                .iter()
+                .map(|v| {
+                    doc.table
+                        .values
+                        .get(v)
+                        .and_then(|r| r.bdi.get(head_letter(h)).copied())
+                })
+                .collect();
+            (h.to_string(), values)
+        })
+        .collect();
+    GroupedBars {
+        name: "bdi",
+        caption: "BDI per vocabulary and head (flat ground)",
+        y_desc: "BDI",
+        groups: results.vocabularies.clone(),
+        series,
+    }
+}
+
+/// Toppled resting classes of the knockdowns in each head's start bank (flat ground).
+fn knockdown_bars(results: &GridResults) -> GroupedBars {
+    let series = results
+        .heads
+        .iter()
+        .filter_map(|&h| {
+            let l = results
+                .vocabularies
+                .iter()
+                .find_map(|v| results.flat_cell(v, h).and_then(|c| c.learning.as_ref()))?;
+            let counts = Posture::FALLEN
+                .iter()
+                .map(|p| Some(l.bank.get(p).copied().unwrap_or(0) as f64))
+                .collect();
+            Some((h.to_string(), counts))
+        })
+        .collect();
+    GroupedBars {
+        name: "knockdown_classes",
+        caption: "Knockdown outcomes per head: toppled resting classes of the start bank's \
+                  knockdowns (flat)",
+        y_desc: "knockdowns",
+        groups: Posture::FALLEN.iter().map(|p| p.to_string()).collect(),
+        series,
+    }
+}
+
+impl Plot for GroupedBars {
     fn name(&self) -> String {
-        "bdi".into()
+        self.name.into()
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
         t!(root.fill(&WHITE));
-        let top = self.bars.iter().map(|b| b.2).fold(1.0, f64::max) * 1.1;
-        let n = self.vocabularies.len() as f64;
-        let vocabularies = self.vocabularies.clone();
+        let top = self
+            .series
+            .iter()
+            .flat_map(|(_, v)| v.iter().flatten())
+            .fold(1.0, |a: f64, b| a.max(*b))
+            * 1.15;
+        let n = self.groups.len() as f64;
         let mut chart = t!(ChartBuilder::on(root)
-            .caption("BDI per vocabulary and head (flat ground)", (FONT, 18))
+            .caption(self.caption, (FONT, 16))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(55)
@@ -270,32 +317,28 @@ impl Plot for BdiBars {
             .configure_mesh()
             .disable_x_mesh()
             .x_labels(0)
-            .y_desc("BDI")
+            .y_desc(self.y_desc)
             .label_style((FONT, 13))
             .draw());
-        let width = 0.8 / self.heads.len().max(1) as f64;
-        for (j, h) in self.heads.iter().enumerate() {
+        let width = 0.8 / self.series.len().max(1) as f64;
+        for (j, (label, values)) in self.series.iter().enumerate() {
             let c = colour(j);
-            t!(
-                chart.draw_series(self.bars.iter().filter(|b| b.1 == j).map(|&(i, _, v)| {
-                    let x0 = i as f64 + 0.1 + j as f64 * width;
-                    Rectangle::new([(x0, 0.0), (x0 + width * 0.95, v)], c.filled())
-                }))
-            )
-            .label(h.to_string())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
+            let bars = values.iter().enumerate().filter_map(|(i, v)| {
+                let x0 = i as f64 + 0.1 + j as f64 * width;
+                v.map(|v| Rectangle::new([(x0, 0.0), (x0 + width * 0.95, v)], c.filled()))
+            });
+            t!(chart.draw_series(bars))
+                .label(label.clone())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
         }
-        for (i, v) in vocabularies.iter().enumerate() {
+        for (i, g) in self.groups.iter().enumerate() {
             t!(chart.draw_series(std::iter::once(Text::new(
-                v.clone(),
-                (i as f64 + 0.42, -top * 0.02),
+                g.clone(),
+                (i as f64 + 0.5, -top * 0.02),
                 (FONT, 14)
                     .into_font()
                     .color(&BLACK)
-                    .pos(plotters::style::text_anchor::Pos::new(
-                        plotters::style::text_anchor::HPos::Center,
-                        plotters::style::text_anchor::VPos::Top,
-                    )),
+                    .pos(Pos::new(HPos::Center, VPos::Top)),
             ))));
         }
         t!(chart
@@ -412,97 +455,6 @@ impl Plot for RobustnessHeat {
                 centre(HPos::Center),
             ))));
         }
-        Ok(())
-    }
-}
-
-/// Toppled resting classes of the knockdowns in each head's start bank (flat ground).
-struct KnockdownBars {
-    heads: Vec<(Head, Vec<(Posture, usize)>)>,
-}
-
-impl KnockdownBars {
-    fn new(results: &GridResults) -> KnockdownBars {
-        let heads = results
-            .heads
-            .iter()
-            .filter_map(|&h| {
-                let l = results
-                    .vocabularies
-                    .iter()
-                    .find_map(|v| results.flat_cell(v, h).and_then(|c| c.learning.as_ref()))?;
-                let counts = Posture::FALLEN
-                    .iter()
-                    .map(|p| (*p, l.bank.get(p).copied().unwrap_or(0)))
-                    .collect();
-                Some((h, counts))
-            })
-            .collect();
-        KnockdownBars { heads }
-    }
-}
-
-impl Plot for KnockdownBars {
-    fn name(&self) -> String {
-        "knockdown_classes".into()
-    }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        use plotters::style::text_anchor::{HPos, Pos, VPos};
-        t!(root.fill(&WHITE));
-        let top = self
-            .heads
-            .iter()
-            .flat_map(|(_, c)| c.iter().map(|x| x.1))
-            .max()
-            .unwrap_or(1) as f64
-            * 1.15;
-        let classes = Posture::FALLEN.len() as f64;
-        let mut chart = t!(ChartBuilder::on(root)
-            .caption(
-                "Knockdown outcomes per head: toppled resting classes of the start bank's \
-                 knockdowns (flat)",
-                (FONT, 16),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..classes, 0.0..top));
-        t!(chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_labels(0)
-            .y_desc("knockdowns")
-            .label_style((FONT, 13))
-            .draw());
-        let width = 0.8 / self.heads.len().max(1) as f64;
-        for (j, (h, counts)) in self.heads.iter().enumerate() {
-            let c = colour(j);
-            t!(
-                chart.draw_series(counts.iter().enumerate().map(|(i, (_, n))| {
-                    let x0 = i as f64 + 0.1 + j as f64 * width;
-                    Rectangle::new([(x0, 0.0), (x0 + width * 0.95, *n as f64)], c.filled())
-                }))
-            )
-            .label(h.to_string())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
-        }
-        for (i, p) in Posture::FALLEN.iter().enumerate() {
-            t!(chart.draw_series(std::iter::once(Text::new(
-                p.to_string(),
-                (i as f64 + 0.5, -top * 0.02),
-                (FONT, 14)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Center, VPos::Top)),
-            ))));
-        }
-        t!(chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw());
         Ok(())
     }
 }
