@@ -5,7 +5,8 @@
 //! * Co and Flx rank exactly as the paper's columns;
 //! * every rank and every value behind it equals the committed reference in results/ci_grid/
 //!   (determinism across machines and runs);
-//! and prints Spearman's ρ per column without asserting it.
+//!
+//! It prints Spearman's ρ per column without asserting it.
 
 use std::path::Path;
 
