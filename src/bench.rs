@@ -114,12 +114,17 @@ pub struct SearchBench {
     pub head: Head,
     pub depth: usize,
     pub tree_steps: u64,
+    /// Naive replay of every sequence from the initial state (the search as defined).
     pub naive_steps: u64,
     /// tree / naive mj_step calls (target ≤ 0.4).
     pub step_ratio: f64,
     /// tree / naive wall time.
     pub wall_ratio: f64,
-    /// Same solutions, in the same order, from every initial position.
+    /// Naive replay that, like the tree, skips extensions of solutions.
+    pub pruned_naive_steps: u64,
+    /// tree / pruned naive mj_step calls: what the snapshots alone save.
+    pub pruned_step_ratio: f64,
+    /// Same solutions, in the same order, from every initial position (all three).
     pub identical: bool,
 }
 
@@ -131,7 +136,7 @@ pub fn search(
 ) -> Result<SearchBench, Box<dyn std::error::Error>> {
     use crate::cell::{self, CellSettings};
     use crate::primitives::{NamedPrimitive, Vocabularies, execute};
-    use crate::search::{SearchSpec, naive_search, tree_search};
+    use crate::search::{Naive, SearchSpec, naive_search, tree_search};
 
     let vocabularies = Vocabularies::builtin();
     let vocab = vocabularies
@@ -156,6 +161,7 @@ pub fn search(
     };
     let (mut tree_steps, mut naive_steps, mut tree_s, mut naive_s, mut identical) =
         (0, 0, 0.0, 0.0, true);
+    let mut pruned_steps = 0;
     for state in initial.values() {
         let mut robot = Robot::new(model.clone(), settings.servo)?;
         robot.restore(&state.state)?;
@@ -164,11 +170,14 @@ pub fn search(
         tree_s += start.elapsed().as_secs_f64();
         robot.restore(&state.state)?;
         let start = Instant::now();
-        let naive = naive_search(&mut robot, &spec)?;
+        let naive = naive_search(&mut robot, &spec, Naive::Every)?;
         naive_s += start.elapsed().as_secs_f64();
+        robot.restore(&state.state)?;
+        let pruned = naive_search(&mut robot, &spec, Naive::SkipSolved)?;
         tree_steps += tree.steps;
         naive_steps += naive.steps;
-        identical &= tree.solutions == naive.solutions;
+        pruned_steps += pruned.steps;
+        identical &= tree.solutions == naive.solutions && tree.solutions == pruned.solutions;
     }
     Ok(SearchBench {
         vocabulary: vocabulary.to_owned(),
@@ -178,6 +187,8 @@ pub fn search(
         naive_steps,
         step_ratio: tree_steps as f64 / naive_steps.max(1) as f64,
         wall_ratio: tree_s / naive_s.max(f64::MIN_POSITIVE),
+        pruned_naive_steps: pruned_steps,
+        pruned_step_ratio: tree_steps as f64 / pruned_steps.max(1) as f64,
         identical,
     })
 }

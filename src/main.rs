@@ -585,6 +585,11 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
                     b.tree_steps, b.naive_steps, b.step_ratio
                 );
                 println!("  wall time ratio {:.3}", b.wall_ratio);
+                println!(
+                    "  against a naive replay that also skips extensions of solutions: {} \
+                     steps, ratio {:.3}",
+                    b.pruned_naive_steps, b.pruned_step_ratio
+                );
                 println!("  identical solutions {}", b.identical);
             }
         }

@@ -115,11 +115,22 @@ where
     Ok(())
 }
 
-/// The reference: replays every sequence up to `depth` from the initial state and keeps those
-/// that are solutions and have no solution as a proper prefix.
+/// How much the naive reference replays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Naive {
+    /// Every sequence up to `depth`, as the search is defined (the benchmark's baseline).
+    Every,
+    /// Every sequence except extensions of a solution already found: the tree search's own
+    /// pruning granted to the baseline too (the stricter comparison).
+    SkipSolved,
+}
+
+/// The reference: replays sequences up to `depth` from the initial state, each from the start,
+/// and keeps those that are solutions and have no solution as a proper prefix.
 pub fn naive_search<A, E>(
     robot: &mut Robot,
     spec: &SearchSpec<'_, A, E>,
+    mode: Naive,
 ) -> mujoco::Result<SearchOutcome>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
@@ -141,7 +152,8 @@ where
                 .rev()
                 .map(|k| (code / n.pow(k as u32)) % n)
                 .collect();
-            if solved.iter().any(|s| sequence.starts_with(s)) {
+            let extends_solution = solved.iter().any(|s| sequence.starts_with(s));
+            if extends_solution && mode == Naive::SkipSolved {
                 continue;
             }
             robot.restore(&initial)?;
@@ -152,7 +164,7 @@ where
             if spec.record_end_states {
                 out.end_states.push((sequence.clone(), qpos_bits(robot)));
             }
-            if is_solution(robot, &spec.criteria, spec.gait)? {
+            if is_solution(robot, &spec.criteria, spec.gait)? && !extends_solution {
                 solved.push(sequence);
             }
         }

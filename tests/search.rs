@@ -11,7 +11,7 @@ use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
 use minidog::robot::servo::ServoParams;
 use minidog::robot::stand::StandCriteria;
 use minidog::robot::{Ground, Head, MOTORS, Robot};
-use minidog::search::{SearchSpec, naive_search, tree_search};
+use minidog::search::{Naive, SearchSpec, naive_search, tree_search};
 
 /// Postures as levels (−1, 0, +1) of FL, FR, HL, HR, bend, twist.
 const POSTURES: [[i8; 6]; 4] = [
@@ -57,9 +57,16 @@ fn tree_search_equals_naive_replay() {
         robot.restore(&start.state).unwrap();
         let tree = tree_search(&mut robot, &spec).unwrap();
         robot.restore(&start.state).unwrap();
-        let naive = naive_search(&mut robot, &spec).unwrap();
+        let pruned = naive_search(&mut robot, &spec, Naive::SkipSolved).unwrap();
+        robot.restore(&start.state).unwrap();
+        let naive = naive_search(&mut robot, &spec, Naive::Every).unwrap();
         assert_eq!(tree.solutions, naive.solutions, "{posture}");
-        assert_eq!(tree.tried, naive.tried, "{posture}");
+        assert_eq!(tree.solutions, pruned.solutions, "{posture}");
+        // The tree tries what the pruned replay tries; the literal replay tries everything.
+        assert_eq!(tree.tried, pruned.tried, "{posture}");
+        let n = POSTURES.len() as u64;
+        assert_eq!(naive.tried, n + n * n + n * n * n, "{posture}");
+        assert!(tree.steps < pruned.steps && pruned.steps <= naive.steps);
         assert!(
             tree.steps < naive.steps,
             "{posture}: tree {} steps, naive {}",
