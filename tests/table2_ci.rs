@@ -1,6 +1,6 @@
 //! The Table 2 reproduction in CI (issue [Table2]): runs experiments/ci_grid.yaml — the largest
-//! grid that fits the CI budget (all six vocabularies and three heads at depth 3, on flat and
-//! up22, 2 learning seeds × 60 episodes; the paper's full grid is results/full_grid, about
+//! grid that fits the CI budget (all six vocabularies at depth 3 with the original head, on flat
+//! and up22, 2 learning seeds × 60 episodes; the paper's full grid is results/full_grid, about
 //! 20 minutes on 2 cores) — builds its report, and checks that
 //! * Co and Flx rank exactly as the paper's columns;
 //! * every rank and every value behind it equals the committed reference in results/ci_grid/
