@@ -292,7 +292,6 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
     use crate::experiment::paper::PaperCells;
 
     let exp = Experiment::load(experiment)?;
-    let computer = PaperCells::new(&exp)?;
     let model = Arc::new(RobotModel::load(
         &MjcfSource::builtin(),
         Head::Original,
@@ -313,6 +312,8 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
             for (k, jobs) in [1, 2].into_iter().enumerate() {
                 let mut opts = RunOptions::new(&dirs[k], jobs);
                 opts.fresh = true;
+                // A fresh computer per run: it caches initial states and start banks.
+                let computer = PaperCells::new(&exp)?;
                 let start = Instant::now();
                 let report = grid_run::run(&exp, &computer, &opts)?;
                 wall[k] = start.elapsed().as_secs_f64();
