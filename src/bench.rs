@@ -28,15 +28,20 @@ pub struct StepBench {
     pub identical_trajectories: bool,
 }
 
-/// Measures on the original head, flat ground, running the gait: `blocks` alternating rounds of
-/// `ticks` control ticks each.
-pub fn step(blocks: u32, ticks: u64) -> Result<StepBench, Box<dyn std::error::Error>> {
-    let model = Arc::new(RobotModel::load(
+/// The benchmarks' model: the original head on flat ground, default physics.
+fn original_on_flat() -> Result<Arc<RobotModel>, crate::robot::model::ModelError> {
+    Ok(Arc::new(RobotModel::load(
         &MjcfSource::builtin(),
         Head::Original,
         Ground::FLAT,
         PhysicsOverrides::default(),
-    )?);
+    )?))
+}
+
+/// Measures on the original head, flat ground, running the gait: `blocks` alternating rounds of
+/// `ticks` control ticks each.
+pub fn step(blocks: u32, ticks: u64) -> Result<StepBench, Box<dyn std::error::Error>> {
+    let model = original_on_flat()?;
     let gait = GaitParams::builtin();
     let servo = ServoParams::default();
 
@@ -292,12 +297,7 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
     use crate::experiment::paper::PaperCells;
 
     let exp = Experiment::load(experiment)?;
-    let model = Arc::new(RobotModel::load(
-        &MjcfSource::builtin(),
-        Head::Original,
-        Ground::FLAT,
-        PhysicsOverrides::default(),
-    )?);
+    let model = original_on_flat()?;
     let steps = 150_000;
     let base = std::env::temp_dir().join(format!("minidog-bench-grid-{}", std::process::id()));
     let dirs = [base.join("jobs1"), base.join("jobs2")];
