@@ -216,8 +216,8 @@ pub fn learn(
     cache_episodes: usize,
 ) -> Result<LearnReport, Box<dyn std::error::Error>> {
     use crate::cell::{self, CellSettings};
-    use crate::learning::{self, LearningParams, LearningTask};
-    use crate::primitives::{NamedPrimitive, Vocabularies, execute};
+    use crate::learning::{self, LearningParams};
+    use crate::primitives::Vocabularies;
 
     let vocabularies = Vocabularies::builtin();
     let vocab = vocabularies
@@ -228,17 +228,7 @@ pub fn learn(
     let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
     let initial = cell::initial_states(&model, &gait, &settings, 1)?;
     let bank = cell::start_bank(&model, &gait, &settings, 1, &initial)?;
-    let hold = settings.hold_s;
-    let task = LearningTask {
-        model: &model,
-        servo: settings.servo,
-        gait: &gait,
-        criteria: settings.criteria,
-        actions: vocab.primitives(),
-        execute: |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
-        bank: &bank,
-        evaluation: &initial,
-    };
+    let task = cell::learning_task(vocab, &model, &gait, &settings, &bank, &initial);
     let params = LearningParams {
         parallel: false,
         ..LearningParams::default()

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use crate::diversity::{self, SolutionSet, Weights};
-use crate::learning::StartBank;
+use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
 use crate::primitives::{NamedPrimitive, Vocabulary, execute, indices};
 use crate::robot::gait::GaitParams;
@@ -435,4 +435,31 @@ pub fn start_bank(
         BANK_TRIALS,
         initial,
     )
+}
+
+/// The learning task of a vocabulary on a (head, ground): its primitives executed through the
+/// one primitive path with the cell's hold time, trained from `bank`, evaluated from `initial`.
+pub fn learning_task<'a>(
+    vocabulary: &'a Vocabulary,
+    model: &'a Arc<RobotModel>,
+    gait: &'a GaitParams,
+    settings: &CellSettings,
+    bank: &'a StartBank,
+    initial: &'a BTreeMap<Posture, InitialState>,
+) -> LearningTask<
+    'a,
+    NamedPrimitive,
+    impl Fn(&mut Robot, &NamedPrimitive) -> mujoco::Result<()> + Sync + 'a,
+> {
+    let hold = settings.hold_s;
+    LearningTask {
+        model,
+        servo: settings.servo,
+        gait,
+        criteria: settings.criteria,
+        actions: vocabulary.primitives(),
+        execute: move |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
+        bank,
+        evaluation: initial,
+    }
 }

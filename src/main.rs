@@ -433,8 +433,7 @@ fn run_search(args: &SearchArgs) -> Result<(), AnyError> {
 }
 
 fn run_learn(args: &LearnArgs) -> Result<(), AnyError> {
-    use minidog::learning::{self, LearningParams, LearningTask};
-    use minidog::primitives::{NamedPrimitive, execute};
+    use minidog::learning::{self, LearningParams};
     let vocabularies = Vocabularies::builtin();
     let vocabulary = find_vocabulary(&vocabularies, &args.vocabulary)?;
     let settings = CellSettings::default();
@@ -447,17 +446,7 @@ fn run_learn(args: &LearnArgs) -> Result<(), AnyError> {
     )?;
     let initial = cell::initial_states(&model, &gait, &settings, args.seed)?;
     let bank = cell::start_bank(&model, &gait, &settings, args.seed, &initial)?;
-    let hold = settings.hold_s;
-    let task = LearningTask {
-        model: &model,
-        servo: settings.servo,
-        gait: &gait,
-        criteria: settings.criteria,
-        actions: vocabulary.primitives(),
-        execute: |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
-        bank: &bank,
-        evaluation: &initial,
-    };
+    let task = cell::learning_task(vocabulary, &model, &gait, &settings, &bank, &initial);
     let params = LearningParams {
         seeds: args.seeds as usize,
         episodes: args.episodes as usize,

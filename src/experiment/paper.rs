@@ -12,8 +12,8 @@ use super::{
 };
 use crate::cell::{self, CellDocument, CellSettings};
 use crate::experiment::log::{CellLog, FrameScalars};
-use crate::learning::{self, LearningParams, LearningResult, LearningTask, StartBank};
-use crate::primitives::{NamedPrimitive, Vocabularies, Vocabulary, execute, execute_observed};
+use crate::learning::{self, LearningParams, LearningResult, StartBank};
+use crate::primitives::{Vocabularies, Vocabulary, execute_observed};
 use crate::robot::initial::InitialState;
 use crate::robot::model::{PhysicsOverrides, RobotModel};
 use crate::robot::{Head, Posture, Robot};
@@ -158,17 +158,7 @@ impl PaperCells {
         let exp = ctx.experiment();
         ctx.phase("learning: start bank");
         let bank = self.start_bank(model, exp, states)?;
-        let hold = self.settings.hold_s;
-        let task = LearningTask {
-            model,
-            servo: self.settings.servo,
-            gait: &exp.gait,
-            criteria: self.settings.criteria,
-            actions: vocabulary.primitives(),
-            execute: |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
-            bank: &bank,
-            evaluation: states,
-        };
+        let task = cell::learning_task(vocabulary, model, &exp.gait, &self.settings, &bank, states);
         ctx.phase(format!(
             "learning: {} seeds × {} episodes",
             self.learning.seeds, self.learning.episodes
