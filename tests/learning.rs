@@ -1,47 +1,25 @@
 //! Q(λ) learning on the real MiniDog6M: deterministic, well-formed, and agreeing with the search
 //! on what a successful sequence is.
 
-use std::sync::Arc;
+mod common;
+
+use common::{POSTURES, execute_posture as execute, original_flat};
 
 use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
     TransitionCache, bench, default_state, learn, learn_with, rank_learning_progress,
 };
-use minidog::mujoco;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
 use minidog::robot::knockdown::KnockdownParams;
-use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
 use minidog::robot::servo::ServoParams;
 use minidog::robot::stand::StandCriteria;
-use minidog::robot::{Ground, Head, MOTORS, Posture, Robot};
+use minidog::robot::{Posture, Robot};
 use minidog::search::{SearchSpec, tree_search};
-
-/// Postures as levels (−1, 0, +1) of FL, FR, HL, HR, bend, twist (as in tests/search.rs).
-const POSTURES: [[i8; 6]; 4] = [
-    [0, 0, 0, 0, 0, 0],
-    [1, 1, -1, -1, 0, 1],
-    [1, 1, 1, 1, 0, 0],
-    [-1, -1, 1, 1, 0, -1],
-];
-
-fn execute(robot: &mut Robot, posture: &[i8; 6]) -> mujoco::Result<()> {
-    let targets = MOTORS.map(|m| robot.model().position(m, posture[m.index()]));
-    robot.set_targets(targets);
-    robot.advance(0.6)
-}
 
 #[test]
 fn learning_is_deterministic_well_formed_and_agrees_with_search() {
-    let model = Arc::new(
-        RobotModel::load(
-            &MjcfSource::builtin(),
-            Head::Original,
-            Ground::FLAT,
-            PhysicsOverrides::default(),
-        )
-        .unwrap(),
-    );
+    let model = original_flat();
     let gait = GaitParams::builtin();
     let servo = ServoParams::default();
     let knockdown = KnockdownParams::default();

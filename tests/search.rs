@@ -1,43 +1,21 @@
 //! The prefix-tree search with snapshots finds exactly what naive replay of every sequence finds.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
+mod common;
 
-use minidog::mujoco;
+use common::{POSTURES, execute_posture as execute, original_flat};
+
+use minidog::robot::Robot;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
 use minidog::robot::knockdown::KnockdownParams;
-use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
 use minidog::robot::servo::ServoParams;
 use minidog::robot::stand::StandCriteria;
-use minidog::robot::{Ground, Head, MOTORS, Robot};
 use minidog::search::{Naive, SearchSpec, naive_search, tree_search};
-
-/// Postures as levels (−1, 0, +1) of FL, FR, HL, HR, bend, twist.
-const POSTURES: [[i8; 6]; 4] = [
-    [0, 0, 0, 0, 0, 0],
-    [1, 1, -1, -1, 0, 1],
-    [1, 1, 1, 1, 0, 0],
-    [-1, -1, 1, 1, 0, -1],
-];
-
-fn execute(robot: &mut Robot, posture: &[i8; 6]) -> mujoco::Result<()> {
-    let targets = MOTORS.map(|m| robot.model().position(m, posture[m.index()]));
-    robot.set_targets(targets);
-    robot.advance(0.6)
-}
 
 #[test]
 fn tree_search_equals_naive_replay() {
-    let model = Arc::new(
-        RobotModel::load(
-            &MjcfSource::builtin(),
-            Head::Original,
-            Ground::FLAT,
-            PhysicsOverrides::default(),
-        )
-        .unwrap(),
-    );
+    let model = original_flat();
     let gait = GaitParams::builtin();
     let servo = ServoParams::default();
     let initial =

@@ -161,3 +161,36 @@ pub fn complete_records(out: &Path) -> Vec<String> {
     names.sort();
     names
 }
+
+/// Four postures as levels (−1, 0, +1) of FL, FR, HL, HR, bend, twist: a tiny action set for
+/// the search and learning tests, independent of the vocabularies.
+pub const POSTURES: [[i8; 6]; 4] = [
+    [0, 0, 0, 0, 0, 0],
+    [1, 1, -1, -1, 0, 1],
+    [1, 1, 1, 1, 0, 0],
+    [-1, -1, 1, 1, 0, -1],
+];
+
+/// Executes one of [`POSTURES`]: all six targets, held 0.6 s.
+pub fn execute_posture(
+    robot: &mut minidog::robot::Robot,
+    posture: &[i8; 6],
+) -> minidog::mujoco::Result<()> {
+    let targets = minidog::robot::MOTORS.map(|m| robot.model().position(m, posture[m.index()]));
+    robot.set_targets(targets);
+    robot.advance(0.6)
+}
+
+/// The original head on flat ground, default physics.
+pub fn original_flat() -> std::sync::Arc<minidog::robot::model::RobotModel> {
+    use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
+    std::sync::Arc::new(
+        RobotModel::load(
+            &MjcfSource::builtin(),
+            minidog::robot::Head::Original,
+            minidog::robot::Ground::FLAT,
+            PhysicsOverrides::default(),
+        )
+        .unwrap(),
+    )
+}
