@@ -125,12 +125,50 @@ pub struct SearchBench {
     pub step_ratio: f64,
     /// tree / naive wall time.
     pub wall_ratio: f64,
+    pub tree_wall_s: f64,
+    pub naive_wall_s: f64,
     /// Naive replay that, like the tree, skips extensions of solutions.
     pub pruned_naive_steps: u64,
     /// tree / pruned naive mj_step calls: what the snapshots alone save.
     pub pruned_step_ratio: f64,
     /// Same solutions, in the same order, from every initial position (all three).
     pub identical: bool,
+    /// With `vocabulary` "all": each vocabulary's own figures (the totals above sum them).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub per_vocabulary: Vec<SearchBench>,
+}
+
+/// [`search`] for every built-in vocabulary, with the totals over all of them.
+pub fn search_all(head: Head, depth: usize) -> Result<SearchBench, Box<dyn std::error::Error>> {
+    let vocabularies = crate::primitives::Vocabularies::builtin();
+    let per_vocabulary = vocabularies
+        .all()
+        .iter()
+        .map(|v| search(v.name(), head, depth))
+        .collect::<Result<Vec<_>, _>>()?;
+    let sum = |f: fn(&SearchBench) -> u64| per_vocabulary.iter().map(f).sum::<u64>();
+    let sum_s = |f: fn(&SearchBench) -> f64| per_vocabulary.iter().map(f).sum::<f64>();
+    let (tree_steps, naive_steps, pruned) = (
+        sum(|b| b.tree_steps),
+        sum(|b| b.naive_steps),
+        sum(|b| b.pruned_naive_steps),
+    );
+    let (tree_wall_s, naive_wall_s) = (sum_s(|b| b.tree_wall_s), sum_s(|b| b.naive_wall_s));
+    Ok(SearchBench {
+        vocabulary: "all".into(),
+        head,
+        depth,
+        tree_steps,
+        naive_steps,
+        step_ratio: tree_steps as f64 / naive_steps.max(1) as f64,
+        wall_ratio: tree_wall_s / naive_wall_s.max(f64::MIN_POSITIVE),
+        tree_wall_s,
+        naive_wall_s,
+        pruned_naive_steps: pruned,
+        pruned_step_ratio: tree_steps as f64 / pruned.max(1) as f64,
+        identical: per_vocabulary.iter().all(|b| b.identical),
+        per_vocabulary,
+    })
 }
 
 /// Runs both searches from every reachable initial position of (vocabulary, head, flat).
@@ -140,7 +178,7 @@ pub fn search(
     depth: usize,
 ) -> Result<SearchBench, Box<dyn std::error::Error>> {
     use crate::cell::{self, CellSettings};
-    use crate::primitives::{NamedPrimitive, Vocabularies, execute};
+    use crate::primitives::{NamedPrimitive, Vocabularies, commanded_targets, execute};
     use crate::search::{Naive, SearchSpec, naive_search, tree_search};
 
     let vocabularies = Vocabularies::builtin();
@@ -159,6 +197,7 @@ pub fn search(
     let spec = SearchSpec {
         actions: vocab.primitives(),
         execute: exec,
+        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
         depth,
         criteria: settings.criteria,
         gait: &gait,
@@ -192,9 +231,12 @@ pub fn search(
         naive_steps,
         step_ratio: tree_steps as f64 / naive_steps.max(1) as f64,
         wall_ratio: tree_s / naive_s.max(f64::MIN_POSITIVE),
+        tree_wall_s: tree_s,
+        naive_wall_s: naive_s,
         pruned_naive_steps: pruned_steps,
         pruned_step_ratio: tree_steps as f64 / pruned_steps.max(1) as f64,
         identical,
+        per_vocabulary: Vec::new(),
     })
 }
 

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::diversity::{self, SolutionSet, Weights};
 use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
-use crate::primitives::{NamedPrimitive, Vocabulary, execute, indices};
+use crate::primitives::{NamedPrimitive, Vocabulary, commanded_targets, execute, indices};
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{InitialState, canonical_initial_states};
 use crate::robot::knockdown::{KnockdownParams, trial_seed};
@@ -226,6 +226,7 @@ pub fn search_cell(
     let spec = SearchSpec {
         actions: vocabulary.primitives(),
         execute: exec,
+        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
         depth: settings.depth,
         criteria: settings.criteria,
         gait,

@@ -229,7 +229,8 @@ enum BenchCommand {
     },
     /// The prefix-tree search against naive replay of every sequence.
     Search {
-        #[arg(long, default_value = "V5")]
+        /// A vocabulary, or "all" for each of the six and their totals.
+        #[arg(long, default_value = "all")]
         vocabulary: String,
         #[arg(long, default_value = "original")]
         head: Head,
@@ -561,25 +562,53 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
             depth,
             json,
         } => {
-            let b = bench::search(vocabulary, *head, *depth as usize)?;
+            let b = if vocabulary == "all" {
+                bench::search_all(*head, *depth as usize)?
+            } else {
+                bench::search(vocabulary, *head, *depth as usize)?
+            };
             if *json {
                 println!("{}", serde_json::to_string(&b)?);
             } else {
                 println!(
-                    "bench search: {} on the {} head, flat, depth {}",
-                    b.vocabulary, b.head, b.depth
+                    "bench search: tree search vs naive replay, {} head, flat, depth {}",
+                    b.head, b.depth
                 );
                 println!(
-                    "  mj_step calls  tree {}  naive {}  ratio {:.3} (target <= 0.4)",
-                    b.tree_steps, b.naive_steps, b.step_ratio
+                    "  {:<10} {:>10} {:>10} {:>11} {:>10} {:>12} {:>9}",
+                    "vocabulary",
+                    "tree",
+                    "naive",
+                    "step ratio",
+                    "wall ratio",
+                    "vs pruned",
+                    "identical"
                 );
-                println!("  wall time ratio {:.3}", b.wall_ratio);
+                let rows = if b.per_vocabulary.is_empty() {
+                    std::slice::from_ref(&b)
+                } else {
+                    &b.per_vocabulary[..]
+                };
+                let row = |r: &bench::SearchBench| {
+                    println!(
+                        "  {:<10} {:>10} {:>10} {:>11.3} {:>10.3} {:>12.3} {:>9}",
+                        r.vocabulary,
+                        r.tree_steps,
+                        r.naive_steps,
+                        r.step_ratio,
+                        r.wall_ratio,
+                        r.pruned_step_ratio,
+                        r.identical
+                    )
+                };
+                rows.iter().for_each(row);
+                if !b.per_vocabulary.is_empty() {
+                    row(&b);
+                }
                 println!(
-                    "  against a naive replay that also skips extensions of solutions: {} \
-                     steps, ratio {:.3}",
-                    b.pruned_naive_steps, b.pruned_step_ratio
+                    "  (mj_step calls; target: step ratio <= 0.4 with identical solutions; \
+                     \"vs pruned\": against a naive replay that also skips extensions of solutions)"
                 );
-                println!("  identical solutions {}", b.identical);
             }
         }
         &BenchCommand::Step {

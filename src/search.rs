@@ -4,20 +4,23 @@
 //!
 //! The walk is generic over the action type and how it executes, so the same code serves the
 //! vocabulary search and its tests; the vocabulary search passes the one primitive-execution
-//! path of `primitives`.
+//! path of `primitives`. Sibling actions that command the same targets (Don't-Care primitives
+//! that coincide with another from some state) are simulated once; the tree is otherwise
+//! walked exactly as defined.
 
 use crate::mujoco;
-use crate::robot::Robot;
 use crate::robot::gait::GaitParams;
 use crate::robot::sim::RobotSnapshot;
 use crate::robot::stand::{Achievement, StandCriteria};
+use crate::robot::{MotorTargets, Robot};
 
 /// What one search from one initial state found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchOutcome {
     /// Solutions as action-index sequences, in search order (depth first, actions in order).
     pub solutions: Vec<Vec<usize>>,
-    /// Sequences executed (every tree node: prefixes count, extensions of solutions do not).
+    /// Sequences tried (every tree node: prefixes count, extensions of solutions do not; a
+    /// mirrored subtree counts as tried).
     pub tried: u64,
     /// mj_step calls spent.
     pub steps: u64,
@@ -27,9 +30,15 @@ pub struct SearchOutcome {
 }
 
 /// Settings shared by tree search and naive replay.
-pub struct SearchSpec<'a, A, E> {
+pub struct SearchSpec<'a, A, E, C> {
     pub actions: &'a [A],
+    /// Executes one action: commands its targets, then holds them.
     pub execute: E,
+    /// The targets `execute` would command from the robot's current state. Two actions that
+    /// command the same targets from the same state are the same action there (execution
+    /// depends on nothing else), so the tree search simulates the first and mirrors its
+    /// subtree for the second: Don't-Care primitives often coincide this way.
+    pub commands: C,
     pub depth: usize,
     pub criteria: StandCriteria,
     pub gait: &'a GaitParams,
@@ -47,12 +56,13 @@ fn is_solution(
 
 /// Depth-first search over the prefix tree. `robot` must be at the initial state; it is left in
 /// an unspecified state.
-pub fn tree_search<A, E>(
+pub fn tree_search<A, E, C>(
     robot: &mut Robot,
-    spec: &SearchSpec<'_, A, E>,
+    spec: &SearchSpec<'_, A, E, C>,
 ) -> mujoco::Result<SearchOutcome>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+    C: Fn(&Robot, &A) -> MotorTargets,
 {
     let start_steps = robot.steps();
     let mut out = SearchOutcome {
@@ -77,9 +87,19 @@ where
     Ok(out)
 }
 
-fn walk<A, E>(
+/// What one simulated child's subtree added to the outcome, to mirror it for an equivalent
+/// sibling.
+struct Subtree {
+    commands: [u64; 6],
+    index: usize,
+    solutions: std::ops::Range<usize>,
+    end_states: std::ops::Range<usize>,
+    tried: u64,
+}
+
+fn walk<A, E, C>(
     robot: &mut Robot,
-    spec: &SearchSpec<'_, A, E>,
+    spec: &SearchSpec<'_, A, E, C>,
     prefix: &mut Vec<usize>,
     at_prefix: &mut [RobotSnapshot],
     after_action: &mut RobotSnapshot,
@@ -87,13 +107,25 @@ fn walk<A, E>(
 ) -> mujoco::Result<()>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+    C: Fn(&Robot, &A) -> MotorTargets,
 {
     let level = prefix.len();
     robot.snapshot_into(&mut at_prefix[level]);
+    let commands: Vec<[u64; 6]> = spec
+        .actions
+        .iter()
+        .map(|a| (spec.commands)(robot, a).map(f64::to_bits))
+        .collect();
+    let mut simulated: Vec<Subtree> = Vec::new();
     for (index, action) in spec.actions.iter().enumerate() {
-        if index > 0 {
+        if let Some(twin) = simulated.iter().find(|s| s.commands == commands[index]) {
+            mirror(twin, index, level, out);
+            continue;
+        }
+        if !simulated.is_empty() {
             robot.restore(&at_prefix[level])?;
         }
+        let (solutions, end_states, tried) = (out.solutions.len(), out.end_states.len(), out.tried);
         (spec.execute)(robot, action)?;
         out.tried += 1;
         prefix.push(index);
@@ -111,8 +143,37 @@ where
             walk(robot, spec, prefix, at_prefix, after_action, out)?;
         }
         prefix.pop();
+        simulated.push(Subtree {
+            commands: commands[index],
+            index,
+            solutions: solutions..out.solutions.len(),
+            end_states: end_states..out.end_states.len(),
+            tried: out.tried - tried,
+        });
     }
     Ok(())
+}
+
+/// Adds the outcome of `twin`'s subtree again, with action `index` in place of the twin's at
+/// `level`: the same physics, another name.
+fn mirror(twin: &Subtree, index: usize, level: usize, out: &mut SearchOutcome) {
+    let rename = |sequence: &Vec<usize>| {
+        let mut renamed = sequence.clone();
+        debug_assert_eq!(renamed[level], twin.index);
+        renamed[level] = index;
+        renamed
+    };
+    let solutions: Vec<Vec<usize>> = out.solutions[twin.solutions.clone()]
+        .iter()
+        .map(rename)
+        .collect();
+    out.solutions.extend(solutions);
+    let end_states: Vec<(Vec<usize>, Vec<u64>)> = out.end_states[twin.end_states.clone()]
+        .iter()
+        .map(|(sequence, bits)| (rename(sequence), bits.clone()))
+        .collect();
+    out.end_states.extend(end_states);
+    out.tried += twin.tried;
 }
 
 /// How much the naive reference replays.
@@ -127,9 +188,9 @@ pub enum Naive {
 
 /// The reference: replays sequences up to `depth` from the initial state, each from the start,
 /// and keeps those that are solutions and have no solution as a proper prefix.
-pub fn naive_search<A, E>(
+pub fn naive_search<A, E, C>(
     robot: &mut Robot,
-    spec: &SearchSpec<'_, A, E>,
+    spec: &SearchSpec<'_, A, E, C>,
     mode: Naive,
 ) -> mujoco::Result<SearchOutcome>
 where

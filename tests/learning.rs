@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{POSTURES, execute_posture as execute, original_flat};
+use common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
 
 use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
@@ -146,6 +146,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
         &SearchSpec {
             actions: &POSTURES,
             execute,
+            commands: posture_targets,
             depth: 2,
             criteria: StandCriteria::default(),
             gait: &gait,

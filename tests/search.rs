@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 mod common;
 
-use common::{POSTURES, execute_posture as execute, original_flat};
+use common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
 
 use minidog::robot::Robot;
 use minidog::robot::gait::GaitParams;
@@ -24,6 +24,7 @@ fn tree_search_equals_naive_replay() {
     let spec = SearchSpec {
         actions: &POSTURES,
         execute,
+        commands: posture_targets,
         depth: 3,
         criteria: StandCriteria::default(),
         gait: &gait,
@@ -62,4 +63,76 @@ fn tree_search_equals_naive_replay() {
         }
     }
     assert!(compared > 20);
+}
+
+/// Don't-Care primitives that coincide: from mid targets `tuck` and `tuck_spine_mid` command the
+/// same targets, and after `nose_down` so do they again. The tree simulates one of each pair,
+/// mirrors the other's subtree, and still finds exactly what naive replay finds, with the same
+/// end states.
+#[test]
+fn coinciding_primitives_are_simulated_once() {
+    use minidog::primitives::{Primitive, commanded_targets, execute as execute_primitive};
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    let actions: Vec<Primitive> = ["000000", "++++xx", "++++x0", "xxxx+0", "--++xx"]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let servo = ServoParams::default();
+    let exec = |r: &mut Robot, p: &Primitive| execute_primitive(r, p, 0.6);
+    let spec = SearchSpec {
+        actions: &actions,
+        execute: exec,
+        commands: commanded_targets,
+        depth: 3,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: true,
+    };
+    // The same walk with every action told apart: what the tree would cost without mirroring.
+    let distinct = SearchSpec {
+        commands: |_: &Robot, p: &Primitive| {
+            let i = actions.iter().position(|a| a == p).unwrap();
+            [i as f64; 6]
+        },
+        actions: &actions,
+        execute: exec,
+        depth: 3,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: true,
+    };
+    for roll_deg in [180.0, 90.0] {
+        let mut start = Robot::new(model.clone(), servo).unwrap();
+        let (spawn, tilt) = model.spawn_pose();
+        let roll = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), f64::to_radians(roll_deg));
+        let mid = minidog::robot::MOTORS.map(|m| model.position(m, 0));
+        start.place(spawn, tilt * roll, mid).unwrap();
+        start.advance(1.0).unwrap();
+        let state = start.snapshot();
+
+        let mut robot = Robot::new(model.clone(), servo).unwrap();
+        robot.restore(&state).unwrap();
+        let tree = tree_search(&mut robot, &spec).unwrap();
+        robot.restore(&state).unwrap();
+        let unmirrored = tree_search(&mut robot, &distinct).unwrap();
+        robot.restore(&state).unwrap();
+        let naive = naive_search(&mut robot, &spec, Naive::SkipSolved).unwrap();
+
+        assert_eq!(tree.solutions, naive.solutions, "roll {roll_deg}");
+        assert_eq!(tree.solutions, unmirrored.solutions, "roll {roll_deg}");
+        assert_eq!(tree.tried, naive.tried, "roll {roll_deg}");
+        assert_eq!(tree.end_states, unmirrored.end_states, "roll {roll_deg}");
+        let naive_ends: BTreeMap<_, _> = naive.end_states.into_iter().collect();
+        for (sequence, bits) in &tree.end_states {
+            assert_eq!(Some(bits), naive_ends.get(sequence), "{sequence:?}");
+        }
+        assert!(
+            tree.steps < unmirrored.steps,
+            "roll {roll_deg}: mirroring saved nothing ({} steps)",
+            tree.steps
+        );
+    }
 }

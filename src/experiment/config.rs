@@ -32,6 +32,7 @@ use crate::primitives::{Vocabularies, VocabularyError};
 use crate::robot::gait::GaitParams;
 use crate::robot::knockdown::KnockdownParams;
 use crate::robot::model::{MjcfSource, PhysicsOverrides};
+use crate::robot::rest::RECENT_TICKS;
 use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
 use crate::robot::{Ground, Head};
@@ -675,6 +676,26 @@ impl Experiment {
                     .collect(),
             }
         });
+        let servo: ServoParams = overridden(path, "servo", file.servo.as_ref())?;
+        let criteria: StandCriteria = overridden(path, "criteria", file.criteria.as_ref())?;
+        let window_ticks = (criteria.still_for_s / servo.control_period_s).ceil();
+        if window_ticks > RECENT_TICKS as f64 {
+            let location = file
+                .criteria
+                .as_ref()
+                .and_then(|c| c.get("still_for_s"))
+                .map_or(Location::UNKNOWN, |v| v.referenced);
+            return Err(ConfigError::at(
+                path,
+                location,
+                format!(
+                    "criteria.still_for_s: {} s is {window_ticks} control ticks; the robot \
+                     remembers its motion for {RECENT_TICKS} ticks ({} s), so use at most that",
+                    criteria.still_for_s,
+                    RECENT_TICKS as f64 * servo.control_period_s
+                ),
+            ));
+        }
         Ok(Experiment {
             name: file.name.0,
             seed: file.seed.0,
@@ -687,8 +708,8 @@ impl Experiment {
             },
             gait,
             knockdown: overridden(path, "knockdown", file.knockdown.as_ref())?,
-            servo: overridden(path, "servo", file.servo.as_ref())?,
-            criteria: overridden(path, "criteria", file.criteria.as_ref())?,
+            servo,
+            criteria,
             learning,
             logging: file.logging,
             vocabularies,

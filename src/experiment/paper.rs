@@ -384,7 +384,7 @@ impl CellComputer for PaperCells {
 
     fn fingerprint(&self) -> String {
         // Bump when a change to the computation changes results.
-        "paper-cells/1".into()
+        "paper-cells/2".into()
     }
 
     fn estimate(&self, cell: &CellId, exp: &Experiment) -> CellEstimate {

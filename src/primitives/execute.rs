@@ -3,7 +3,14 @@
 
 use super::Primitive;
 use crate::mujoco;
-use crate::robot::Robot;
+use crate::robot::{MotorTargets, Robot};
+
+/// The targets `primitive` commands from the robot's current targets: its own levels, the
+/// current target where it does not care.
+pub fn commanded_targets(robot: &Robot, primitive: &Primitive) -> MotorTargets {
+    let model = robot.model();
+    primitive.apply_angles(robot.targets(), |m, level| model.position(m, level))
+}
 
 /// Commands `primitive` (Don't-Care motors keep their current targets) and holds it for
 /// `hold_s`, calling `on_tick` after every control tick (for logging; a no-op costs nothing).
@@ -13,9 +20,7 @@ pub fn execute_observed(
     hold_s: f64,
     mut on_tick: impl FnMut(&Robot),
 ) -> mujoco::Result<()> {
-    let model = robot.model().clone();
-    let targets = primitive.apply_angles(robot.targets(), |m, level| model.position(m, level));
-    robot.set_targets(targets);
+    robot.set_targets(commanded_targets(robot, primitive));
     for _ in 0..robot.ticks_for(hold_s) {
         robot.tick()?;
         on_tick(robot);

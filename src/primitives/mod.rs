@@ -8,7 +8,7 @@ pub mod indices;
 pub mod primitive;
 pub mod vocabulary;
 
-pub use execute::{execute, execute_observed};
+pub use execute::{commanded_targets, execute, execute_observed};
 pub use indices::{IndexTable, PrimitiveIndices, Ratio, VocabularyIndices};
 pub use primitive::{Level, NamedPrimitive, Primitive, PrimitiveError};
 pub use vocabulary::{Vocabularies, Vocabulary, VocabularyError};

@@ -11,6 +11,7 @@ pub mod knockdown;
 pub mod model;
 pub mod motor;
 pub mod posture;
+pub mod rest;
 pub mod servo;
 pub mod sim;
 pub mod stand;

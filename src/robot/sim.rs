@@ -11,6 +11,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::model::RobotModel;
 use super::posture::{Posture, torso_frame};
+use super::rest::RecentMotion;
 use super::servo::{ServoParams, Servos};
 use super::{MOTORS, Motor, MotorTargets};
 use crate::mujoco::{self, Data, Snapshot};
@@ -22,6 +23,7 @@ pub struct Robot {
     params: ServoParams,
     steps_per_tick: usize,
     ticks: u64,
+    motion: RecentMotion,
     /// mj_step calls made by this robot, for benchmarks and cost estimates.
     steps: u64,
 }
@@ -32,6 +34,7 @@ pub struct RobotSnapshot {
     physics: Snapshot,
     servos: Servos,
     ticks: u64,
+    motion: RecentMotion,
 }
 
 impl Robot {
@@ -58,6 +61,7 @@ impl Robot {
             params,
             steps_per_tick,
             ticks: 0,
+            motion: RecentMotion::default(),
             steps: 0,
         };
         robot.write_ctrl();
@@ -85,6 +89,7 @@ impl Robot {
         self.data.qvel_mut().fill(0.0);
         self.clear_push();
         self.servos = Servos::at(self.motor_angles());
+        self.motion = RecentMotion::default();
         self.write_ctrl();
         self.data.forward()
     }
@@ -148,7 +153,15 @@ impl Robot {
         }
         self.steps += self.steps_per_tick as u64;
         self.ticks += 1;
+        let (v, w) = self.root_speed();
+        self.motion.record(v, w);
         Ok(())
+    }
+
+    /// Still for the last `ticks` control ticks: the root body's linear and angular speed below
+    /// `below` (m/s, rad/s) at each of them, and the servo setpoints at their targets now.
+    pub fn is_still(&self, ticks: usize, below: [f64; 2]) -> bool {
+        self.servos.setpoint == self.servos.target && self.motion.still_for(ticks, below)
     }
 
     /// Ticks until at least `seconds` have passed.
@@ -169,6 +182,7 @@ impl Robot {
             physics: self.data.snapshot(),
             servos: self.servos,
             ticks: self.ticks,
+            motion: self.motion,
         }
     }
 
@@ -177,12 +191,14 @@ impl Robot {
         self.data.snapshot_into(&mut into.physics);
         into.servos = self.servos;
         into.ticks = self.ticks;
+        into.motion = self.motion;
     }
 
     pub fn restore(&mut self, snapshot: &RobotSnapshot) -> mujoco::Result<()> {
         self.data.restore(&snapshot.physics)?;
         self.servos = snapshot.servos;
         self.ticks = snapshot.ticks;
+        self.motion = snapshot.motion;
         self.write_ctrl();
         // Derived quantities (poses, contacts) must match the restored state for the sensors.
         self.data.forward()

@@ -11,8 +11,15 @@ use crate::mujoco;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StandCriteria {
-    /// Extra time the last posture is held before "standing" is judged, s (landing bounces).
+    /// Longest extra time the last posture is held before "standing" is judged, s (landing
+    /// bounces). The settling ends earlier once the robot is still (`still_for_s`).
     pub settle_s: f64,
+    /// Still for this long (counting the end of the hold) ends the settling, s; at most 64
+    /// control ticks (the robot remembers that much of its motion).
+    pub still_for_s: f64,
+    /// Still means the root body's speed below these (m/s, rad/s) and the servos at their
+    /// targets; `[0, 0]` never counts as still, so the settling always lasts `settle_s`.
+    pub still_speed: [f64; 2],
     /// Largest tilt of the torso's up axis from the ground normal, degrees.
     pub max_tilt_deg: f64,
     /// Lowest torso-centre height above the ground, m (standing with legs at mid: 0.108 m).
@@ -28,6 +35,8 @@ impl Default for StandCriteria {
     fn default() -> Self {
         StandCriteria {
             settle_s: 1.0,
+            still_for_s: 0.1,
+            still_speed: [0.01, 0.05],
             max_tilt_deg: 30.0,
             min_height_m: 0.07,
             run_s: 2.0,
@@ -57,15 +66,25 @@ impl StandCriteria {
             && !robot.body_touches_ground()
     }
 
-    /// Holds the current targets for `settle_s`, judges standing, and if standing runs the gait
-    /// for `run_s`. Changes the robot's state: callers that continue from the earlier state
-    /// restore a snapshot.
+    /// Holds the current targets until the robot is still or `settle_s` has passed, judges
+    /// standing, and if standing runs the gait for `run_s`. Changes the robot's state: callers
+    /// that continue from the earlier state restore a snapshot.
     pub fn judge(&self, robot: &mut Robot, gait: &GaitParams) -> mujoco::Result<Achievement> {
         // Cheap rejection first: a robot not even roughly upright will not be standing in 1 s.
         if robot.posture() != Posture::Upright {
             return Ok(Achievement::Fallen);
         }
-        robot.advance(self.settle_s)?;
+        let still_ticks = robot.ticks_for(self.still_for_s) as usize;
+        for _ in 0..robot.ticks_for(self.settle_s) {
+            if robot.is_still(still_ticks, self.still_speed) {
+                break;
+            }
+            robot.tick()?;
+            // Tipping over while settling is a fall, as it is while running.
+            if robot.posture() != Posture::Upright {
+                return Ok(Achievement::Fallen);
+            }
+        }
         if !self.is_standing(robot) {
             return Ok(Achievement::Fallen);
         }

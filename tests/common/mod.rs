@@ -171,13 +171,20 @@ pub const POSTURES: [[i8; 6]; 4] = [
     [-1, -1, 1, 1, 0, -1],
 ];
 
+/// The targets one of [`POSTURES`] commands (all six).
+pub fn posture_targets(
+    robot: &minidog::robot::Robot,
+    posture: &[i8; 6],
+) -> minidog::robot::MotorTargets {
+    minidog::robot::MOTORS.map(|m| robot.model().position(m, posture[m.index()]))
+}
+
 /// Executes one of [`POSTURES`]: all six targets, held 0.6 s.
 pub fn execute_posture(
     robot: &mut minidog::robot::Robot,
     posture: &[i8; 6],
 ) -> minidog::mujoco::Result<()> {
-    let targets = minidog::robot::MOTORS.map(|m| robot.model().position(m, posture[m.index()]));
-    robot.set_targets(targets);
+    robot.set_targets(posture_targets(robot, posture));
     robot.advance(0.6)
 }
 
