@@ -391,3 +391,282 @@ fn same_files(a: &std::path::Path, b: &std::path::Path) -> std::io::Result<bool>
     }
     Ok(true)
 }
+
+/// `runner bench logging`: a grid with MCAP logging at the default level against none.
+#[derive(Debug, Clone, Serialize)]
+pub struct LoggingBench {
+    pub experiment: String,
+    pub cells: usize,
+    /// Alternating rounds (none, logged, none, logged, …); each side keeps its fastest.
+    pub rounds: usize,
+    pub none_s: f64,
+    pub logged_s: f64,
+    /// The level measured: the default, `solutions`.
+    pub level: String,
+    /// logged / none − 1 (target ≤ 0.10).
+    pub extra: f64,
+    pub log_bytes: u64,
+    /// Both wrote byte-identical cell files: logging observes, it does not change results.
+    pub identical: bool,
+}
+
+pub fn logging(
+    experiment: &std::path::Path,
+    rounds: usize,
+) -> Result<LoggingBench, Box<dyn std::error::Error>> {
+    use crate::experiment::grid::{self as grid_run, RunOptions};
+    use crate::experiment::paper::PaperCells;
+    use crate::experiment::{Experiment, LogLevel};
+
+    let mut plain = Experiment::load(experiment)?;
+    plain.logging = LogLevel::None;
+    let mut logged = plain.clone();
+    logged.logging = LogLevel::default();
+    if logged.logging == LogLevel::None {
+        return Err("the default logging level is none: nothing to measure".into());
+    }
+    let base = std::env::temp_dir().join(format!("minidog-bench-log-{}", std::process::id()));
+    let dirs = [base.join("none"), base.join("logged")];
+    let mut best = [f64::INFINITY; 2];
+    let mut cells = 0;
+    for _ in 0..rounds.max(1) {
+        for (k, exp) in [&plain, &logged].into_iter().enumerate() {
+            let mut opts = RunOptions::new(&dirs[k], exp.jobs);
+            opts.fresh = true;
+            let computer = PaperCells::new(exp)?;
+            let start = Instant::now();
+            let report = grid_run::run(exp, &computer, &opts)?;
+            best[k] = best[k].min(start.elapsed().as_secs_f64());
+            cells = report.total;
+        }
+    }
+    let log_bytes = folder_bytes(&dirs[1].join("logs"))?;
+    let identical = same_results(&dirs[0].join("cells"), &dirs[1].join("cells"))?;
+    let _ = std::fs::remove_dir_all(&base);
+    Ok(LoggingBench {
+        experiment: plain.name.clone(),
+        cells,
+        rounds: rounds.max(1),
+        none_s: best[0],
+        logged_s: best[1],
+        level: logged.logging.to_string(),
+        extra: best[1] / best[0] - 1.0,
+        log_bytes,
+        identical,
+    })
+}
+
+fn folder_bytes(dir: &std::path::Path) -> std::io::Result<u64> {
+    let mut total = 0;
+    if dir.is_dir() {
+        for entry in std::fs::read_dir(dir)? {
+            let entry = entry?;
+            total += if entry.file_type()?.is_dir() {
+                folder_bytes(&entry.path())?
+            } else {
+                entry.metadata()?.len()
+            };
+        }
+    }
+    Ok(total)
+}
+
+/// The `result` of every cell file in `a` equals that in `b` (the files' configuration hashes
+/// differ when the configurations do).
+fn same_results(
+    a: &std::path::Path,
+    b: &std::path::Path,
+) -> Result<bool, Box<dyn std::error::Error>> {
+    let mut names: Vec<_> = std::fs::read_dir(a)?
+        .map(|e| e.map(|e| e.file_name()))
+        .collect::<Result<_, _>>()?;
+    names.sort();
+    if names.is_empty() {
+        return Ok(false);
+    }
+    for name in names {
+        let read = |d: &std::path::Path| -> Result<serde_json::Value, Box<dyn std::error::Error>> {
+            let v: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join(&name))?)?;
+            Ok(v["result"].clone())
+        };
+        if read(a)? != read(b)? {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
+/// The full grid as a benchmark: wall time, mj_step calls, steps per second per core, memory.
+#[derive(Debug, Clone, Serialize)]
+pub struct FullGridBench {
+    pub experiment: String,
+    pub cells: usize,
+    pub jobs: usize,
+    pub wall_s: f64,
+    /// mj_step calls the cells report (learning's count includes the steps its transition
+    /// cache stood in for, so this is the work as defined, not all of it simulated).
+    pub mj_steps: u64,
+    /// mj_steps / wall_s / jobs.
+    pub steps_per_s_per_core: f64,
+    /// The process's peak resident memory (VmHWM; the benchmarks before it included), bytes.
+    pub peak_rss_bytes: Option<u64>,
+}
+
+pub fn full_grid(
+    experiment: &std::path::Path,
+) -> Result<FullGridBench, Box<dyn std::error::Error>> {
+    use crate::experiment::Experiment;
+    use crate::experiment::grid::{self as grid_run, RunOptions};
+    use crate::experiment::paper::PaperCells;
+
+    let exp = Experiment::load(experiment)?;
+    let out = std::env::temp_dir().join(format!("minidog-bench-full-{}", std::process::id()));
+    let mut opts = RunOptions::new(&out, exp.jobs);
+    opts.fresh = true;
+    opts.quiet = true;
+    let computer = PaperCells::new(&exp)?;
+    let start = Instant::now();
+    let report = grid_run::run(&exp, &computer, &opts)?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let mut mj_steps = 0;
+    for entry in std::fs::read_dir(out.join("cells"))? {
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(entry?.path())?)?;
+        let result = &v["result"];
+        mj_steps += result["steps"].as_u64().unwrap_or(0);
+        mj_steps += result["learning"]["mj_steps"].as_u64().unwrap_or(0);
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    Ok(FullGridBench {
+        experiment: exp.name.clone(),
+        cells: report.total,
+        jobs: exp.jobs,
+        wall_s,
+        mj_steps,
+        steps_per_s_per_core: mj_steps as f64 / wall_s / exp.jobs.max(1) as f64,
+        peak_rss_bytes: peak_rss_bytes(),
+    })
+}
+
+/// VmHWM of this process, where /proc has it.
+fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// One target of the suite and whether this run met it.
+#[derive(Debug, Clone, Serialize)]
+pub struct TargetCheck {
+    pub benchmark: String,
+    pub figure: String,
+    pub value: f64,
+    pub target: String,
+    pub met: bool,
+}
+
+/// `runner bench all`: every benchmark, each against its own baseline in the same run.
+#[derive(Debug, Clone, Serialize)]
+pub struct AllBench {
+    pub step: StepBench,
+    pub search: SearchBench,
+    pub learn: LearnReport,
+    pub grid: GridBench,
+    pub logging: LoggingBench,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub full_grid: Option<FullGridBench>,
+    pub targets: Vec<TargetCheck>,
+}
+
+/// Runs the suite with each benchmark's default settings; `full_grid` adds the whole grid
+/// (about 20 minutes on 2 cores).
+pub fn all(
+    full_grid_experiment: Option<&std::path::Path>,
+) -> Result<AllBench, Box<dyn std::error::Error>> {
+    let step = step(7, 4000)?;
+    let search = search_all(Head::Original, 3)?;
+    let learn = learn("V5", Head::Original, 30, 3, 100)?;
+    let grid = grid(std::path::Path::new("experiments/bench_grid.yaml"))?;
+    let logging = logging(std::path::Path::new("experiments/bench_grid.yaml"), 2)?;
+    let full_grid = full_grid_experiment.map(full_grid).transpose()?;
+    let check = |benchmark: &str, figure: &str, value: f64, target: &str, met: bool| TargetCheck {
+        benchmark: benchmark.into(),
+        figure: figure.into(),
+        value,
+        target: target.into(),
+        met,
+    };
+    let mut targets = vec![
+        check(
+            "step",
+            "wrapper / raw steps per second",
+            step.ratio,
+            ">= 0.97",
+            step.ratio >= 0.97 && step.identical_trajectories,
+        ),
+        check(
+            "search",
+            "tree / naive mj_step calls, all vocabularies",
+            search.step_ratio,
+            "<= 0.4",
+            search.step_ratio <= 0.4 && search.identical,
+        ),
+        check(
+            "grid",
+            "2-worker scaling / raw 2-thread scaling",
+            grid.ratio,
+            ">= 0.95",
+            grid.ratio >= 0.95 && grid.identical,
+        ),
+        check(
+            "logging",
+            "extra time with logging at its default level",
+            logging.extra,
+            "<= 0.10",
+            logging.extra <= 0.10 && logging.identical,
+        ),
+        check(
+            "learn",
+            "transition cache mj_step calls / uncached",
+            learn.cache.step_ratio,
+            "< 1, identical",
+            learn.cache.step_ratio < 1.0 && learn.cache.identical,
+        ),
+    ];
+    for v in &search.per_vocabulary {
+        targets.push(check(
+            "search",
+            &format!("tree / naive mj_step calls, {}", v.vocabulary),
+            v.step_ratio,
+            "<= 0.4",
+            v.step_ratio <= 0.4 && v.identical,
+        ));
+    }
+    if let Some(f) = &full_grid {
+        targets.push(check(
+            "full grid",
+            "wall time, s",
+            f.wall_s,
+            "<= 300",
+            f.wall_s <= 300.0,
+        ));
+        if let Some(rss) = f.peak_rss_bytes {
+            targets.push(check(
+                "full grid",
+                "peak RSS, bytes",
+                rss as f64,
+                "< 1 GiB",
+                rss < 1 << 30,
+            ));
+        }
+    }
+    Ok(AllBench {
+        step,
+        search,
+        learn,
+        grid,
+        logging,
+        full_grid,
+        targets,
+    })
+}

@@ -60,6 +60,10 @@ struct RunArgs {
     /// `runner check` prints the estimate).
     #[arg(long)]
     allow_long_run: bool,
+    /// Run with this seed instead of the file's (initial states and learning seeds derive
+    /// from it); the default results folder becomes results/<name>_seed<N>.
+    #[arg(long)]
+    seed: Option<u64>,
 }
 
 #[derive(Subcommand)]
@@ -105,6 +109,10 @@ struct MergeArgs {
 struct ReportArgs {
     /// A results folder written by `runner <experiment.yaml>`, e.g. results/full_grid.
     results: PathBuf,
+    /// Results of the same flat searches under other seeds (`runner
+    /// experiments/knockdown_seeds.yaml --seed N`): BDI is ranked again under each.
+    #[arg(long, value_name = "DIR", num_args = 1..)]
+    seed_runs: Vec<PathBuf>,
 }
 
 #[derive(Args)]
@@ -202,6 +210,25 @@ struct LearnArgs {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Every benchmark below, each against its own baseline, and a table of the targets.
+    All {
+        /// Also run this experiment as the full-grid benchmark (wall time, mj_step calls,
+        /// steps per second per core, peak memory), e.g. experiments/full_grid.yaml.
+        #[arg(long, value_name = "EXPERIMENT")]
+        full_grid: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// A grid with MCAP logging at the default level against none, in alternating rounds.
+    Logging {
+        #[arg(long, default_value = "experiments/bench_grid.yaml")]
+        experiment: PathBuf,
+        /// Rounds of each; each side keeps its fastest.
+        #[arg(long, default_value_t = 2)]
+        rounds: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// The grid's 2-thread speedup against a raw 2-thread mj_step loop's, in one run.
     Grid {
         /// The grid to run twice (1 and 2 workers).
@@ -496,6 +523,59 @@ fn run_indices(json: bool) -> Result<(), AnyError> {
 
 fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
     match command {
+        BenchCommand::All { full_grid, json } => {
+            let b = bench::all(full_grid.as_deref())?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!("bench all: each figure against its own baseline, measured in this run");
+                println!(
+                    "  {:<10} {:<52} {:>14} {:>16} {:>4}",
+                    "benchmark", "figure", "value", "target", "met"
+                );
+                for t in &b.targets {
+                    println!(
+                        "  {:<10} {:<52} {:>14.3} {:>16} {:>4}",
+                        t.benchmark,
+                        t.figure,
+                        t.value,
+                        t.target,
+                        if t.met { "yes" } else { "NO" }
+                    );
+                }
+                if let Some(f) = &b.full_grid {
+                    println!(
+                        "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls, {:.0} steps/s per core",
+                        f.experiment, f.cells, f.jobs, f.wall_s, f.mj_steps, f.steps_per_s_per_core
+                    );
+                }
+            }
+        }
+        BenchCommand::Logging {
+            experiment,
+            rounds,
+            json,
+        } => {
+            let b = bench::logging(experiment, *rounds)?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench logging: {} ({} cells), {} alternating rounds, fastest of each",
+                    b.experiment, b.cells, b.rounds
+                );
+                println!(
+                    "  logging none {:.1} s, {} {:.1} s: {:+.1}% (target <= +10%), {} bytes of logs; \
+                     identical results: {}",
+                    b.none_s,
+                    b.level,
+                    b.logged_s,
+                    100.0 * b.extra,
+                    b.log_bytes,
+                    b.identical
+                );
+            }
+        }
         BenchCommand::Grid { experiment, json } => {
             let b = bench::grid(experiment)?;
             if *json {
@@ -741,7 +821,14 @@ fn select_shard(flag: Option<Shard>) -> Result<Shard, AnyError> {
 
 fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     let shard = select_shard(args.shard)?;
-    let exp = Experiment::load(path)?;
+    let mut exp = Experiment::load(path)?;
+    let mut out = default_out(&exp, &args.out);
+    if let Some(seed) = args.seed {
+        exp.seed = seed;
+        if args.out.is_none() {
+            out = Path::new("results").join(format!("{}_seed{seed}", exp.name));
+        }
+    }
     let computer = cell_computer(&exp)?;
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -759,7 +846,7 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     }
     let opts = RunOptions {
         jobs: args.jobs.map_or(exp.jobs, |j| j as usize),
-        out: default_out(&exp, &args.out),
+        out,
         fresh: args.fresh,
         quiet: args.quiet,
         cancel,
@@ -870,7 +957,7 @@ fn print_report_written(dir: &Path, written: &minidog::report::Written) {
 }
 
 fn run_report(args: &ReportArgs) -> Result<(), AnyError> {
-    let written = minidog::report::write(&args.results)?;
+    let written = minidog::report::write_with_seed_runs(&args.results, &args.seed_runs)?;
     print_report_written(&args.results, &written);
     Ok(())
 }

@@ -263,6 +263,16 @@ fn cases() -> Vec<Case> {
             &["exp.yaml:16:", "criteria.run_s", "positive"],
         ),
         case(
+            "stillness window longer than the robot remembers",
+            exp(15, "criteria:\n  still_for_s: 0.5"),
+            &[
+                "exp.yaml:16:",
+                "criteria.still_for_s",
+                "50 control ticks",
+                "at most",
+            ],
+        ),
+        case(
             "slope too steep",
             exp(6, "  grounds: [flat, up75]"),
             &["exp.yaml:6:", "up75", "below 60"],

@@ -87,6 +87,48 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read(one.join("table2.json")).unwrap(), before);
 
+    // `--seed-runs`: a run under the same seed is refused; under another seed (here the same
+    // results relabelled, so every rank is kept) it adds the BDI analysis; another search
+    // configuration is refused, naming the section.
+    let report_with = |seed_run: &Path| {
+        let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+            .arg("report")
+            .arg(&one)
+            .arg("--seed-runs")
+            .arg(seed_run)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, err) = report_with(&two);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("seed 7 is already in the analysis"), "{err}");
+    let meta = two.join("experiment.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&meta).unwrap()).unwrap();
+    record["config"]["seed"] = 99.into();
+    std::fs::write(&meta, record.to_string()).unwrap();
+    let (code, err) = report_with(&two);
+    assert_eq!(code, Some(0), "{err}");
+    let table: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("table2.json")).unwrap()).unwrap();
+    let k = &table["knockdown_seeds"];
+    assert_eq!(k["seeds"], serde_json::json!([7, 99]));
+    assert_eq!(k["same_rank_as_grid"]["BDI_O"], 1.0);
+    assert!(
+        std::fs::read_to_string(one.join("table2.md"))
+            .unwrap()
+            .contains("## BDI over knockdown seeds")
+    );
+    record["config"]["search"]["hold_s"] = 0.5.into();
+    std::fs::write(&meta, record.to_string()).unwrap();
+    let (code, err) = report_with(&two);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("its `search` differs"), "{err}");
+
     // The flat cells' logs hold the solutions and a sample of the learner's greedy episodes.
     let bytes = std::fs::read(one.join("logs/V1_original_flat.mcap")).unwrap();
     let labels: Vec<String> = mcap::MessageStream::new(&bytes)

@@ -147,7 +147,51 @@ pub fn table2(doc: &ReportDocument) -> String {
             let _ = writeln!(s, "| {v} | {c} | {} |", h.join(", "));
         }
     }
+    if let Some(k) = &doc.knockdown_seeds {
+        knockdown_seeds(&mut s, k);
+    }
     s
+}
+
+/// The BDI columns ranked again under each knockdown seed.
+fn knockdown_seeds(s: &mut String, k: &super::knockdown_seeds::KnockdownSeeds) {
+    let seeds: Vec<String> = k.seeds.iter().map(|x| x.to_string()).collect();
+    let _ = writeln!(s, "\n## BDI over knockdown seeds\n");
+    let _ = writeln!(
+        s,
+        "{}. Seeds {} (the first is the grid's own). Ranks per seed, then BDI per seed:\n",
+        k.method,
+        seeds.join(", ")
+    );
+    let _ = writeln!(s, "| Column | Vocabulary | ranks | BDI |");
+    let _ = writeln!(s, "|---|---|---|---|");
+    let columns = || COLUMNS.iter().filter(|c| k.ranks.contains_key(**c));
+    for column in columns() {
+        for (v, ranks) in &k.ranks[*column] {
+            let r: Vec<String> = ranks
+                .iter()
+                .map(|r| r.map_or("–".into(), |r| r.to_string()))
+                .collect();
+            let b: Vec<String> = k.bdi[*column][v].iter().map(|x| opt(*x, 1)).collect();
+            let _ = writeln!(s, "| {column} | {v} | {} | {} |", r.join(" "), b.join(" "));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n| Column | ρ vs paper per seed | median ρ | ranks equal to the grid's |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|");
+    for column in columns() {
+        let r: Vec<String> = k.spearman[*column].iter().map(|x| opt(*x, 2)).collect();
+        let same =
+            k.same_rank_as_grid[*column].map_or("–".into(), |x| format!("{:.0}%", 100.0 * x));
+        let _ = writeln!(
+            s,
+            "| {column} | {} | {} | {same} |",
+            r.join(" "),
+            opt(k.spearman_median[*column], 2)
+        );
+    }
 }
 
 /// `report.md`: one page that tells the story and links the rest.

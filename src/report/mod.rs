@@ -4,6 +4,7 @@
 //! and `stats` are pure functions of the loaded results. Interpretations: docs/report.md.
 
 pub mod claims;
+pub mod knockdown_seeds;
 pub mod markdown;
 pub mod plots;
 pub mod stats;
@@ -191,6 +192,9 @@ pub struct ReportDocument {
     pub claims: Vec<Claim>,
     /// Per vocabulary, its flat solutions by stability class (docs/report.md).
     pub stability: BTreeMap<String, claims::StabilityLists>,
+    /// BDI ranked again under other knockdown seeds, when seed runs were given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub knockdown_seeds: Option<knockdown_seeds::KnockdownSeeds>,
 }
 
 /// The files a report wrote, relative to the results folder.
@@ -201,12 +205,23 @@ pub struct Written {
     pub plots_skipped: Option<String>,
 }
 
-/// Builds the report document from results.
-pub fn build(results: &GridResults) -> ReportDocument {
+/// Builds the report document from results, with the knockdown-seed analysis when `seed_runs`
+/// are given (results of experiments/knockdown_seeds.yaml under other seeds).
+pub fn build(
+    results: &GridResults,
+    seed_runs: &[GridResults],
+) -> Result<ReportDocument, ReportError> {
     let table = table2::table2(results);
     let claims = claims::check(results, &table);
     let stability = claims::stability_lists(results);
-    ReportDocument {
+    let knockdown_seeds = if seed_runs.is_empty() {
+        None
+    } else {
+        Some(knockdown_seeds::knockdown_seeds(
+            results, &table, seed_runs,
+        )?)
+    };
+    Ok(ReportDocument {
         experiment: results.experiment.experiment.clone(),
         config_hash: results.experiment.config_hash.clone(),
         cells_expected: results.expected_cells(),
@@ -215,7 +230,8 @@ pub fn build(results: &GridResults) -> ReportDocument {
         table,
         claims,
         stability,
-    }
+        knockdown_seeds,
+    })
 }
 
 fn write_file(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ReportError> {
@@ -227,8 +243,17 @@ fn write_file(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ReportError> {
 
 /// `runner report <dir>`: writes table2.json, table2.md, report.md and plots/ into `dir`.
 pub fn write(dir: &Path) -> Result<Written, ReportError> {
+    write_with_seed_runs(dir, &[])
+}
+
+/// [`write`], adding the BDI ranks under the knockdown seeds of the results in `seed_runs`.
+pub fn write_with_seed_runs(dir: &Path, seed_runs: &[PathBuf]) -> Result<Written, ReportError> {
     let results = GridResults::load(dir)?;
-    let doc = build(&results);
+    let runs = seed_runs
+        .iter()
+        .map(|d| GridResults::load(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    let doc = build(&results, &runs)?;
     let mut json = serde_json::to_string_pretty(&doc).expect("report serialises");
     json.push('\n');
     write_file(dir, "table2.json", json.as_bytes())?;

@@ -5,8 +5,9 @@
 //! still for a while, counting the end of the last primitive's hold: a robot that is already at
 //! rest when the hold ends has no landing bounce to wait for.
 
-/// Control ticks remembered (0.64 s at 100 Hz); a stillness window may not be longer.
-pub const RECENT_TICKS: usize = 64;
+/// Control ticks remembered (0.32 s at 100 Hz); a stillness window may not be longer. Every
+/// snapshot carries them, so they are kept few (the learning cache holds many snapshots).
+pub const RECENT_TICKS: usize = 32;
 
 /// Root linear (m/s) and angular (rad/s) speed of the last [`RECENT_TICKS`] control ticks.
 #[derive(Debug, Clone, Copy, PartialEq)]

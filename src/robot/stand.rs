@@ -14,7 +14,7 @@ pub struct StandCriteria {
     /// Longest extra time the last posture is held before "standing" is judged, s (landing
     /// bounces). The settling ends earlier once the robot is still (`still_for_s`).
     pub settle_s: f64,
-    /// Still for this long (counting the end of the hold) ends the settling, s; at most 64
+    /// Still for this long (counting the end of the hold) ends the settling, s; at most 32
     /// control ticks (the robot remembers that much of its motion).
     pub still_for_s: f64,
     /// Still means the root body's speed below these (m/s, rad/s) and the servos at their
