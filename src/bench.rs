@@ -138,6 +138,66 @@ pub struct SearchBench {
     pub per_vocabulary: Vec<SearchBench>,
 }
 
+/// What both searches spent and whether they agreed, summed over initial positions or
+/// vocabularies.
+#[derive(Debug, Clone, Copy, Default)]
+struct SearchTotals {
+    tree_steps: u64,
+    naive_steps: u64,
+    pruned_steps: u64,
+    tree_s: f64,
+    naive_s: f64,
+    disagreed: bool,
+}
+
+impl SearchTotals {
+    fn of(b: &SearchBench) -> SearchTotals {
+        SearchTotals {
+            tree_steps: b.tree_steps,
+            naive_steps: b.naive_steps,
+            pruned_steps: b.pruned_naive_steps,
+            tree_s: b.tree_wall_s,
+            naive_s: b.naive_wall_s,
+            disagreed: !b.identical,
+        }
+    }
+
+    fn add(self, o: SearchTotals) -> SearchTotals {
+        SearchTotals {
+            tree_steps: self.tree_steps + o.tree_steps,
+            naive_steps: self.naive_steps + o.naive_steps,
+            pruned_steps: self.pruned_steps + o.pruned_steps,
+            tree_s: self.tree_s + o.tree_s,
+            naive_s: self.naive_s + o.naive_s,
+            disagreed: self.disagreed || o.disagreed,
+        }
+    }
+
+    fn bench(
+        self,
+        vocabulary: &str,
+        head: Head,
+        depth: usize,
+        per_vocabulary: Vec<SearchBench>,
+    ) -> SearchBench {
+        SearchBench {
+            vocabulary: vocabulary.to_owned(),
+            head,
+            depth,
+            tree_steps: self.tree_steps,
+            naive_steps: self.naive_steps,
+            step_ratio: self.tree_steps as f64 / self.naive_steps.max(1) as f64,
+            wall_ratio: self.tree_s / self.naive_s.max(f64::MIN_POSITIVE),
+            tree_wall_s: self.tree_s,
+            naive_wall_s: self.naive_s,
+            pruned_naive_steps: self.pruned_steps,
+            pruned_step_ratio: self.tree_steps as f64 / self.pruned_steps.max(1) as f64,
+            identical: !self.disagreed,
+            per_vocabulary,
+        }
+    }
+}
+
 /// [`search`] for every built-in vocabulary, with the totals over all of them.
 pub fn search_all(head: Head, depth: usize) -> Result<SearchBench, Box<dyn std::error::Error>> {
     let vocabularies = crate::primitives::Vocabularies::builtin();
@@ -146,29 +206,11 @@ pub fn search_all(head: Head, depth: usize) -> Result<SearchBench, Box<dyn std::
         .iter()
         .map(|v| search(v.name(), head, depth))
         .collect::<Result<Vec<_>, _>>()?;
-    let sum = |f: fn(&SearchBench) -> u64| per_vocabulary.iter().map(f).sum::<u64>();
-    let sum_s = |f: fn(&SearchBench) -> f64| per_vocabulary.iter().map(f).sum::<f64>();
-    let (tree_steps, naive_steps, pruned) = (
-        sum(|b| b.tree_steps),
-        sum(|b| b.naive_steps),
-        sum(|b| b.pruned_naive_steps),
-    );
-    let (tree_wall_s, naive_wall_s) = (sum_s(|b| b.tree_wall_s), sum_s(|b| b.naive_wall_s));
-    Ok(SearchBench {
-        vocabulary: "all".into(),
-        head,
-        depth,
-        tree_steps,
-        naive_steps,
-        step_ratio: tree_steps as f64 / naive_steps.max(1) as f64,
-        wall_ratio: tree_wall_s / naive_wall_s.max(f64::MIN_POSITIVE),
-        tree_wall_s,
-        naive_wall_s,
-        pruned_naive_steps: pruned,
-        pruned_step_ratio: tree_steps as f64 / pruned.max(1) as f64,
-        identical: per_vocabulary.iter().all(|b| b.identical),
-        per_vocabulary,
-    })
+    let totals = per_vocabulary
+        .iter()
+        .map(SearchTotals::of)
+        .fold(SearchTotals::default(), SearchTotals::add);
+    Ok(totals.bench("all", head, depth, per_vocabulary))
 }
 
 /// Runs both searches from every reachable initial position of (vocabulary, head, flat).
@@ -203,41 +245,29 @@ pub fn search(
         gait: &gait,
         record_end_states: false,
     };
-    let (mut tree_steps, mut naive_steps, mut tree_s, mut naive_s, mut identical) =
-        (0, 0, 0.0, 0.0, true);
-    let mut pruned_steps = 0;
+    let mut totals = SearchTotals::default();
     for state in initial.values() {
         let mut robot = Robot::new(model.clone(), settings.servo)?;
         robot.restore(&state.state)?;
         let start = Instant::now();
         let tree = tree_search(&mut robot, &spec)?;
-        tree_s += start.elapsed().as_secs_f64();
+        let tree_s = start.elapsed().as_secs_f64();
         robot.restore(&state.state)?;
         let start = Instant::now();
         let naive = naive_search(&mut robot, &spec, Naive::Every)?;
-        naive_s += start.elapsed().as_secs_f64();
+        let naive_s = start.elapsed().as_secs_f64();
         robot.restore(&state.state)?;
         let pruned = naive_search(&mut robot, &spec, Naive::SkipSolved)?;
-        tree_steps += tree.steps;
-        naive_steps += naive.steps;
-        pruned_steps += pruned.steps;
-        identical &= tree.solutions == naive.solutions && tree.solutions == pruned.solutions;
+        totals = totals.add(SearchTotals {
+            tree_steps: tree.steps,
+            naive_steps: naive.steps,
+            pruned_steps: pruned.steps,
+            tree_s,
+            naive_s,
+            disagreed: tree.solutions != naive.solutions || tree.solutions != pruned.solutions,
+        });
     }
-    Ok(SearchBench {
-        vocabulary: vocabulary.to_owned(),
-        head,
-        depth,
-        tree_steps,
-        naive_steps,
-        step_ratio: tree_steps as f64 / naive_steps.max(1) as f64,
-        wall_ratio: tree_s / naive_s.max(f64::MIN_POSITIVE),
-        tree_wall_s: tree_s,
-        naive_wall_s: naive_s,
-        pruned_naive_steps: pruned_steps,
-        pruned_step_ratio: tree_steps as f64 / pruned_steps.max(1) as f64,
-        identical,
-        per_vocabulary: Vec::new(),
-    })
+    Ok(totals.bench(vocabulary, head, depth, Vec::new()))
 }
 
 /// `runner bench learn`'s two measurements.

@@ -22,6 +22,9 @@ fn every_subcommand_has_help() {
         &["gait", "--help"],
         &["bench", "--help"],
         &["bench", "step", "--help"],
+        &["bench", "all", "--help"],
+        &["bench", "logging", "--help"],
+        &["report", "--help"],
     ] {
         let (code, stdout, _) = runner(args);
         assert_eq!(code, 0, "{args:?}");
@@ -194,4 +197,31 @@ fn learn_json_has_the_documented_keys() {
     assert_eq!(v["success_curve"].as_array().unwrap().len(), 2);
     let auc = v["auc"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&auc), "{auc}");
+}
+
+#[test]
+fn bench_search_json_has_the_issue_keys() {
+    let (code, stdout, stderr) = runner(&[
+        "bench",
+        "search",
+        "--vocabulary",
+        "V5",
+        "--depth",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    for key in [
+        "tree_steps",
+        "naive_steps",
+        "step_ratio",
+        "wall_ratio",
+        "identical",
+    ] {
+        assert!(!v[key].is_null(), "{key} missing: {stdout}");
+    }
+    // At depth 1 there are no prefixes to share: the tree replays exactly what naive does.
+    assert_eq!(v["tree_steps"], v["naive_steps"], "{stdout}");
+    assert_eq!(v["identical"], true);
 }
