@@ -402,7 +402,12 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
 }
 
 /// The two folders hold the same file names with the same bytes.
-fn same_files(a: &std::path::Path, b: &std::path::Path) -> std::io::Result<bool> {
+/// Both folders hold the same file names, and `same` holds for each pair of contents.
+fn same_cells(
+    a: &std::path::Path,
+    b: &std::path::Path,
+    same: impl Fn(&[u8], &[u8]) -> Result<bool, Box<dyn std::error::Error>>,
+) -> Result<bool, Box<dyn std::error::Error>> {
     let list = |d: &std::path::Path| -> std::io::Result<Vec<std::path::PathBuf>> {
         let mut v: Vec<_> = std::fs::read_dir(d)?
             .map(|e| e.map(|e| e.file_name().into()))
@@ -415,11 +420,32 @@ fn same_files(a: &std::path::Path, b: &std::path::Path) -> std::io::Result<bool>
         return Ok(false);
     }
     for name in &la {
-        if std::fs::read(a.join(name))? != std::fs::read(b.join(name))? {
+        if !same(&std::fs::read(a.join(name))?, &std::fs::read(b.join(name))?)? {
             return Ok(false);
         }
     }
     Ok(true)
+}
+
+/// Byte-identical cell files.
+fn same_files(
+    a: &std::path::Path,
+    b: &std::path::Path,
+) -> Result<bool, Box<dyn std::error::Error>> {
+    same_cells(a, b, |x, y| Ok(x == y))
+}
+
+/// The `result` of every cell file in `a` equals that in `b` (the files' configuration hashes
+/// differ when the configurations do).
+fn same_results(
+    a: &std::path::Path,
+    b: &std::path::Path,
+) -> Result<bool, Box<dyn std::error::Error>> {
+    same_cells(a, b, |x, y| {
+        let (x, y): (serde_json::Value, serde_json::Value) =
+            (serde_json::from_slice(x)?, serde_json::from_slice(y)?);
+        Ok(x["result"] == y["result"])
+    })
 }
 
 /// `runner bench logging`: a grid with MCAP logging at the default level against none.
@@ -499,31 +525,6 @@ fn folder_bytes(dir: &std::path::Path) -> std::io::Result<u64> {
         }
     }
     Ok(total)
-}
-
-/// The `result` of every cell file in `a` equals that in `b` (the files' configuration hashes
-/// differ when the configurations do).
-fn same_results(
-    a: &std::path::Path,
-    b: &std::path::Path,
-) -> Result<bool, Box<dyn std::error::Error>> {
-    let mut names: Vec<_> = std::fs::read_dir(a)?
-        .map(|e| e.map(|e| e.file_name()))
-        .collect::<Result<_, _>>()?;
-    names.sort();
-    if names.is_empty() {
-        return Ok(false);
-    }
-    for name in names {
-        let read = |d: &std::path::Path| -> Result<serde_json::Value, Box<dyn std::error::Error>> {
-            let v: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join(&name))?)?;
-            Ok(v["result"].clone())
-        };
-        if read(a)? != read(b)? {
-            return Ok(false);
-        }
-    }
-    Ok(true)
 }
 
 /// The full grid as a benchmark: wall time, mj_step calls, steps per second per core, memory.

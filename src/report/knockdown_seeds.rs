@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::stats::quantile;
-use super::table2::{Table2, head_letter, table2};
+use super::table2::{Ranked, Table2, head_letter, ranked};
 use super::{GridResults, ReportError, read_error};
 
 /// The configuration sections that must agree between the grid and a seed run: everything that
@@ -87,7 +87,7 @@ pub fn knockdown_seeds(
     runs: &[GridResults],
 ) -> Result<KnockdownSeeds, ReportError> {
     let mut seeds = vec![seed_of(grid)?];
-    let mut tables: Vec<Table2> = Vec::with_capacity(runs.len());
+    let mut tables = vec![Ranked::of(grid_table)];
     for run in runs {
         check_compatible(grid, run)?;
         let seed = seed_of(run)?;
@@ -98,15 +98,15 @@ pub fn knockdown_seeds(
             ));
         }
         seeds.push(seed);
-        tables.push(table2(run));
+        tables.push(ranked(run));
     }
     let columns: Vec<String> = grid
         .heads
         .iter()
         .map(|&h| format!("BDI_{}", head_letter(h)))
         .collect();
-    let per_seed: Vec<BTreeMap<String, SeedColumn>> = std::iter::once(grid_table)
-        .chain(tables.iter())
+    let per_seed: Vec<BTreeMap<String, SeedColumn>> = tables
+        .iter()
         .map(|t| {
             columns
                 .iter()

@@ -349,18 +349,53 @@ fn correlations(
     (spearman(&x, &y), kendall(&x, &y))
 }
 
+/// Table 2's values, our ranks and ρ per column, without τ and the bootstrap: what an analysis
+/// that only re-ranks needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ranked {
+    pub values: BTreeMap<String, RowValues>,
+    pub ours: BTreeMap<String, BTreeMap<String, usize>>,
+    pub spearman: BTreeMap<String, Option<f64>>,
+}
+
+pub fn ranked(results: &GridResults) -> Ranked {
+    let values = values(results);
+    let ours = rank_table(results, &values, None);
+    let paper = paper_ranks();
+    let spearman = COLUMNS
+        .iter()
+        .map(|name| (name.to_string(), correlations(&ours, &paper, name).0))
+        .collect();
+    Ranked {
+        values,
+        ours,
+        spearman,
+    }
+}
+
+impl Ranked {
+    /// The same view of a built table.
+    pub fn of(table: &Table2) -> Ranked {
+        Ranked {
+            values: table.values.clone(),
+            ours: table.ours.clone(),
+            spearman: table.spearman.clone(),
+        }
+    }
+}
+
 /// Builds the table from a grid's results.
 pub fn table2(results: &GridResults) -> Table2 {
-    let rows = values(results);
+    let Ranked {
+        values: rows,
+        ours,
+        spearman: spearman_by,
+    } = ranked(results);
     let paper = paper_ranks();
-    let ours = rank_table(results, &rows, None);
-    let mut spearman_by = BTreeMap::new();
     let mut kendall_by = BTreeMap::new();
     let mut equal = (0, 0);
     for name in COLUMNS {
-        let (rho, tau) = correlations(&ours, &paper, name);
-        spearman_by.insert(name.to_owned(), rho);
-        kendall_by.insert(name.to_owned(), tau);
+        kendall_by.insert(name.to_owned(), correlations(&ours, &paper, name).1);
         for (v, row) in &ours {
             if let (Some(a), Some(b)) = (row.get(name), paper.get(v).and_then(|p| p.get(name))) {
                 equal.1 += 1;
