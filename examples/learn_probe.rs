@@ -60,6 +60,7 @@ fn main() {
         criteria: StandCriteria::default(),
         actions: &POSTURES[..n],
         execute,
+        commands: |r, p| MOTORS.map(|m| r.model().position(m, p[m.index()])),
         bank: &bank,
         evaluation: &canonical,
     };

@@ -539,6 +539,11 @@ pub struct FullGridBench {
     pub mj_steps: u64,
     /// mj_steps / wall_s / jobs.
     pub steps_per_s_per_core: f64,
+    /// mj_step calls actually made during the run (knockdowns included; caches and shared
+    /// prefixes not simulated again).
+    pub simulated_mj_steps: u64,
+    /// simulated_mj_steps / wall_s / jobs: how busy each core kept MuJoCo.
+    pub simulated_steps_per_s_per_core: f64,
     /// The process's peak resident memory (VmHWM; the benchmarks before it included), bytes.
     pub peak_rss_bytes: Option<u64>,
 }
@@ -556,9 +561,11 @@ pub fn full_grid(
     opts.fresh = true;
     opts.quiet = true;
     let computer = PaperCells::new(&exp)?;
+    let simulated_before = crate::mujoco::steps_simulated();
     let start = Instant::now();
     let report = grid_run::run(&exp, &computer, &opts)?;
     let wall_s = start.elapsed().as_secs_f64();
+    let simulated_mj_steps = crate::mujoco::steps_simulated() - simulated_before;
     let mut mj_steps = 0;
     for entry in std::fs::read_dir(out.join("cells"))? {
         let v: serde_json::Value = serde_json::from_slice(&std::fs::read(entry?.path())?)?;
@@ -574,6 +581,8 @@ pub fn full_grid(
         wall_s,
         mj_steps,
         steps_per_s_per_core: mj_steps as f64 / wall_s / exp.jobs.max(1) as f64,
+        simulated_mj_steps,
+        simulated_steps_per_s_per_core: simulated_mj_steps as f64 / wall_s / exp.jobs.max(1) as f64,
         peak_rss_bytes: peak_rss_bytes(),
     })
 }

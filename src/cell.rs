@@ -13,13 +13,13 @@ use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
 use crate::primitives::{NamedPrimitive, Vocabulary, commanded_targets, execute, indices};
 use crate::robot::gait::GaitParams;
-use crate::robot::initial::{InitialState, canonical_initial_states};
+use crate::robot::initial::{InitialState, Knockdowns, canonical_from, canonical_initial_states};
 use crate::robot::knockdown::{KnockdownParams, trial_seed};
 use crate::robot::model::{MjcfSource, ModelError, PhysicsOverrides, RobotModel};
 use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
 use crate::robot::{Ground, Head, Posture, Robot};
-use crate::robustness::{Tally, replay};
+use crate::robustness::{Tally, replay_all};
 use crate::search::{SearchSpec, tree_search};
 
 /// Everything that fixes a cell's result besides its identity.
@@ -179,35 +179,31 @@ fn robot_at(
     Ok(robot)
 }
 
-/// Replays one sequence from `state` on `model` and judges it, adding its mj_step calls to
-/// `steps`: the one replay path of the sensitivity and robustness checks. A replay whose
+/// Replays `sequences` from `state` on `model` and judges each, adding the mj_step calls that
+/// replaying each alone would spend to `steps`: the one replay path of the sensitivity and
+/// robustness checks. Shared prefixes are simulated once ([`replay_all`]); a replay whose
 /// simulation diverges did not stand the robot up: it counts as a failure, not an error.
 fn replay_from(
     model: &Arc<RobotModel>,
     state: &InitialState,
     vocabulary: &Vocabulary,
-    sequence: &[usize],
+    sequences: &[Vec<usize>],
     gait: &GaitParams,
     settings: &CellSettings,
     steps: &mut u64,
-) -> mujoco::Result<bool> {
+) -> mujoco::Result<Vec<bool>> {
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
-    let mut robot = robot_at(model, settings.servo, state)?;
-    let ok = match replay(
-        &mut robot,
+    let replays = replay_all(
+        || robot_at(model, settings.servo, state),
         vocabulary.primitives(),
         &exec,
-        sequence,
+        sequences,
         &settings.criteria,
         gait,
-    ) {
-        Ok(ok) => ok,
-        Err(mujoco::Error::Diverged { .. }) => false,
-        Err(e) => return Err(e),
-    };
-    *steps += robot.steps();
-    Ok(ok)
+    )?;
+    *steps += replays.logical_steps;
+    Ok(replays.ran)
 }
 
 /// The flat cell: full search from every reachable initial position, BDI, sensitivity.
@@ -247,12 +243,16 @@ pub fn search_cell(
             (true, Some(half)) => {
                 phase(&format!("half-dt {posture}"));
                 let mut tally = Tally::default();
-                for sequence in &found.solutions {
-                    let ok = replay_from(
-                        half, state, vocabulary, sequence, gait, settings, &mut steps,
-                    )?;
-                    tally.add(ok);
-                }
+                let ran = replay_from(
+                    half,
+                    state,
+                    vocabulary,
+                    &found.solutions,
+                    gait,
+                    settings,
+                    &mut steps,
+                )?;
+                ran.into_iter().for_each(|ok| tally.add(ok));
                 Some(tally)
             }
             _ => None,
@@ -315,18 +315,15 @@ pub fn replay_cell(
             .get(&posture)
             .map(|p| p.solutions.as_slice())
             .unwrap_or(&[]);
+        let sequences: Vec<Vec<usize>> = flat_solutions
+            .iter()
+            .map(|s| indices_of(vocabulary, s))
+            .collect();
+        let ran = replay_from(
+            model, state, vocabulary, &sequences, gait, settings, &mut steps,
+        )?;
         let mut valid = Vec::new();
-        for sequence in flat_solutions {
-            let sequence_indices = indices_of(vocabulary, sequence);
-            let ok = replay_from(
-                model,
-                state,
-                vocabulary,
-                &sequence_indices,
-                gait,
-                settings,
-                &mut steps,
-            )?;
+        for (sequence, ok) in flat_solutions.iter().zip(ran) {
             robustness.add(ok);
             if ok {
                 valid.push(sequence.clone());
@@ -418,6 +415,31 @@ pub fn load_models(
 /// Knockdown trials in the learner's start bank per (head, ground).
 pub const BANK_TRIALS: u64 = 32;
 
+/// The canonical initial states of (head, ground) and, with `bank`, the learner's start bank,
+/// from one run of knockdown trials: the bank's trials are the first ones the initial states
+/// tried, so they are simulated once for both.
+pub fn initial_states_and_bank(
+    model: &Arc<RobotModel>,
+    gait: &GaitParams,
+    settings: &CellSettings,
+    experiment_seed: u64,
+    bank: bool,
+) -> mujoco::Result<(BTreeMap<Posture, InitialState>, Option<StartBank>)> {
+    let seed = initial_seed(experiment_seed, model.head, model.ground);
+    let mut trials = Knockdowns::new(model, settings.servo, gait, &settings.knockdown, seed);
+    let states = canonical_from(&mut trials, settings.initial_trials)?;
+    let bank = if bank {
+        Some(StartBank::from_knockdowns(
+            &mut trials,
+            BANK_TRIALS,
+            &states,
+        )?)
+    } else {
+        None
+    };
+    Ok((states, bank))
+}
+
 /// The learner's start bank for a (head, ground): the same knockdown seeds as its initial states.
 pub fn start_bank(
     model: &Arc<RobotModel>,
@@ -460,6 +482,7 @@ pub fn learning_task<'a>(
         criteria: settings.criteria,
         actions: vocabulary.primitives(),
         execute: move |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
+        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
         bank,
         evaluation: initial,
     }

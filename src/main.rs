@@ -545,8 +545,16 @@ fn run_bench(command: &BenchCommand) -> Result<(), AnyError> {
                 }
                 if let Some(f) = &b.full_grid {
                     println!(
-                        "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls, {:.0} steps/s per core",
-                        f.experiment, f.cells, f.jobs, f.wall_s, f.mj_steps, f.steps_per_s_per_core
+                        "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls as defined \
+                         ({:.0}/s per core), {} simulated ({:.0}/s per core)",
+                        f.experiment,
+                        f.cells,
+                        f.jobs,
+                        f.wall_s,
+                        f.mj_steps,
+                        f.steps_per_s_per_core,
+                        f.simulated_mj_steps,
+                        f.simulated_steps_per_s_per_core
                     );
                 }
             }
@@ -853,7 +861,16 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         shard,
         allow_long_run: args.allow_long_run,
     };
+    let (jobs, simulated_before, clock) = (
+        opts.jobs,
+        minidog::mujoco::steps_simulated(),
+        std::time::Instant::now(),
+    );
     let report = grid::run(&exp, computer.as_ref(), &opts)?;
+    let (wall_s, simulated) = (
+        clock.elapsed().as_secs_f64(),
+        minidog::mujoco::steps_simulated() - simulated_before,
+    );
     let diverged = report
         .problems
         .iter()
@@ -864,9 +881,19 @@ fn run_experiment(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     } else {
         format!("{}, shard {}", exp.name, report.shard)
     };
+    // The simulated work of this run, on the same line (scripts read one summary line).
+    let work = if report.computed > 0 {
+        format!(
+            " in {wall_s:.1} s, {:.2} M mj_step calls simulated, {:.0} per second per worker",
+            simulated as f64 / 1e6,
+            simulated as f64 / wall_s / jobs.max(1) as f64
+        )
+    } else {
+        String::new()
+    };
     println!(
         "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier runs, \
-         {} computed now); results in {}",
+         {} computed now{work}); results in {}",
         name,
         report.ok,
         report.total,

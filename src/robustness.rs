@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::diversity::Sequence;
 use crate::mujoco;
 use crate::robot::gait::GaitParams;
+use crate::robot::sim::RobotSnapshot;
 use crate::robot::stand::{Achievement, StandCriteria};
 use crate::robot::{Head, Posture, Robot};
 
@@ -33,6 +34,115 @@ where
         execute(robot, &actions[a])?;
     }
     Ok(criteria.judge(robot, gait)? == Achievement::Running)
+}
+
+/// What [`replay_all`] found: per sequence (in the order given) whether it ran, and its cost.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Replays {
+    pub ran: Vec<bool>,
+    /// mj_step calls that replaying every sequence from the start would have made: what each
+    /// replay stands for, and what the cells report, whatever was shared.
+    pub logical_steps: u64,
+    /// mj_step calls actually simulated.
+    pub simulated_steps: u64,
+}
+
+/// Replays every sequence from one start and judges it, as [`replay`] does, simulating each
+/// shared prefix once: the state after a prefix is snapshotted and restored for the next
+/// sequence that shares it (sequences go in sorted order). The simulation is deterministic and
+/// snapshots restore bitwise, so every outcome is what replaying that sequence alone from
+/// `start()` gives. A replay whose simulation diverges did not stand the robot up: a failure
+/// for it and for every sequence sharing the diverged prefix, not an error. `start` makes a
+/// robot at the start state (again after a divergence, as a lone replay would start afresh).
+pub fn replay_all<A, E>(
+    start: impl Fn() -> mujoco::Result<Robot>,
+    actions: &[A],
+    execute: &E,
+    sequences: &[Vec<usize>],
+    criteria: &StandCriteria,
+    gait: &GaitParams,
+) -> mujoco::Result<Replays>
+where
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+{
+    let mut out = Replays {
+        ran: vec![false; sequences.len()],
+        logical_steps: 0,
+        simulated_steps: 0,
+    };
+    if sequences.is_empty() {
+        return Ok(out);
+    }
+    let mut order: Vec<usize> = (0..sequences.len()).collect();
+    order.sort_by(|&a, &b| sequences[a].cmp(&sequences[b]));
+    let mut robot = start()?;
+    // The executed prefix; `at[d]` is the state after its first d actions, `cost[d]` the
+    // mj_step calls a lone replay spends reaching it.
+    let mut path: Vec<usize> = Vec::new();
+    let mut at: Vec<RobotSnapshot> = vec![robot.snapshot()];
+    let mut cost: Vec<u64> = vec![0];
+    // The prefix length whose last action diverged, and what a lone replay spent up to there.
+    let mut diverged: Option<(usize, u64)> = None;
+    // The robot has moved on from the states in `at` (judged, or started afresh).
+    let mut moved = false;
+    for i in order {
+        let sequence = &sequences[i];
+        let common = path
+            .iter()
+            .zip(sequence)
+            .take_while(|(a, b)| a == b)
+            .count();
+        if let Some((length, spent)) = diverged {
+            if common >= length {
+                out.logical_steps += spent;
+                continue;
+            }
+            diverged = None;
+            robot = start()?;
+            moved = true;
+        }
+        path.truncate(common);
+        at.truncate(common + 1);
+        cost.truncate(common + 1);
+        if moved {
+            robot.restore(&at[common])?;
+        }
+        for &a in &sequence[common..] {
+            let before = robot.steps();
+            let result = execute(&mut robot, &actions[a]);
+            let spent = robot.steps() - before;
+            out.simulated_steps += spent;
+            path.push(a);
+            let reached = cost[cost.len() - 1] + spent;
+            match result {
+                Ok(()) => {
+                    at.push(robot.snapshot());
+                    cost.push(reached);
+                }
+                Err(mujoco::Error::Diverged { .. }) => {
+                    diverged = Some((path.len(), reached));
+                    break;
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        if let Some((_, spent)) = diverged {
+            out.logical_steps += spent;
+            continue;
+        }
+        let before = robot.steps();
+        let judged = criteria.judge(&mut robot, gait);
+        let spent = robot.steps() - before;
+        out.simulated_steps += spent;
+        out.logical_steps += cost[cost.len() - 1] + spent;
+        moved = true;
+        match judged {
+            Ok(achieved) => out.ran[i] = achieved == Achievement::Running,
+            Err(mujoco::Error::Diverged { .. }) => robot = start()?,
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(out)
 }
 
 /// Successes out of trials; `share` is `None` with no trials.

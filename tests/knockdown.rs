@@ -288,3 +288,65 @@ fn knockdown_is_deterministic() {
     let (other, _) = run(trial_seed(2, 3));
     assert_ne!(first.push, other.push, "another seed drew the same push");
 }
+
+/// A trial resumed from the shared run-up ends bitwise where the same trial simulated from the
+/// start ends, on flat ground and on a slope, while simulating less; so do the trials the
+/// canonical states and the start bank draw from `Knockdowns`.
+#[test]
+fn trials_from_the_shared_run_up_equal_trials_from_the_start() {
+    use minidog::robot::initial::Knockdowns;
+    use minidog::robot::knockdown::{RunUp, knock_down_from};
+    let (gait, params, servo) = (
+        GaitParams::builtin(),
+        KnockdownParams::default(),
+        ServoParams::default(),
+    );
+    for ground in [Ground::FLAT, "down30".parse::<Ground>().unwrap()] {
+        let m = Arc::new(
+            RobotModel::load(
+                &MjcfSource::builtin(),
+                Head::Vertical,
+                ground,
+                PhysicsOverrides::default(),
+            )
+            .unwrap(),
+        );
+        let run_up =
+            RunUp::record(&mut Robot::new(m.clone(), servo).unwrap(), &gait, &params).unwrap();
+        let mut knockdowns = Knockdowns::new(&m, servo, &gait, &params, 5);
+        for trial in 0..6 {
+            let seed = trial_seed(5, trial);
+            let run = |run_up: Option<&RunUp>| {
+                let mut robot = Robot::new(m.clone(), servo).unwrap();
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                let outcome =
+                    knock_down_from(&mut robot, run_up, &gait, &params, || params.draw(&mut rng))
+                        .unwrap();
+                (outcome, robot.snapshot(), robot.steps())
+            };
+            let (direct, direct_state, direct_steps) = run(None);
+            let (resumed, resumed_state, resumed_steps) = run(Some(&run_up));
+            assert_eq!(direct, resumed, "{ground} trial {trial}");
+            assert_eq!(
+                direct_state, resumed_state,
+                "{ground} trial {trial}: end state"
+            );
+            assert!(
+                resumed_steps < direct_steps,
+                "{ground} trial {trial}: {resumed_steps} steps resumed, {direct_steps} direct"
+            );
+            let mut robot = Robot::new(m.clone(), servo).unwrap();
+            assert_eq!(
+                knock_down(&mut robot, &gait, &params, seed).unwrap(),
+                direct,
+                "{ground} trial {trial}: knock_down"
+            );
+            let end = knockdowns.trial(trial).unwrap().unwrap();
+            assert_eq!(end.outcome, direct, "{ground} trial {trial}: Knockdowns");
+            assert_eq!(
+                end.state, direct_state,
+                "{ground} trial {trial}: Knockdowns state"
+            );
+        }
+    }
+}

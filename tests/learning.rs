@@ -45,6 +45,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
         criteria: StandCriteria::default(),
         actions: &POSTURES,
         execute,
+        commands: posture_targets,
         bank: &bank,
         evaluation: &canonical,
     };
@@ -158,6 +159,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     let spec = TaskSpec {
         actions: &POSTURES,
         execute,
+        commands: posture_targets,
         criteria: StandCriteria::default(),
         gait: &gait,
         state: &state,

@@ -136,3 +136,63 @@ fn coinciding_primitives_are_simulated_once() {
         );
     }
 }
+
+/// Replaying many sequences with shared prefixes simulated once gives, sequence by sequence,
+/// what replaying each alone from the start gives, and accounts for the steps the lone replays
+/// would spend (the cells report those).
+#[test]
+fn shared_prefix_replays_equal_lone_replays() {
+    use minidog::robustness::{replay, replay_all};
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let servo = ServoParams::default();
+    let criteria = StandCriteria::default();
+    let initial =
+        canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
+    let (posture, start) = initial.iter().next().expect("an initial state");
+    let fresh = || {
+        let mut robot = Robot::new(model.clone(), servo)?;
+        robot.restore(&start.state)?;
+        Ok(robot)
+    };
+    // Some solutions (so that both outcomes occur), shared prefixes, a duplicate, a sequence
+    // that is a prefix of another, and an unsorted order.
+    let spec = SearchSpec {
+        actions: &POSTURES,
+        execute,
+        commands: posture_targets,
+        depth: 2,
+        criteria,
+        gait: &gait,
+        record_end_states: false,
+    };
+    let solutions = tree_search(&mut fresh().unwrap(), &spec).unwrap().solutions;
+    let mut sequences = vec![
+        vec![3, 1, 2],
+        vec![1],
+        vec![1, 0],
+        vec![3, 1, 0],
+        vec![1, 0],
+    ];
+    sequences.extend(solutions.iter().cloned());
+    sequences.push(vec![0, 2, 1]);
+    let shared = replay_all(fresh, &POSTURES, &execute, &sequences, &criteria, &gait).unwrap();
+    let mut lone_steps = 0;
+    for (sequence, &ran) in sequences.iter().zip(&shared.ran) {
+        let mut robot = fresh().unwrap();
+        let ok = replay(&mut robot, &POSTURES, &execute, sequence, &criteria, &gait).unwrap();
+        lone_steps += robot.steps();
+        assert_eq!(ran, ok, "{posture}: {sequence:?}");
+    }
+    assert!(shared.ran.iter().any(|&r| r), "{posture}: no sequence ran");
+    assert!(
+        shared.ran.iter().any(|&r| !r),
+        "{posture}: every sequence ran"
+    );
+    assert_eq!(shared.logical_steps, lone_steps, "{posture}");
+    assert!(
+        shared.simulated_steps < lone_steps,
+        "{posture}: simulated {} of {lone_steps}",
+        shared.simulated_steps
+    );
+}

@@ -8,7 +8,7 @@
 //! for any worker count and completion order.
 
 use std::cmp::Ordering as CmpOrdering;
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::{BTreeMap, BinaryHeap, HashMap, HashSet};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -323,6 +323,50 @@ struct Sched {
     ready: BinaryHeap<Ready>,
     records: Vec<Option<Arc<CellRecord>>>,
     running: usize,
+    /// Per shared-work key ([`CellComputer::shared_work`]): its cells running while none of
+    /// them has finished, i.e. while its shared work is (probably) being computed.
+    warming: HashMap<String, usize>,
+    /// Keys one of whose cells has finished: their shared work is done.
+    warm: HashSet<String>,
+}
+
+impl Sched {
+    /// The best ready cell, passing over those that would wait for a running cell's shared
+    /// work while another is ready.
+    fn next(&mut self, keys: &[Option<String>]) -> Option<usize> {
+        let waits = |s: &Sched, i: usize| {
+            keys[i]
+                .as_ref()
+                .is_some_and(|k| !s.warm.contains(k) && s.warming.contains_key(k))
+        };
+        let mut passed = Vec::new();
+        let mut chosen = None;
+        while let Some(entry) = self.ready.pop() {
+            if waits(self, entry.1) {
+                passed.push(entry);
+            } else {
+                chosen = Some(entry.1);
+                break;
+            }
+        }
+        // Popped in priority order: the first passed over is the best of them.
+        let mut passed = passed.into_iter();
+        let chosen = chosen.or_else(|| passed.next().map(|e| e.1));
+        self.ready.extend(passed);
+        if let Some(k) = chosen.and_then(|i| keys[i].as_ref())
+            && !self.warm.contains(k)
+        {
+            *self.warming.entry(k.clone()).or_default() += 1;
+        }
+        chosen
+    }
+
+    fn finished(&mut self, i: usize, keys: &[Option<String>]) {
+        if let Some(k) = &keys[i] {
+            self.warming.remove(k);
+            self.warm.insert(k.clone());
+        }
+    }
 }
 
 enum Outcome {
@@ -412,6 +456,11 @@ pub fn run(
             _ => ready.push(Ready(plan.cells[i].priority, i)),
         }
     }
+    let shared_work: Vec<Option<String>> = plan
+        .cells
+        .iter()
+        .map(|c| computer.shared_work(&c.id))
+        .collect();
     let jobs = opts.jobs.clamp(1, 512).min(todo.len().max(1));
     let progress = Progress::new(opts.quiet, jobs, selected.len(), reused, todo_cost);
     let shared = (
@@ -419,6 +468,8 @@ pub fn run(
             ready,
             records: std::mem::take(&mut records),
             running: 0,
+            warming: HashMap::new(),
+            warm: HashSet::new(),
         }),
         Condvar::new(),
     );
@@ -560,7 +611,7 @@ pub fn run(
                     if opts.cancel.load(Ordering::Relaxed) || halted.load(Ordering::Relaxed) {
                         return;
                     }
-                    if let Some(Ready(_, i)) = s.ready.pop() {
+                    if let Some(i) = s.next(&shared_work) {
                         s.running += 1;
                         let p = plan.cells[i]
                             .prerequisite
@@ -581,6 +632,7 @@ pub fn run(
             let outcome = run_cell(i, worker, prerequisite);
             let mut s = shared.0.lock().unwrap();
             s.running -= 1;
+            s.finished(i, &shared_work);
             match outcome {
                 Outcome::Stored(rec) => {
                     s.records[i] = Some(Arc::new(rec));
@@ -861,4 +913,47 @@ pub fn compute_cell(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sched(ready: &[(f64, usize)]) -> Sched {
+        Sched {
+            ready: ready.iter().map(|&(p, i)| Ready(p, i)).collect(),
+            records: Vec::new(),
+            running: 0,
+            warming: HashMap::new(),
+            warm: HashSet::new(),
+        }
+    }
+
+    /// Cells 0 and 1 share work (key "a"), cell 2 has its own, cell 3 none; priorities 4 > 3 >
+    /// 2 > 1 in index order.
+    #[test]
+    fn ready_cells_that_would_wait_for_shared_work_go_last() {
+        let keys = [
+            Some("a".to_owned()),
+            Some("a".into()),
+            Some("b".into()),
+            None,
+        ];
+        let mut s = sched(&[(4.0, 0), (3.0, 1), (2.0, 2), (1.0, 3)]);
+        // The costliest first; its key is now being prepared.
+        assert_eq!(s.next(&keys), Some(0));
+        // Cell 1 would wait for cell 0's shared work: cells 2 and 3 go first.
+        assert_eq!(s.next(&keys), Some(2));
+        assert_eq!(s.next(&keys), Some(3));
+        // Nothing else is ready: cell 1 after all (it waits rather than nobody working).
+        assert_eq!(s.next(&keys), Some(1));
+        assert_eq!(s.next(&keys), None);
+
+        // Once a cell of the key has finished, its work is done: back to priority order.
+        let mut s = sched(&[(4.0, 0), (3.0, 1), (2.0, 2)]);
+        assert_eq!(s.next(&keys), Some(0));
+        s.finished(0, &keys);
+        assert_eq!(s.next(&keys), Some(1));
+        assert_eq!(s.next(&keys), Some(2));
+    }
 }

@@ -223,6 +223,14 @@ pub trait CellComputer: Sync {
     fn estimate(&self, _cell: &CellId, _experiment: &Experiment) -> CellEstimate {
         CellEstimate::default()
     }
+
+    /// Cells with the same key share work that the first of them to run computes and the others
+    /// wait for (the paper's cells: a (head, ground)'s initial states). While such a first
+    /// cell runs, the scheduler starts any other ready cell before another of its key. Results
+    /// never depend on it. Default: none.
+    fn shared_work(&self, _cell: &CellId) -> Option<String> {
+        None
+    }
 }
 
 /// The robot models of the grid, compiled once per (head, ground) on first use and shared.

@@ -12,13 +12,23 @@ use super::{
 };
 use crate::cell::{self, CellDocument, CellSettings};
 use crate::experiment::log::{CellLog, FrameScalars};
-use crate::learning::{self, LearningParams, LearningResult, StartBank};
+use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionCache};
 use crate::primitives::{Vocabularies, Vocabulary, execute_observed};
 use crate::robot::initial::InitialState;
 use crate::robot::model::{PhysicsOverrides, RobotModel};
 use crate::robot::{Head, Posture, Robot};
 
 type States = BTreeMap<Posture, InitialState>;
+
+/// What every cell of a (head, ground) starts from: the canonical initial states and, where
+/// learning applies, the learner's start bank, both from one run of knockdown trials.
+struct Starts {
+    states: States,
+    bank: Option<StartBank>,
+    /// The learners' decision steps from these starts, shared by every vocabulary (exact:
+    /// keyed by the commanded targets; docs/learning.md).
+    transitions: TransitionCache,
+}
 
 /// A value computed once per (head, ground name), shared by every worker; errors are kept (a
 /// divergence stays a divergence for every cell that needs the value).
@@ -46,8 +56,7 @@ pub struct PaperCells {
     vocabularies: Vocabularies,
     settings: CellSettings,
     learning: LearningParams,
-    initial: PerModel<States>,
-    banks: PerModel<StartBank>,
+    starts: PerModel<Starts>,
 }
 
 impl PaperCells {
@@ -97,8 +106,7 @@ impl PaperCells {
             vocabularies,
             settings,
             learning,
-            initial: Mutex::default(),
-            banks: Mutex::default(),
+            starts: Mutex::default(),
         })
     }
 
@@ -123,28 +131,18 @@ impl PaperCells {
         slot.get_or_init(|| make().map(Arc::new)).clone()
     }
 
-    fn initial_states(
-        &self,
-        model: &Arc<RobotModel>,
-        exp: &Experiment,
-    ) -> Result<Arc<States>, CellError> {
+    fn starts(&self, model: &Arc<RobotModel>, exp: &Experiment) -> Result<Arc<Starts>, CellError> {
         let key = (model.head, model.ground.name());
-        Self::shared(&self.initial, key, || {
-            cell::initial_states(model, &exp.gait, &self.settings, exp.seed)
-                .map_err(|e| shared_error("knockdown", e))
-        })
-    }
-
-    fn start_bank(
-        &self,
-        model: &Arc<RobotModel>,
-        exp: &Experiment,
-        states: &States,
-    ) -> Result<Arc<StartBank>, CellError> {
-        let key = (model.head, model.ground.name());
-        Self::shared(&self.banks, key, || {
-            cell::start_bank(model, &exp.gait, &self.settings, exp.seed, states)
-                .map_err(|e| shared_error("start bank", e))
+        let bank = exp.learning.applies_to(&model.ground);
+        Self::shared(&self.starts, key, || {
+            let (states, bank) =
+                cell::initial_states_and_bank(model, &exp.gait, &self.settings, exp.seed, bank)
+                    .map_err(|e| shared_error("knockdown", e))?;
+            Ok(Starts {
+                states,
+                bank,
+                transitions: TransitionCache::default(),
+            })
         })
     }
 
@@ -152,13 +150,16 @@ impl PaperCells {
         &self,
         vocabulary: &Vocabulary,
         model: &Arc<RobotModel>,
-        states: &States,
+        starts: &Starts,
         ctx: &CellContext<'_>,
     ) -> Result<LearningResult, CellError> {
         let exp = ctx.experiment();
-        ctx.phase("learning: start bank");
-        let bank = self.start_bank(model, exp, states)?;
-        let task = cell::learning_task(vocabulary, model, &exp.gait, &self.settings, &bank, states);
+        let bank = starts
+            .bank
+            .as_ref()
+            .ok_or_else(|| CellError::failed("no start bank for a ground learning applies to"))?;
+        let states = &starts.states;
+        let task = cell::learning_task(vocabulary, model, &exp.gait, &self.settings, bank, states);
         ctx.phase(format!(
             "learning: {} seeds × {} episodes",
             self.learning.seeds, self.learning.episodes
@@ -167,10 +168,12 @@ impl PaperCells {
             seed: ctx.seed(),
             ..self.learning.clone()
         };
-        learning::learn(&task, &params, vocabulary.name()).map_err(|e| match e {
-            learning::LearningError::Mujoco(m) => CellError::from(m),
-            other => CellError::failed(other),
-        })
+        learning::learn_with(&task, &params, vocabulary.name(), Some(&starts.transitions)).map_err(
+            |e| match e {
+                learning::LearningError::Mujoco(m) => CellError::from(m),
+                other => CellError::failed(other),
+            },
+        )
     }
 
     /// Replays every solution of the cell into its MCAP log (the same execution path).
@@ -327,7 +330,8 @@ impl CellComputer for PaperCells {
         let vocabulary = self.vocabulary(&cell.vocabulary)?;
         let model = ctx.model()?;
         ctx.phase("initial states (knockdown)");
-        let states = self.initial_states(&model, exp)?;
+        let starts = self.starts(&model, exp)?;
+        let states: &States = &starts.states;
         ctx.check_cancelled()?;
         let phase = |p: &str| ctx.phase(p.to_owned());
         let doc = if cell.ground.is_flat() {
@@ -336,7 +340,7 @@ impl CellComputer for PaperCells {
                 vocabulary,
                 &model,
                 half.as_ref(),
-                &states,
+                states,
                 &exp.gait,
                 &self.settings,
                 phase,
@@ -352,7 +356,7 @@ impl CellComputer for PaperCells {
             cell::replay_cell(
                 vocabulary,
                 &model,
-                &states,
+                states,
                 &flat.cell,
                 &exp.gait,
                 &self.settings,
@@ -367,19 +371,23 @@ impl CellComputer for PaperCells {
         };
         ctx.check_cancelled()?;
         let learning = if exp.learning.applies_to(&cell.ground) {
-            Some(self.learn(vocabulary, &model, &states, ctx)?)
+            Some(self.learn(vocabulary, &model, &starts, ctx)?)
         } else {
             None
         };
         ctx.check_cancelled()?;
-        self.log_solutions(vocabulary, &model, &states, &doc, ctx)?;
+        self.log_solutions(vocabulary, &model, states, &doc, ctx)?;
         if let Some(l) = &learning {
-            self.log_learning(vocabulary, &model, &states, l, ctx)?;
+            self.log_learning(vocabulary, &model, states, l, ctx)?;
         }
         CellOutput::ok(PaperCellResult {
             cell: doc,
             learning,
         })
+    }
+
+    fn shared_work(&self, cell: &CellId) -> Option<String> {
+        Some(format!("{}/{}", cell.head, cell.ground))
     }
 
     fn fingerprint(&self) -> String {

@@ -17,13 +17,13 @@ use super::qlambda::{Environment, Transition};
 use super::rbf::Dimension;
 use crate::mujoco;
 use crate::robot::gait::GaitParams;
-use crate::robot::initial::{Divergences, InitialState};
-use crate::robot::knockdown::{KnockdownParams, knock_down, trial_seed};
+use crate::robot::initial::{Divergences, InitialState, Knockdowns};
+use crate::robot::knockdown::KnockdownParams;
 use crate::robot::model::RobotModel;
 use crate::robot::servo::ServoParams;
 use crate::robot::sim::RobotSnapshot;
 use crate::robot::stand::{Achievement, StandCriteria};
-use crate::robot::{Motor, Posture, Robot};
+use crate::robot::{Motor, MotorTargets, Posture, Robot};
 
 /// A motor by name, for state specifications in experiment files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -165,20 +165,30 @@ impl StartBank {
         trials: u64,
         canonical: &BTreeMap<Posture, InitialState>,
     ) -> mujoco::Result<StartBank> {
+        let mut knockdowns = Knockdowns::new(model, servo, gait, knockdown, seed);
+        StartBank::from_knockdowns(&mut knockdowns, trials, canonical)
+    }
+
+    /// [`StartBank::build`] from trials `0..trials` of `knockdowns` (the same trials the
+    /// canonical states came from, when they share a seed: those already run are not run again).
+    pub fn from_knockdowns(
+        knockdowns: &mut Knockdowns<'_>,
+        trials: u64,
+        canonical: &BTreeMap<Posture, InitialState>,
+    ) -> mujoco::Result<StartBank> {
         let mut states = Vec::new();
         let mut divergences = Divergences::default();
         for trial in 0..trials {
-            let mut robot = Robot::new(model.clone(), servo)?;
             // A diverged knockdown did not come to rest (as in `canonical_initial_states`).
-            let result = knock_down(&mut robot, gait, knockdown, trial_seed(seed, trial));
-            let Some(outcome) = divergences.note(result)? else {
+            let Some(end) = divergences.note(knockdowns.trial(trial)?.map_err(Clone::clone))?
+            else {
                 continue;
             };
-            if outcome.settled && outcome.posture != Posture::Upright {
+            if end.outcome.settled && end.outcome.posture != Posture::Upright {
                 states.push(StartState {
                     trial,
-                    posture: outcome.posture,
-                    state: robot.snapshot(),
+                    posture: end.outcome.posture,
+                    state: end.state.clone(),
                 });
             }
         }
@@ -278,6 +288,8 @@ pub enum Ending {
 pub struct TaskSpec<'a, A, E> {
     pub actions: &'a [A],
     pub execute: E,
+    /// The targets `execute` commands from the robot's state (the cache's key).
+    pub commands: fn(&Robot, &A) -> MotorTargets,
     pub criteria: StandCriteria,
     pub gait: &'a GaitParams,
     pub state: &'a [StateDim],
@@ -305,14 +317,20 @@ struct CachedStep {
     steps: u64,
 }
 
-/// Decision steps already simulated, keyed by (start, actions so far). The simulation is
-/// deterministic and snapshots restore bitwise, so the same action path from the same start
-/// always ends in the same state: a hit restores the remembered state instead of simulating it
-/// again, and every result is bitwise what simulating would have given (the seeds of one
-/// `learn` share one cache; greedy evaluations and late, mostly greedy episodes repeat paths).
+/// A start id and the targets (as bits) commanded since.
+type CacheKey = (usize, Vec<[u64; 6]>);
+
+/// Decision steps already simulated, keyed by (start, targets commanded so far). The simulation
+/// is deterministic, execution depends on nothing but the state and the commanded targets, and
+/// snapshots restore bitwise, so the same targets from the same start always end in the same
+/// state: a hit restores the remembered state instead of simulating it again, and every result
+/// is bitwise what simulating would have given. Whoever shares the start ids may share a cache:
+/// the seeds of one `learn` (greedy evaluations and late, mostly greedy episodes repeat paths),
+/// actions of one vocabulary that coincide (Don't-Care), and the vocabularies of one (head,
+/// ground) learning with the same hold time, criteria and state features.
 /// Bounded by `capacity` entries; when full, new steps are simulated and not remembered.
 pub struct TransitionCache {
-    map: Mutex<HashMap<(usize, Vec<u8>), CachedStep>>,
+    map: Mutex<HashMap<CacheKey, CachedStep>>,
     capacity: usize,
     /// mj_step calls that hits stood in for.
     saved_steps: AtomicU64,
@@ -350,11 +368,11 @@ impl Default for TransitionCache {
     }
 }
 
-/// The current episode's place in the cache: its start's id and the actions taken so far.
+/// The current episode's place in the cache: its start's id and the targets commanded so far.
 struct CachePath<'c> {
     cache: &'c TransitionCache,
     start: Option<usize>,
-    actions: Vec<u8>,
+    commanded: Vec<[u64; 6]>,
     /// The observation of the last step if it was a hit.
     observation: Option<Vec<f64>>,
 }
@@ -395,7 +413,7 @@ where
         self.cache = Some(CachePath {
             cache,
             start: None,
-            actions: Vec::new(),
+            commanded: Vec::new(),
             observation: None,
         });
         self
@@ -419,7 +437,7 @@ where
         self.ending = None;
         if let Some(path) = &mut self.cache {
             path.start = id;
-            path.actions.clear();
+            path.commanded.clear();
             path.observation = None;
         }
     }
@@ -450,13 +468,11 @@ where
         let key = match &mut self.cache {
             Some(path) if self.record.is_none() => {
                 path.observation = None;
-                match (path.start, u8::try_from(action)) {
-                    (Some(start), Ok(a)) => {
-                        path.actions.push(a);
-                        Some((start, path.actions.clone()))
-                    }
-                    _ => None,
-                }
+                path.start.map(|start| {
+                    let targets = (self.spec.commands)(&self.robot, &self.spec.actions[action]);
+                    path.commanded.push(targets.map(f64::to_bits));
+                    (start, path.commanded.clone())
+                })
             }
             _ => None,
         };

@@ -25,7 +25,7 @@ use crate::robot::knockdown::trial_seed;
 use crate::robot::model::RobotModel;
 use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
-use crate::robot::{Head, Posture, Robot};
+use crate::robot::{Head, MotorTargets, Posture, Robot};
 pub use env::{
     Ending, MotorName, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim,
     StateVar, TaskSpec, TransitionCache, default_state,
@@ -92,6 +92,9 @@ pub struct LearningTask<'a, A, E> {
     pub criteria: StandCriteria,
     pub actions: &'a [A],
     pub execute: E,
+    /// The targets `execute` commands from the robot's state: the transition cache's key, so
+    /// actions that command the same targets share their steps (as the search mirrors them).
+    pub commands: fn(&Robot, &A) -> MotorTargets,
     /// Where training episodes start.
     pub bank: &'a StartBank,
     /// The reachable initial positions: the greedy evaluation's starts.
@@ -230,6 +233,7 @@ where
     let spec = TaskSpec {
         actions: task.actions,
         execute: &task.execute,
+        commands: task.commands,
         criteria: task.criteria,
         gait: task.gait,
         state: &params.state,
@@ -258,15 +262,29 @@ where
         episodes_to_full_success: None,
         mj_steps: 0,
     };
+    // An evaluation start that is also in the bank (same trial, same state) shares its cache id;
+    // the others take the ids after the bank's.
+    let evaluation_ids: BTreeMap<Posture, usize> = task
+        .evaluation
+        .iter()
+        .enumerate()
+        .map(|(k, (&posture, initial))| {
+            let in_bank = task
+                .bank
+                .states
+                .iter()
+                .position(|s| s.trial == initial.trial && s.state == initial.state);
+            (posture, in_bank.unwrap_or(task.bank.len() + k))
+        })
+        .collect();
     let evaluate_after = |done: usize| {
         params.eval_every > 0 && (done.is_multiple_of(params.eval_every) || done == n)
     };
     for done in 0..=n {
         if evaluate_after(done) {
             let mut runs = Vec::with_capacity(task.evaluation.len());
-            for (k, (&posture, initial)) in task.evaluation.iter().enumerate() {
-                // Evaluation starts take the ids after the bank's.
-                env.reset_at(task.bank.len() + k, &initial.state)?;
+            for (&posture, initial) in task.evaluation.iter() {
+                env.reset_at(evaluation_ids[&posture], &initial.state)?;
                 let stats = q.run_episode(&mut env, Mode::Greedy, &mut explore)?;
                 runs.push(GreedyRun {
                     posture,
@@ -474,6 +492,7 @@ where
     let spec = TaskSpec {
         actions: task.actions,
         execute: &task.execute,
+        commands: task.commands,
         criteria: task.criteria,
         gait: task.gait,
         state: &params.state,

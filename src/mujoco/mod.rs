@@ -24,6 +24,7 @@ use std::ffi::{CStr, CString, c_char, c_int};
 use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
 use std::path::Path;
 use std::ptr::NonNull;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Once};
 
 use bindings as ffi;
@@ -60,6 +61,15 @@ pub type Result<T> = std::result::Result<T, Error>;
 struct MujocoPanic(String);
 
 static INIT: Once = Once::new();
+
+/// mj_step calls made by this process (every `Data`, every thread): the simulated work, as
+/// opposed to the work results count as if nothing were cached or shared.
+static STEPS_SIMULATED: AtomicU64 = AtomicU64::new(0);
+
+/// mj_step calls this process has made so far (a benchmark's figure; results never read it).
+pub fn steps_simulated() -> u64 {
+    STEPS_SIMULATED.load(Ordering::Relaxed)
+}
 
 /// Installs the log handler (once per process) and checks the library version.
 pub fn init() -> Result<()> {
@@ -522,6 +532,7 @@ impl Data {
     pub fn step(&mut self) -> Result<()> {
         let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
         let result = guard(|| unsafe { ffi::mj_step(m, d) });
+        STEPS_SIMULATED.fetch_add(1, Ordering::Relaxed);
         self.recover(result)?;
         self.check_divergence()
     }
@@ -534,6 +545,7 @@ impl Data {
                 unsafe { ffi::mj_step(m, d) }
             }
         });
+        STEPS_SIMULATED.fetch_add(n as u64, Ordering::Relaxed);
         self.recover(result)
     }
 

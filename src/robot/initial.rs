@@ -6,7 +6,10 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::gait::GaitParams;
-use super::knockdown::{KnockdownOutcome, KnockdownParams, knock_down, trial_seed};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::knockdown::{KnockdownOutcome, KnockdownParams, RunUp, knock_down_from, trial_seed};
 use super::model::RobotModel;
 use super::servo::ServoParams;
 use super::sim::RobotSnapshot;
@@ -36,19 +39,24 @@ pub fn canonical_initial_states(
     seed: u64,
     max_trials: u64,
 ) -> mujoco::Result<BTreeMap<Posture, InitialState>> {
+    canonical_from(
+        &mut Knockdowns::new(model, servo, gait, params, seed),
+        max_trials,
+    )
+}
+
+/// [`canonical_initial_states`] drawing on `trials` (which keeps every trial it ran).
+pub fn canonical_from(
+    trials: &mut Knockdowns<'_>,
+    max_trials: u64,
+) -> mujoco::Result<BTreeMap<Posture, InitialState>> {
     let mut found = BTreeMap::new();
     let mut divergences = Divergences::default();
     for trial in 0..max_trials {
-        let mut robot = Robot::new(model.clone(), servo)?;
-        let Some(outcome) = divergences.note(knock_down(
-            &mut robot,
-            gait,
-            params,
-            trial_seed(seed, trial),
-        ))?
-        else {
+        let Some(end) = divergences.note(trials.trial(trial)?.map_err(Clone::clone))? else {
             continue;
         };
+        let outcome = end.outcome;
         if outcome.settled
             && outcome.posture != Posture::Upright
             && !found.contains_key(&outcome.posture)
@@ -58,7 +66,7 @@ pub fn canonical_initial_states(
                 InitialState {
                     trial,
                     outcome,
-                    state: robot.snapshot(),
+                    state: end.state.clone(),
                 },
             );
             if found.len() == Posture::FALLEN.len() {
@@ -68,6 +76,83 @@ pub fn canonical_initial_states(
     }
     divergences.unless_all()?;
     Ok(found)
+}
+
+/// Where one knockdown trial came to rest.
+#[derive(Debug, Clone)]
+pub struct TrialEnd {
+    pub outcome: KnockdownOutcome,
+    pub state: RobotSnapshot,
+}
+
+/// The knockdown trials `0, 1, …` of one model and seed (trial i pushes with
+/// `trial_seed(seed, i)`), each simulated at most once and from the shared [`RunUp`]: the
+/// canonical initial states and the learner's start bank draw on the same trials.
+pub struct Knockdowns<'a> {
+    model: &'a Arc<RobotModel>,
+    servo: ServoParams,
+    gait: &'a GaitParams,
+    params: &'a KnockdownParams,
+    seed: u64,
+    /// Recorded on first use; `Some(None)` if the undisturbed gait itself diverged.
+    run_up: Option<Option<RunUp>>,
+    /// Per trial index: its end, or its divergence.
+    ends: Vec<Option<Result<TrialEnd, mujoco::Error>>>,
+}
+
+impl<'a> Knockdowns<'a> {
+    pub fn new(
+        model: &'a Arc<RobotModel>,
+        servo: ServoParams,
+        gait: &'a GaitParams,
+        params: &'a KnockdownParams,
+        seed: u64,
+    ) -> Knockdowns<'a> {
+        Knockdowns {
+            model,
+            servo,
+            gait,
+            params,
+            seed,
+            run_up: None,
+            ends: Vec::new(),
+        }
+    }
+
+    /// Trial `i`'s end, simulating it if it has not run yet; a divergence is the inner error
+    /// (the trial never came to rest), other failures the outer one.
+    pub fn trial(&mut self, i: u64) -> mujoco::Result<Result<&TrialEnd, &mujoco::Error>> {
+        let index = usize::try_from(i).expect("trial index fits in memory");
+        if self.ends.len() <= index {
+            self.ends.resize_with(index + 1, || None);
+        }
+        if self.ends[index].is_none() {
+            if self.run_up.is_none() {
+                let mut robot = Robot::new(self.model.clone(), self.servo)?;
+                self.run_up = Some(match RunUp::record(&mut robot, self.gait, self.params) {
+                    Ok(run_up) => Some(run_up),
+                    Err(mujoco::Error::Diverged { .. }) => None,
+                    Err(e) => return Err(e),
+                });
+            }
+            let run_up = self.run_up.as_ref().and_then(Option::as_ref);
+            let mut robot = Robot::new(self.model.clone(), self.servo)?;
+            let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(self.seed, i));
+            let params = self.params;
+            let end = match knock_down_from(&mut robot, run_up, self.gait, params, || {
+                params.draw(&mut rng)
+            }) {
+                Ok(outcome) => Ok(TrialEnd {
+                    outcome,
+                    state: robot.snapshot(),
+                }),
+                Err(e @ mujoco::Error::Diverged { .. }) => Err(e),
+                Err(e) => return Err(e),
+            };
+            self.ends[index] = Some(end);
+        }
+        Ok(self.ends[index].as_ref().expect("just run").as_ref())
+    }
 }
 
 /// Knockdown trials that diverged, among those run: one is a trial that never came to rest;

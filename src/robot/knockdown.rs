@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 use super::gait::{GaitParams, SETTLE_S};
 use super::model::RobotModel;
 use super::servo::ServoParams;
+use super::sim::RobotSnapshot;
 use super::{MOTORS, MotorTargets, Posture, Robot};
 use crate::mujoco;
 
@@ -188,18 +189,97 @@ pub fn knock_down_with(
     robot: &mut Robot,
     gait: &GaitParams,
     params: &KnockdownParams,
+    next_push: impl FnMut() -> PushPlan,
+) -> mujoco::Result<KnockdownOutcome> {
+    knock_down_from(robot, None, gait, params, next_push)
+}
+
+/// The undisturbed start all knockdown trials of one model share: settling for [`SETTLE_S`]
+/// with the motors at mid, then the gait until the latest first push. Recorded once per model
+/// ([`RunUp::record`]), it lets a trial restore the state one control tick before its first
+/// push instead of simulating the 1.5–2.5 s before it.
+pub struct RunUp {
+    /// Time the gait started (its phase origin).
+    t0: f64,
+    /// `states[j]` is the state after `first + j` gait ticks, at which the fall check of the
+    /// next tick was made and saw no fall.
+    states: Vec<RobotSnapshot>,
+    first: usize,
+}
+
+impl RunUp {
+    /// Runs the undisturbed gait on a fresh robot of `robot`'s model, keeping the states a first
+    /// push of `params.run_before_push_s` can follow. Stops early if the gait falls by itself.
+    pub fn record(
+        robot: &mut Robot,
+        gait: &GaitParams,
+        params: &KnockdownParams,
+    ) -> mujoco::Result<RunUp> {
+        robot.advance(SETTLE_S)?;
+        let t0 = robot.time();
+        let [lo, hi] = params.run_before_push_s;
+        let first = (robot.ticks_for(lo) as usize).saturating_sub(1);
+        let last = robot.ticks_for(hi.max(lo)) as usize;
+        let mut states = Vec::with_capacity(last.saturating_sub(first));
+        for tick in 0..last {
+            if detect_fall(robot, params) {
+                break;
+            }
+            if tick >= first {
+                states.push(robot.snapshot());
+            }
+            robot.set_targets(gait.targets(robot.time() - t0));
+            robot.tick()?;
+        }
+        Ok(RunUp { t0, states, first })
+    }
+
+    /// The state after `ticks` gait ticks, if recorded (its next fall check saw no fall).
+    fn after(&self, ticks: usize) -> Option<&RobotSnapshot> {
+        self.states.get(ticks.checked_sub(self.first)?)
+    }
+}
+
+/// [`knock_down_with`], starting from the shared run-up where it covers the first push: the
+/// robot restores the state one tick before the push and simulates that tick itself, so that it
+/// ends that tick bitwise as a trial simulated from the start does (derived quantities such as
+/// the torso frame the push direction is read from included). The skipped fall check is the one
+/// the recording made there, which saw no fall. Without `run_up`, or beyond it, the trial is
+/// simulated from the start.
+pub fn knock_down_from(
+    robot: &mut Robot,
+    run_up: Option<&RunUp>,
+    gait: &GaitParams,
+    params: &KnockdownParams,
     mut next_push: impl FnMut() -> PushPlan,
 ) -> mujoco::Result<KnockdownOutcome> {
-    robot.advance(SETTLE_S)?;
-    let t0 = robot.time();
+    let mut plan = next_push();
+    let ticks = robot.ticks_for(plan.run_before_push_s) as usize;
+    let resume = run_up.and_then(|r| Some((r.t0, r.after(ticks.checked_sub(1)?)?)));
+    let (t0, mut done) = match resume {
+        Some((t0, state)) => {
+            robot.restore(state)?;
+            robot.set_targets(gait.targets(robot.time() - t0));
+            robot.tick()?;
+            (t0, ticks)
+        }
+        None => {
+            robot.advance(SETTLE_S)?;
+            (robot.time(), 0)
+        }
+    };
     let gait_time = |r: &Robot| r.time() - t0;
     let push_ticks = robot.ticks_for(params.push_duration_s);
     let mut pushes = 0;
     let mut last_push = None;
+    let mut drawn = true;
     loop {
-        let plan = next_push();
+        if !drawn {
+            plan = next_push();
+        }
+        drawn = false;
         let mut fallen = false;
-        for _ in 0..robot.ticks_for(plan.run_before_push_s) {
+        for _ in done..robot.ticks_for(plan.run_before_push_s) as usize {
             // A late consequence of the previous push, or a gait that topples by itself.
             fallen = detect_fall(robot, params);
             if fallen {
@@ -208,6 +288,7 @@ pub fn knock_down_with(
             robot.set_targets(gait.targets(gait_time(robot)));
             robot.tick()?;
         }
+        done = 0;
 
         if !fallen {
             // The push direction lives in the heading frame (forward, left, ground normal).
@@ -369,9 +450,13 @@ pub fn histogram(
     let mut counts: BTreeMap<Posture, u64> = Posture::ALL.iter().map(|&p| (p, 0)).collect();
     let mut unsettled = 0;
     let mut min_margin: f64 = 1.0;
+    let run_up = RunUp::record(&mut Robot::new(model.clone(), servo)?, gait, params)?;
     for trial in 0..trials {
         let mut robot = Robot::new(model.clone(), servo)?;
-        let outcome = knock_down(&mut robot, gait, params, trial_seed(seed, trial))?;
+        let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(seed, trial));
+        let outcome = knock_down_from(&mut robot, Some(&run_up), gait, params, || {
+            params.draw(&mut rng)
+        })?;
         *counts.entry(outcome.posture).or_default() += 1;
         unsettled += u64::from(!outcome.settled);
         min_margin = min_margin.min(Posture::margin(Vector3::from(outcome.normal_in_torso)));
