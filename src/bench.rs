@@ -298,8 +298,8 @@ pub fn learn(
     let settings = CellSettings::default();
     let gait = GaitParams::builtin();
     let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
-    let initial = cell::initial_states(&model, &gait, &settings, 1)?;
-    let bank = cell::start_bank(&model, &gait, &settings, 1, &initial)?;
+    let (initial, bank) = cell::initial_states_and_bank(&model, &gait, &settings, 1, true)?;
+    let bank = bank.expect("asked for a bank");
     let task = cell::learning_task(vocab, &model, &gait, &settings, &bank, &initial);
     let params = LearningParams {
         parallel: false,

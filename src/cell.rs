@@ -440,26 +440,6 @@ pub fn initial_states_and_bank(
     Ok((states, bank))
 }
 
-/// The learner's start bank for a (head, ground): the same knockdown seeds as its initial states.
-pub fn start_bank(
-    model: &Arc<RobotModel>,
-    gait: &GaitParams,
-    settings: &CellSettings,
-    experiment_seed: u64,
-    initial: &BTreeMap<Posture, InitialState>,
-) -> mujoco::Result<StartBank> {
-    let seed = initial_seed(experiment_seed, model.head, model.ground);
-    StartBank::build(
-        model,
-        settings.servo,
-        gait,
-        &settings.knockdown,
-        seed,
-        BANK_TRIALS,
-        initial,
-    )
-}
-
 /// The learning task of a vocabulary on a (head, ground): its primitives executed through the
 /// one primitive path with the cell's hold time, trained from `bank`, evaluated from `initial`.
 pub fn learning_task<'a>(

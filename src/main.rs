@@ -472,8 +472,8 @@ fn run_learn(args: &LearnArgs) -> Result<(), AnyError> {
         args.model.ground,
         false,
     )?;
-    let initial = cell::initial_states(&model, &gait, &settings, args.seed)?;
-    let bank = cell::start_bank(&model, &gait, &settings, args.seed, &initial)?;
+    let (initial, bank) = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;
+    let bank = bank.expect("asked for a bank");
     let task = cell::learning_task(vocabulary, &model, &gait, &settings, &bank, &initial);
     let params = LearningParams {
         seeds: args.seeds as usize,
