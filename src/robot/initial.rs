@@ -6,10 +6,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::gait::GaitParams;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-
-use super::knockdown::{KnockdownOutcome, KnockdownParams, RunUp, knock_down_from, trial_seed};
+use super::knockdown::{KnockdownOutcome, KnockdownParams, RunUp, knock_down_seeded, trial_seed};
 use super::model::RobotModel;
 use super::servo::ServoParams;
 use super::sim::RobotSnapshot;
@@ -137,11 +134,8 @@ impl<'a> Knockdowns<'a> {
             }
             let run_up = self.run_up.as_ref().and_then(Option::as_ref);
             let mut robot = Robot::new(self.model.clone(), self.servo)?;
-            let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(self.seed, i));
-            let params = self.params;
-            let end = match knock_down_from(&mut robot, run_up, self.gait, params, || {
-                params.draw(&mut rng)
-            }) {
+            let seed = trial_seed(self.seed, i);
+            let end = match knock_down_seeded(&mut robot, run_up, self.gait, self.params, seed) {
                 Ok(outcome) => Ok(TrialEnd {
                     outcome,
                     state: robot.snapshot(),

@@ -179,8 +179,20 @@ pub fn knock_down(
     params: &KnockdownParams,
     seed: u64,
 ) -> mujoco::Result<KnockdownOutcome> {
+    knock_down_seeded(robot, None, gait, params, seed)
+}
+
+/// [`knock_down`] starting from the shared run-up where it covers the first push
+/// ([`knock_down_from`]); bitwise the same outcome and end state.
+pub fn knock_down_seeded(
+    robot: &mut Robot,
+    run_up: Option<&RunUp>,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    seed: u64,
+) -> mujoco::Result<KnockdownOutcome> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    knock_down_with(robot, gait, params, || params.draw(&mut rng))
+    knock_down_from(robot, run_up, gait, params, || params.draw(&mut rng))
 }
 
 /// Runs one knockdown trial, taking each push from `next_push`; `params` supplies the rest
@@ -453,10 +465,13 @@ pub fn histogram(
     let run_up = RunUp::record(&mut Robot::new(model.clone(), servo)?, gait, params)?;
     for trial in 0..trials {
         let mut robot = Robot::new(model.clone(), servo)?;
-        let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(seed, trial));
-        let outcome = knock_down_from(&mut robot, Some(&run_up), gait, params, || {
-            params.draw(&mut rng)
-        })?;
+        let outcome = knock_down_seeded(
+            &mut robot,
+            Some(&run_up),
+            gait,
+            params,
+            trial_seed(seed, trial),
+        )?;
         *counts.entry(outcome.posture).or_default() += 1;
         unsettled += u64::from(!outcome.settled);
         min_margin = min_margin.min(Posture::margin(Vector3::from(outcome.normal_in_torso)));
