@@ -17,6 +17,8 @@ grid:
 search:
   depth: 3
   hold_s: 0.75
+  # BDI needs the solutions only: no half-timestep replays (they do not change BDI).
+  sensitivity: false
 
 gait: gait.yaml
 vocabularies: vocabularies.yaml

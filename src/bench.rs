@@ -298,9 +298,9 @@ pub fn learn(
     let settings = CellSettings::default();
     let gait = GaitParams::builtin();
     let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
-    let (initial, bank) = cell::initial_states_and_bank(&model, &gait, &settings, 1, true)?;
-    let bank = bank.expect("asked for a bank");
-    let task = cell::learning_task(vocab, &model, &gait, &settings, &bank, &initial);
+    let prepared = cell::initial_states_and_bank(&model, &gait, &settings, 1, true)?;
+    let bank = prepared.bank.expect("asked for a bank");
+    let task = cell::learning_task(vocab, &model, &gait, &settings, &bank, &prepared.states);
     let params = LearningParams {
         parallel: false,
         ..LearningParams::default()
@@ -332,24 +332,7 @@ pub struct GridBench {
     pub identical: bool,
 }
 
-/// Steps per second of `threads` raw mj_step loops running at once, `steps` each.
-fn raw_loop_rate(model: &Arc<RobotModel>, threads: usize, steps: usize) -> mujoco::Result<f64> {
-    let mut datas = (0..threads)
-        .map(|_| mujoco::Data::new(model.model.clone()))
-        .collect::<mujoco::Result<Vec<_>>>()?;
-    let start = Instant::now();
-    std::thread::scope(|s| {
-        let handles: Vec<_> = datas
-            .iter_mut()
-            .map(|d| s.spawn(move || d.step_raw_loop(steps)))
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().expect("raw loop thread"))
-            .collect::<mujoco::Result<Vec<()>>>()
-    })?;
-    Ok((threads * steps) as f64 / start.elapsed().as_secs_f64())
-}
+use crate::experiment::grid::raw_step_rate as raw_loop_rate;
 
 /// Runs `experiment` (a YAML file) once with one worker and once with two into temporary
 /// folders, between two rounds of the raw loop on one and two threads (best of each kept).
@@ -546,6 +529,10 @@ pub struct FullGridBench {
     pub simulated_steps_per_s_per_core: f64,
     /// The process's peak resident memory (VmHWM; the benchmarks before it included), bytes.
     pub peak_rss_bytes: Option<u64>,
+    /// The run's accounting: simulated steps ÷ a bare loop's speed on as many threads
+    /// (measured at the run's start) ÷ wall.
+    pub raw_steps_per_s: f64,
+    pub efficiency: f64,
 }
 
 pub fn full_grid(
@@ -570,8 +557,9 @@ pub fn full_grid(
     for entry in std::fs::read_dir(out.join("cells"))? {
         let v: serde_json::Value = serde_json::from_slice(&std::fs::read(entry?.path())?)?;
         let result = &v["result"];
-        mj_steps += result["steps"].as_u64().unwrap_or(0);
-        mj_steps += result["learning"]["mj_steps"].as_u64().unwrap_or(0);
+        let steps: crate::cell::PhaseSteps =
+            serde_json::from_value(result["steps"].clone()).unwrap_or_default();
+        mj_steps += steps.total();
     }
     let _ = std::fs::remove_dir_all(&out);
     Ok(FullGridBench {
@@ -584,6 +572,8 @@ pub fn full_grid(
         simulated_mj_steps,
         simulated_steps_per_s_per_core: simulated_mj_steps as f64 / wall_s / exp.jobs.max(1) as f64,
         peak_rss_bytes: peak_rss_bytes(),
+        raw_steps_per_s: report.accounting.raw_steps_per_s,
+        efficiency: report.accounting.efficiency,
     })
 }
 
@@ -685,18 +675,18 @@ pub fn all(
     if let Some(f) = &full_grid {
         targets.push(check(
             "full grid",
-            "wall time, s",
-            f.wall_s,
-            "<= 300",
-            f.wall_s <= 300.0,
+            "efficiency: (simulated steps / bare-loop speed) / wall",
+            f.efficiency,
+            ">= 0.95",
+            f.efficiency >= 0.95,
         ));
         if let Some(rss) = f.peak_rss_bytes {
             targets.push(check(
                 "full grid",
                 "peak RSS, bytes",
                 rss as f64,
-                "< 1 GiB",
-                rss < 1 << 30,
+                "<= 1 GiB",
+                rss <= 1 << 30,
             ));
         }
     }

@@ -13,14 +13,17 @@ use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
 use crate::primitives::{NamedPrimitive, Vocabulary, commanded_targets, execute, indices};
 use crate::robot::gait::GaitParams;
-use crate::robot::initial::{InitialState, Knockdowns, canonical_from, canonical_initial_states};
+use crate::robot::initial::{
+    InitialState, KnockdownSteps, Knockdowns, canonical_from, canonical_initial_states,
+    trials_scanned,
+};
 use crate::robot::knockdown::{KnockdownParams, trial_seed};
 use crate::robot::model::{MjcfSource, ModelError, PhysicsOverrides, RobotModel};
 use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
 use crate::robot::{Ground, Head, Posture, Robot};
 use crate::robustness::{Tally, replay_all};
-use crate::search::{SearchSpec, tree_search};
+use crate::search::{SearchSpec, tree_search_parallel};
 
 /// Everything that fixes a cell's result besides its identity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +54,72 @@ impl Default for CellSettings {
             initial_trials: 100,
             sensitivity: true,
             bdi_weights: Weights::Equal,
+        }
+    }
+}
+
+/// mj_step calls per phase of a cell (docs/performance.md, "Step accounting"). A cell's result
+/// holds them *as defined*: what this cell alone, run naively, would simulate (every knockdown
+/// trial it needs from the start, every replay alone, every learning step with no cache); the
+/// timings beside the cells hold what was *simulated* in the run, after sharing.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhaseSteps {
+    /// Knockdown trials up to their first push: settling and the gait.
+    pub run_up: u64,
+    /// Knockdown trials from their first push until they came to rest.
+    pub knockdown: u64,
+    /// The tree search from every initial position.
+    pub search: u64,
+    /// Flat cells: every solution replayed at half the timestep.
+    pub half_dt: u64,
+    /// Slope cells: the flat solutions replayed on this ground.
+    pub slope_replays: u64,
+    /// Learning: training episodes.
+    pub learning: u64,
+    /// Learning: greedy evaluation episodes.
+    pub evaluation: u64,
+    /// Replays into the MCAP log.
+    pub logging: u64,
+}
+
+impl PhaseSteps {
+    /// The phases by name, in order.
+    pub fn phases(&self) -> [(&'static str, u64); 8] {
+        [
+            ("run_up", self.run_up),
+            ("knockdown", self.knockdown),
+            ("search", self.search),
+            ("half_dt", self.half_dt),
+            ("slope_replays", self.slope_replays),
+            ("learning", self.learning),
+            ("evaluation", self.evaluation),
+            ("logging", self.logging),
+        ]
+    }
+
+    pub fn total(&self) -> u64 {
+        self.phases().iter().map(|(_, n)| n).sum()
+    }
+
+    /// Phase-wise sum.
+    pub fn add(&mut self, other: &PhaseSteps) {
+        self.run_up += other.run_up;
+        self.knockdown += other.knockdown;
+        self.search += other.search;
+        self.half_dt += other.half_dt;
+        self.slope_replays += other.slope_replays;
+        self.learning += other.learning;
+        self.evaluation += other.evaluation;
+        self.logging += other.logging;
+    }
+
+    /// The knockdown phases.
+    pub fn knockdowns(steps: KnockdownSteps) -> PhaseSteps {
+        PhaseSteps {
+            run_up: steps.run_up,
+            knockdown: steps.trials,
+            ..PhaseSteps::default()
         }
     }
 }
@@ -99,8 +168,8 @@ pub struct CellDocument {
     pub dt_stable_share: Option<f64>,
     /// Slope cells: the flat solutions replayed here and how many still succeed.
     pub robustness: Option<Tally>,
-    /// mj_step calls this cell spent.
-    pub steps: u64,
+    /// mj_step calls of this cell as defined, per phase (see [`PhaseSteps`]).
+    pub steps: PhaseSteps,
 }
 
 /// Errors of one cell.
@@ -179,10 +248,13 @@ fn robot_at(
     Ok(robot)
 }
 
-/// Replays `sequences` from `state` on `model` and judges each, adding the mj_step calls that
-/// replaying each alone would spend to `steps`: the one replay path of the sensitivity and
-/// robustness checks. Shared prefixes are simulated once ([`replay_all`]); a replay whose
-/// simulation diverges did not stand the robot up: it counts as a failure, not an error.
+/// Replays `sequences` from `state` on `model` and judges each: the one replay path of the
+/// sensitivity and robustness checks. Shared prefixes are simulated once ([`replay_all`]);
+/// sequences with different first primitives share nothing, so each first primitive's group is
+/// a parallel task (the same outcomes and step counts as one sequential `replay_all`). A
+/// replay whose simulation diverges did not stand the robot up: it counts as a failure, not an
+/// error. Returns the outcomes in the order given, the mj_step calls replaying each alone
+/// would spend, and those simulated.
 fn replay_from(
     model: &Arc<RobotModel>,
     state: &InitialState,
@@ -190,24 +262,53 @@ fn replay_from(
     sequences: &[Vec<usize>],
     gait: &GaitParams,
     settings: &CellSettings,
-    steps: &mut u64,
-) -> mujoco::Result<Vec<bool>> {
+) -> mujoco::Result<(Vec<bool>, u64, u64)> {
+    use rayon::prelude::*;
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
-    let replays = replay_all(
-        || robot_at(model, settings.servo, state),
-        vocabulary.primitives(),
-        &exec,
-        sequences,
-        &settings.criteria,
-        gait,
-    )?;
-    *steps += replays.logical_steps;
-    Ok(replays.ran)
+    let mut groups: BTreeMap<Option<usize>, Vec<usize>> = BTreeMap::new();
+    for (i, sequence) in sequences.iter().enumerate() {
+        groups.entry(sequence.first().copied()).or_default().push(i);
+    }
+    let groups: Vec<Vec<usize>> = groups.into_values().collect();
+    let replayed = groups
+        .par_iter()
+        .with_max_len(1)
+        .map(|members| {
+            let group: Vec<Vec<usize>> = members.iter().map(|&i| sequences[i].clone()).collect();
+            replay_all(
+                || robot_at(model, settings.servo, state),
+                vocabulary.primitives(),
+                &exec,
+                &group,
+                &settings.criteria,
+                gait,
+            )
+        })
+        .collect();
+    let mut ran = vec![false; sequences.len()];
+    let (mut logical, mut simulated) = (0, 0);
+    for (members, replays) in groups.iter().zip(first_error(replayed)?) {
+        for (&i, ok) in members.iter().zip(replays.ran) {
+            ran[i] = ok;
+        }
+        logical += replays.logical_steps;
+        simulated += replays.simulated_steps;
+    }
+    Ok((ran, logical, simulated))
+}
+
+/// The first error in order, else every value: parallel work reports the error a sequential
+/// run would have met first, whichever thread met one first.
+fn first_error<T, E>(results: Vec<Result<T, E>>) -> Result<Vec<T>, E> {
+    results.into_iter().collect()
 }
 
 /// The flat cell: full search from every reachable initial position, BDI, sensitivity.
 /// `half_dt` is the same (head, flat) model at half the timestep, for the sensitivity replays.
+/// Positions, and the first level's subtrees of each search, are parallel tasks on the current
+/// rayon pool; the result does not depend on the pool. Returns the document (its `steps` as
+/// defined) and the mj_step calls simulated per phase.
 pub fn search_cell(
     vocabulary: &Vocabulary,
     model: &Arc<RobotModel>,
@@ -216,7 +317,8 @@ pub fn search_cell(
     gait: &GaitParams,
     settings: &CellSettings,
     mut phase: impl FnMut(&str),
-) -> Result<CellDocument, CellError> {
+) -> Result<(CellDocument, PhaseSteps), CellError> {
+    use rayon::prelude::*;
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
     let spec = SearchSpec {
@@ -228,38 +330,40 @@ pub fn search_cell(
         gait,
         record_end_states: false,
     };
-    let mut steps = 0;
-    let mut positions = BTreeMap::new();
-    for posture in Posture::FALLEN {
-        let Some(state) = initial.get(&posture) else {
-            positions.insert(posture, PositionResult::unreachable());
-            continue;
-        };
-        phase(&format!("search {posture}"));
-        let mut robot = robot_at(model, settings.servo, state)?;
-        let found = tree_search(&mut robot, &spec)?;
-        steps += found.steps;
-        let dt_stable = match (settings.sensitivity, half_dt) {
-            (true, Some(half)) => {
-                phase(&format!("half-dt {posture}"));
-                let mut tally = Tally::default();
-                let ran = replay_from(
-                    half,
-                    state,
-                    vocabulary,
-                    &found.solutions,
-                    gait,
-                    settings,
-                    &mut steps,
-                )?;
-                ran.into_iter().for_each(|ok| tally.add(ok));
-                Some(tally)
-            }
-            _ => None,
-        };
-        positions.insert(
-            posture,
-            PositionResult {
+    let sensitivity = settings.sensitivity && half_dt.is_some();
+    phase(if sensitivity {
+        "search and half-dt replays"
+    } else {
+        "search"
+    });
+    let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
+        .iter()
+        .filter_map(|p| initial.get(p).map(|s| (*p, s)))
+        .collect();
+    // (position, its result, its as-defined and simulated steps)
+    let searched = reachable
+        .par_iter()
+        .with_max_len(1)
+        .map(|&(posture, state)| {
+            let found = tree_search_parallel(|| robot_at(model, settings.servo, state), &spec)?;
+            let mut defined = PhaseSteps {
+                search: found.steps,
+                ..PhaseSteps::default()
+            };
+            let mut simulated = defined;
+            let dt_stable = match half_dt.filter(|_| sensitivity) {
+                Some(half) => {
+                    let (ran, logical, sim) =
+                        replay_from(half, state, vocabulary, &found.solutions, gait, settings)?;
+                    defined.half_dt = logical;
+                    simulated.half_dt = sim;
+                    let mut tally = Tally::default();
+                    ran.into_iter().for_each(|ok| tally.add(ok));
+                    Some(tally)
+                }
+                None => None,
+            };
+            let result = PositionResult {
                 reachable: true,
                 tried: found.tried,
                 solutions: found
@@ -269,8 +373,20 @@ pub fn search_cell(
                     .collect(),
                 knockdown_trial: Some(state.trial),
                 dt_stable,
-            },
-        );
+            };
+            Ok::<_, mujoco::Error>((posture, result, defined, simulated))
+        })
+        .collect();
+    let mut steps = PhaseSteps::default();
+    let mut simulated = PhaseSteps::default();
+    let mut positions: BTreeMap<Posture, PositionResult> = Posture::FALLEN
+        .iter()
+        .map(|&p| (p, PositionResult::unreachable()))
+        .collect();
+    for (posture, result, defined, sim) in first_error(searched)? {
+        steps.add(&defined);
+        simulated.add(&sim);
+        positions.insert(posture, result);
     }
     let dt_stable_share = {
         let mut total = Tally::default();
@@ -280,7 +396,7 @@ pub fn search_cell(
             .for_each(|t| total.merge(t));
         total.share()
     };
-    finish(
+    let doc = finish(
         vocabulary,
         model,
         positions,
@@ -288,10 +404,12 @@ pub fn search_cell(
         steps,
         dt_stable_share,
         None,
-    )
+    )?;
+    Ok((doc, simulated))
 }
 
-/// A slope cell: replays the flat cell's solutions from this ground's initial positions.
+/// A slope cell: replays the flat cell's solutions from this ground's initial positions, the
+/// positions in parallel. Returns the document and the mj_step calls simulated per phase.
 pub fn replay_cell(
     vocabulary: &Vocabulary,
     model: &Arc<RobotModel>,
@@ -300,28 +418,41 @@ pub fn replay_cell(
     gait: &GaitParams,
     settings: &CellSettings,
     mut phase: impl FnMut(&str),
-) -> Result<CellDocument, CellError> {
-    let mut steps = 0;
-    let mut positions = BTreeMap::new();
+) -> Result<(CellDocument, PhaseSteps), CellError> {
+    use rayon::prelude::*;
+    phase("slope replays");
+    let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
+        .iter()
+        .filter_map(|p| initial.get(p).map(|s| (*p, s)))
+        .collect();
+    let replayed = reachable
+        .par_iter()
+        .with_max_len(1)
+        .map(|&(posture, state)| {
+            let flat_solutions = flat
+                .initial_positions
+                .get(&posture)
+                .map(|p| p.solutions.as_slice())
+                .unwrap_or(&[]);
+            let sequences: Vec<Vec<usize>> = flat_solutions
+                .iter()
+                .map(|s| indices_of(vocabulary, s))
+                .collect();
+            let (ran, logical, sim) =
+                replay_from(model, state, vocabulary, &sequences, gait, settings)?;
+            Ok::<_, mujoco::Error>((posture, state, flat_solutions, ran, logical, sim))
+        })
+        .collect();
+    let mut steps = PhaseSteps::default();
+    let mut simulated = PhaseSteps::default();
     let mut robustness = Tally::default();
-    for posture in Posture::FALLEN {
-        let Some(state) = initial.get(&posture) else {
-            positions.insert(posture, PositionResult::unreachable());
-            continue;
-        };
-        phase(&format!("replay {posture}"));
-        let flat_solutions = flat
-            .initial_positions
-            .get(&posture)
-            .map(|p| p.solutions.as_slice())
-            .unwrap_or(&[]);
-        let sequences: Vec<Vec<usize>> = flat_solutions
-            .iter()
-            .map(|s| indices_of(vocabulary, s))
-            .collect();
-        let ran = replay_from(
-            model, state, vocabulary, &sequences, gait, settings, &mut steps,
-        )?;
+    let mut positions: BTreeMap<Posture, PositionResult> = Posture::FALLEN
+        .iter()
+        .map(|&p| (p, PositionResult::unreachable()))
+        .collect();
+    for (posture, state, flat_solutions, ran, logical, sim) in first_error(replayed)? {
+        steps.slope_replays += logical;
+        simulated.slope_replays += sim;
         let mut valid = Vec::new();
         for (sequence, ok) in flat_solutions.iter().zip(ran) {
             robustness.add(ok);
@@ -340,7 +471,7 @@ pub fn replay_cell(
             },
         );
     }
-    finish(
+    let doc = finish(
         vocabulary,
         model,
         positions,
@@ -348,7 +479,8 @@ pub fn replay_cell(
         steps,
         None,
         Some(robustness),
-    )
+    )?;
+    Ok((doc, simulated))
 }
 
 fn finish(
@@ -356,7 +488,7 @@ fn finish(
     model: &RobotModel,
     positions: BTreeMap<Posture, PositionResult>,
     settings: &CellSettings,
-    steps: u64,
+    steps: PhaseSteps,
     dt_stable_share: Option<f64>,
     robustness: Option<Tally>,
 ) -> Result<CellDocument, CellError> {
@@ -415,20 +547,38 @@ pub fn load_models(
 /// Knockdown trials in the learner's start bank per (head, ground).
 pub const BANK_TRIALS: u64 = 32;
 
+/// What a (head, ground)'s cells start from, made by one run of knockdown trials.
+pub struct Prepared {
+    pub states: BTreeMap<Posture, InitialState>,
+    /// The learner's start bank, if asked for.
+    pub bank: Option<StartBank>,
+    /// The trials' mj_step calls as defined: every trial the states and bank need, each alone
+    /// from the start.
+    pub as_defined: KnockdownSteps,
+    /// The mj_step calls simulated: the run-up once, every trial run (some ahead of need).
+    pub simulated: KnockdownSteps,
+}
+
 /// The canonical initial states of (head, ground) and, with `bank`, the learner's start bank,
 /// from one run of knockdown trials: the bank's trials are the first ones the initial states
-/// tried, so they are simulated once for both.
+/// tried, so they are simulated once for both. Trials run in parallel on the current rayon
+/// pool; the states and bank are those of a sequential run.
 pub fn initial_states_and_bank(
     model: &Arc<RobotModel>,
     gait: &GaitParams,
     settings: &CellSettings,
     experiment_seed: u64,
     bank: bool,
-) -> mujoco::Result<(BTreeMap<Posture, InitialState>, Option<StartBank>)> {
+) -> mujoco::Result<Prepared> {
     let seed = initial_seed(experiment_seed, model.head, model.ground);
     let mut trials = Knockdowns::new(model, settings.servo, gait, &settings.knockdown, seed);
+    if bank {
+        trials.scan(settings.initial_trials.max(BANK_TRIALS), BANK_TRIALS);
+    }
     let states = canonical_from(&mut trials, settings.initial_trials)?;
+    let mut needed = trials_scanned(&states, settings.initial_trials);
     let bank = if bank {
+        needed = needed.max(BANK_TRIALS);
         Some(StartBank::from_knockdowns(
             &mut trials,
             BANK_TRIALS,
@@ -437,7 +587,12 @@ pub fn initial_states_and_bank(
     } else {
         None
     };
-    Ok((states, bank))
+    Ok(Prepared {
+        as_defined: trials.as_defined(needed),
+        simulated: trials.simulated(),
+        states,
+        bank,
+    })
 }
 
 /// The learning task of a vocabulary on a (head, ground): its primitives executed through the

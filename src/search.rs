@@ -6,7 +6,11 @@
 //! vocabulary search and its tests; the vocabulary search passes the one primitive-execution
 //! path of `primitives`. Sibling actions that command the same targets (Don't-Care primitives
 //! that coincide with another from some state) are simulated once; the tree is otherwise
-//! walked exactly as defined.
+//! walked exactly as defined. [`tree_search_parallel`] runs the first level's subtrees as rayon
+//! tasks, each walked by the same code on its own robot, and merges them into the sequential
+//! walk's outcome.
+
+use rayon::prelude::*;
 
 use crate::mujoco;
 use crate::robot::gait::GaitParams;
@@ -55,7 +59,7 @@ fn is_solution(
 }
 
 /// Depth-first search over the prefix tree. `robot` must be at the initial state; it is left in
-/// an unspecified state.
+/// an unspecified state. Depth 0 tries nothing.
 pub fn tree_search<A, E, C>(
     robot: &mut Robot,
     spec: &SearchSpec<'_, A, E, C>,
@@ -65,26 +69,102 @@ where
     C: Fn(&Robot, &A) -> MotorTargets,
 {
     let start_steps = robot.steps();
-    let mut out = SearchOutcome {
-        solutions: Vec::new(),
-        tried: 0,
-        steps: 0,
-        end_states: Vec::new(),
-    };
-    // One snapshot buffer per depth: the state at the prefix whose children are being tried.
-    let mut at_prefix: Vec<RobotSnapshot> = (0..=spec.depth).map(|_| robot.snapshot()).collect();
-    let mut after_action = robot.snapshot();
-    let mut prefix: Vec<usize> = Vec::with_capacity(spec.depth);
-    walk(
-        robot,
-        spec,
-        &mut prefix,
-        &mut at_prefix,
-        &mut after_action,
-        &mut out,
-    )?;
-    out.steps = robot.steps() - start_steps;
+    let mut walker = Walker::new(robot, spec);
+    if spec.depth > 0 {
+        walker.walk(robot)?;
+    }
+    Ok(walker.finish(robot, start_steps))
+}
+
+/// [`tree_search`] with the first level's subtrees as parallel rayon tasks, each on its own robot
+/// from `make_robot` (a fresh robot at the initial state). The outcome is bitwise the one
+/// `tree_search(&mut make_robot()?, spec)` gives: the same solutions in the same order, the
+/// same `tried` and `end_states`, and `steps` the sum of every robot's mj_step calls (the
+/// sequential walk's count). First-level actions that command the same targets are simulated
+/// once and mirrored, as in the sequential walk. The tasks may run on any rayon pool, also from
+/// inside another parallel iterator; an error is the first in action order, whatever finished
+/// first.
+pub fn tree_search_parallel<A, E, C, R>(
+    make_robot: R,
+    spec: &SearchSpec<'_, A, E, C>,
+) -> mujoco::Result<SearchOutcome>
+where
+    A: Sync,
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
+    C: Fn(&Robot, &A) -> MotorTargets + Sync,
+    R: Fn() -> mujoco::Result<Robot> + Sync,
+{
+    let mut out = SearchOutcome::empty();
+    if spec.depth == 0 {
+        return Ok(out);
+    }
+    // Commands depend on the state alone: one robot at the initial state tells the twins apart.
+    let commands = commands_at(&make_robot()?, spec);
+    let twins: Vec<Option<usize>> = (0..commands.len())
+        .map(|index| (0..index).find(|&other| commands[other] == commands[index]))
+        .collect();
+    let distinct: Vec<usize> = (0..commands.len())
+        .filter(|&index| twins[index].is_none())
+        .collect();
+    let subtrees: Vec<mujoco::Result<SearchOutcome>> = distinct
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|index| {
+            let mut robot = make_robot()?;
+            let start_steps = robot.steps();
+            let mut walker = Walker::new(&robot, spec);
+            walker.explore(&mut robot, index)?;
+            Ok(walker.finish(&robot, start_steps))
+        })
+        .collect();
+    // Merge in action order; the first error in that order wins.
+    let mut subtrees = subtrees.into_iter();
+    let mut simulated: Vec<Subtree> = Vec::new();
+    for (index, twin) in twins.into_iter().enumerate() {
+        if let Some(twin) = twin {
+            let twin = simulated
+                .iter()
+                .find(|s| s.index == twin)
+                .expect("simulated");
+            mirror(twin, index, 0, &mut out);
+            continue;
+        }
+        let subtree = subtrees.next().expect("one outcome per distinct action")?;
+        simulated.push(Subtree {
+            commands: commands[index],
+            index,
+            solutions: out.solutions.len()..out.solutions.len() + subtree.solutions.len(),
+            end_states: out.end_states.len()..out.end_states.len() + subtree.end_states.len(),
+            tried: subtree.tried,
+        });
+        out.solutions.extend(subtree.solutions);
+        out.end_states.extend(subtree.end_states);
+        out.tried += subtree.tried;
+        out.steps += subtree.steps;
+    }
     Ok(out)
+}
+
+impl SearchOutcome {
+    fn empty() -> SearchOutcome {
+        SearchOutcome {
+            solutions: Vec::new(),
+            tried: 0,
+            steps: 0,
+            end_states: Vec::new(),
+        }
+    }
+}
+
+/// The bits of the targets each action commands from the robot's state.
+fn commands_at<A, E, C>(robot: &Robot, spec: &SearchSpec<'_, A, E, C>) -> Vec<[u64; 6]>
+where
+    C: Fn(&Robot, &A) -> MotorTargets,
+{
+    spec.actions
+        .iter()
+        .map(|a| (spec.commands)(robot, a).map(f64::to_bits))
+        .collect()
 }
 
 /// What one simulated child's subtree added to the outcome, to mirror it for an equivalent
@@ -97,61 +177,96 @@ struct Subtree {
     tried: u64,
 }
 
-fn walk<A, E, C>(
-    robot: &mut Robot,
-    spec: &SearchSpec<'_, A, E, C>,
-    prefix: &mut Vec<usize>,
-    at_prefix: &mut [RobotSnapshot],
-    after_action: &mut RobotSnapshot,
-    out: &mut SearchOutcome,
-) -> mujoco::Result<()>
+/// One depth-first walk's state: the current prefix, its snapshot buffers and what it found.
+/// The sequential search walks the whole tree with one; each parallel task explores one
+/// first-level subtree with its own.
+struct Walker<'s, 'a, A, E, C> {
+    spec: &'s SearchSpec<'a, A, E, C>,
+    prefix: Vec<usize>,
+    /// One snapshot buffer per depth: the state at the prefix whose children are being tried.
+    at_prefix: Vec<RobotSnapshot>,
+    after_action: RobotSnapshot,
+    out: SearchOutcome,
+}
+
+impl<'s, 'a, A, E, C> Walker<'s, 'a, A, E, C>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
     C: Fn(&Robot, &A) -> MotorTargets,
 {
-    let level = prefix.len();
-    robot.snapshot_into(&mut at_prefix[level]);
-    let commands: Vec<[u64; 6]> = spec
-        .actions
-        .iter()
-        .map(|a| (spec.commands)(robot, a).map(f64::to_bits))
-        .collect();
-    let mut simulated: Vec<Subtree> = Vec::new();
-    for (index, action) in spec.actions.iter().enumerate() {
-        if let Some(twin) = simulated.iter().find(|s| s.commands == commands[index]) {
-            mirror(twin, index, level, out);
-            continue;
+    fn new(robot: &Robot, spec: &'s SearchSpec<'a, A, E, C>) -> Self {
+        Walker {
+            spec,
+            prefix: Vec::with_capacity(spec.depth),
+            at_prefix: (0..=spec.depth).map(|_| robot.snapshot()).collect(),
+            after_action: robot.snapshot(),
+            out: SearchOutcome::empty(),
         }
-        if !simulated.is_empty() {
-            robot.restore(&at_prefix[level])?;
+    }
+
+    /// The outcome, with the steps `robot` spent since `start_steps`.
+    fn finish(mut self, robot: &Robot, start_steps: u64) -> SearchOutcome {
+        self.out.steps = robot.steps() - start_steps;
+        self.out
+    }
+
+    /// Tries every child of the current prefix; `robot` is at the prefix's state.
+    fn walk(&mut self, robot: &mut Robot) -> mujoco::Result<()> {
+        let level = self.prefix.len();
+        robot.snapshot_into(&mut self.at_prefix[level]);
+        let commands = commands_at(robot, self.spec);
+        let mut simulated: Vec<Subtree> = Vec::new();
+        for (index, &commands) in commands.iter().enumerate() {
+            if let Some(twin) = simulated.iter().find(|s| s.commands == commands) {
+                mirror(twin, index, level, &mut self.out);
+                continue;
+            }
+            if !simulated.is_empty() {
+                robot.restore(&self.at_prefix[level])?;
+            }
+            let out = &self.out;
+            let (solutions, end_states, tried) =
+                (out.solutions.len(), out.end_states.len(), out.tried);
+            self.explore(robot, index)?;
+            let out = &self.out;
+            simulated.push(Subtree {
+                commands,
+                index,
+                solutions: solutions..out.solutions.len(),
+                end_states: end_states..out.end_states.len(),
+                tried: out.tried - tried,
+            });
         }
-        let (solutions, end_states, tried) = (out.solutions.len(), out.end_states.len(), out.tried);
-        (spec.execute)(robot, action)?;
-        out.tried += 1;
-        prefix.push(index);
+        Ok(())
+    }
+
+    /// Tries the child `index` of the current prefix, `robot` at the prefix's state: executes
+    /// the action, counts and records the sequence, and walks its subtree unless it is a
+    /// solution or at full depth. Leaves `robot` in an unspecified state.
+    fn explore(&mut self, robot: &mut Robot, index: usize) -> mujoco::Result<()> {
+        let spec = self.spec;
+        let level = self.prefix.len();
+        (spec.execute)(robot, &spec.actions[index])?;
+        self.out.tried += 1;
+        self.prefix.push(index);
         if spec.record_end_states {
-            out.end_states.push((prefix.clone(), qpos_bits(robot)));
+            self.out
+                .end_states
+                .push((self.prefix.clone(), qpos_bits(robot)));
         }
         let extend = level + 1 < spec.depth;
         if extend {
-            robot.snapshot_into(after_action);
+            robot.snapshot_into(&mut self.after_action);
         }
         if is_solution(robot, &spec.criteria, spec.gait)? {
-            out.solutions.push(prefix.clone());
+            self.out.solutions.push(self.prefix.clone());
         } else if extend {
-            robot.restore(after_action)?;
-            walk(robot, spec, prefix, at_prefix, after_action, out)?;
+            robot.restore(&self.after_action)?;
+            self.walk(robot)?;
         }
-        prefix.pop();
-        simulated.push(Subtree {
-            commands: commands[index],
-            index,
-            solutions: solutions..out.solutions.len(),
-            end_states: end_states..out.end_states.len(),
-            tried: out.tried - tried,
-        });
+        self.prefix.pop();
+        Ok(())
     }
-    Ok(())
 }
 
 /// Adds the outcome of `twin`'s subtree again, with action `index` in place of the twin's at
@@ -199,12 +314,7 @@ where
     let start_steps = robot.steps();
     let initial = robot.snapshot();
     let n = spec.actions.len();
-    let mut out = SearchOutcome {
-        solutions: Vec::new(),
-        tried: 0,
-        steps: 0,
-        end_states: Vec::new(),
-    };
+    let mut out = SearchOutcome::empty();
     let mut solved: Vec<Vec<usize>> = Vec::new();
     for length in 1..=spec.depth {
         for code in 0..n.pow(length as u32) {

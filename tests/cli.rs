@@ -25,6 +25,7 @@ fn every_subcommand_has_help() {
         &["bench", "all", "--help"],
         &["bench", "logging", "--help"],
         &["report", "--help"],
+        &["compare", "--help"],
     ] {
         let (code, stdout, _) = runner(args);
         assert_eq!(code, 0, "{args:?}");
@@ -53,7 +54,33 @@ fn knockdown_json_has_the_documented_shape() {
         .iter()
         .map(|k| v["counts"][k].as_u64().unwrap())
         .sum();
-    assert_eq!(total, 4);
+    assert_eq!(total + v["diverged"].as_u64().unwrap(), 4);
+    let t = &v["timings"];
+    let (simulated, defined) = (
+        t["simulated"]["knockdown"].as_u64().unwrap(),
+        t["as_defined"]["knockdown"].as_u64().unwrap(),
+    );
+    assert!(
+        0 < simulated && simulated < defined,
+        "the run-up is shared: {t}"
+    );
+    // Three threads: the same counts.
+    let (code, three, stderr) = runner(&[
+        "knockdown",
+        "--head",
+        "vertical",
+        "--trials",
+        "4",
+        "--seed",
+        "3",
+        "--jobs",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let three: serde_json::Value = serde_json::from_str(three.trim()).unwrap();
+    assert_eq!(three["counts"], v["counts"]);
+    assert_eq!(three["timings"]["as_defined"], t["as_defined"]);
 }
 
 #[test]
@@ -125,18 +152,47 @@ fn bench_step_json_reports_ratios() {
 
 #[test]
 fn search_json_is_the_cell_document() {
-    let (code, stdout, stderr) = runner(&[
-        "search",
-        "--vocabulary",
-        "V4",
-        "--head",
-        "round",
-        "--depth",
-        "1",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let search = |extra: &[&str]| {
+        let mut args = vec![
+            "search",
+            "--vocabulary",
+            "V4",
+            "--head",
+            "round",
+            "--depth",
+            "1",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let (code, stdout, stderr) = runner(&args);
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str::<serde_json::Value>(&stdout).unwrap()
+    };
+    let mut v = search(&[]);
+    // Step accounting: per phase, simulated and as defined; the document's `steps` are the
+    // latter. The knockdowns share their run-up; the search is simulated as defined.
+    let t = v.as_object_mut().unwrap().remove("timings").unwrap();
+    assert_eq!(v["steps"], t["as_defined"]);
+    assert_eq!(t["jobs"], 2);
+    for phase in ["run_up", "knockdown", "search"] {
+        assert!(t["as_defined"][phase].as_u64().unwrap() > 0, "{phase}: {t}");
+    }
+    assert_eq!(t["simulated"]["search"], t["as_defined"]["search"]);
+    assert!(t["simulated"]["run_up"].as_u64() < t["as_defined"]["run_up"].as_u64());
+    // Any thread count: the same document.
+    let mut one = search(&["--jobs", "1"]);
+    one.as_object_mut().unwrap().remove("timings");
+    assert_eq!(one, v, "--jobs 1 vs 2");
+    // Without the half-timestep replays, no position carries a dt_stable tally.
+    let without = search(&["--no-sensitivity"]);
+    for p in without["initial_positions"].as_object().unwrap().values() {
+        assert!(p.get("dt_stable").is_none(), "{p}");
+    }
+    assert!(without["dt_stable_share"].is_null());
+    assert!(
+        v["initial_positions"]["Left"]["dt_stable"].is_object(),
+        "with them, reachable positions have one"
+    );
     assert_eq!(v["vocabulary"], "V4");
     assert_eq!(v["head"], "round");
     assert_eq!(v["ground"], "flat");

@@ -27,6 +27,16 @@ fn the_test_experiment_is_valid() {
     assert_eq!(exp.learning.epsilon, 0.3, "paper default");
     assert_eq!(exp.learning.grounds.len(), 1, "flat only by default");
     assert_eq!(grid::cells(&exp).len(), 12);
+    assert!(exp.search.sensitivity, "half-dt replays by default");
+    // `sensitivity: false` skips them, and it is a different configuration.
+    let without = load(&with_line(9, "  hold_s: 0.5\n  sensitivity: false")).unwrap();
+    assert!(!without.search.sensitivity);
+    assert_ne!(exp.canonical_json(), without.canonical_json());
+    let bad = load(&with_line(9, "  hold_s: 0.5\n  sensitivity: maybe")).unwrap_err();
+    assert!(
+        bad.contains("exp.yaml:10:") && bad.contains("true or false"),
+        "{bad}"
+    );
 }
 
 /// (line to replace or append, new text, expected `exp.yaml:L:` prefix, expected fragments).

@@ -314,6 +314,7 @@ fn trials_from_the_shared_run_up_equal_trials_from_the_start() {
         let run_up =
             RunUp::record(&mut Robot::new(m.clone(), servo).unwrap(), &gait, &params).unwrap();
         let mut knockdowns = Knockdowns::new(&m, servo, &gait, &params, 5);
+        let mut direct_total = 0;
         for trial in 0..6 {
             let seed = trial_seed(5, trial);
             let run = |run_up: Option<&RunUp>| {
@@ -325,6 +326,7 @@ fn trials_from_the_shared_run_up_equal_trials_from_the_start() {
                 (outcome, robot.snapshot(), robot.steps())
             };
             let (direct, direct_state, direct_steps) = run(None);
+            direct_total += direct_steps;
             let (resumed, resumed_state, resumed_steps) = run(Some(&run_up));
             assert_eq!(direct, resumed, "{ground} trial {trial}");
             assert_eq!(
@@ -348,5 +350,70 @@ fn trials_from_the_shared_run_up_equal_trials_from_the_start() {
                 "{ground} trial {trial}: Knockdowns state"
             );
         }
+        // Step accounting: as defined, the trials cost what simulating each from the start
+        // costs; simulated, the run-up once and less per trial.
+        let defined = knockdowns.as_defined(6);
+        let simulated = knockdowns.simulated();
+        assert_eq!(defined.run_up + defined.trials, direct_total, "{ground}");
+        assert!(
+            defined.run_up > 0 && defined.trials > 0,
+            "{ground}: {defined:?}"
+        );
+        assert!(
+            simulated.run_up + simulated.trials < direct_total,
+            "{ground}: simulated {simulated:?} vs {direct_total} as defined"
+        );
+    }
+}
+
+/// The canonical states and the start bank are the same whether the trials run on one thread
+/// or in parallel on three (a parallel scan simulates trials ahead of need and still takes
+/// the lowest trial of each class), and so is their step count as defined.
+#[test]
+fn initial_states_and_bank_do_not_depend_on_the_thread_count() {
+    use minidog::cell::{CellSettings, initial_states_and_bank};
+    let gait = GaitParams::builtin();
+    let settings = CellSettings {
+        initial_trials: 40,
+        ..CellSettings::default()
+    };
+    for head in [Head::Original, Head::Round] {
+        let m = model(head);
+        let prepare = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| initial_states_and_bank(&m, &gait, &settings, 3, true).unwrap())
+        };
+        let (one, three) = (prepare(1), prepare(3));
+        assert_eq!(
+            one.states.keys().collect::<Vec<_>>(),
+            three.states.keys().collect::<Vec<_>>(),
+            "{head}"
+        );
+        for (posture, a) in &one.states {
+            let b = &three.states[posture];
+            assert_eq!(
+                (a.trial, a.outcome),
+                (b.trial, b.outcome),
+                "{head} {posture}"
+            );
+            assert_eq!(a.state, b.state, "{head} {posture}: state");
+        }
+        let (ba, bb) = (one.bank.unwrap(), three.bank.unwrap());
+        assert_eq!(ba.counts(), bb.counts(), "{head}: bank");
+        assert!(
+            ba.states
+                .iter()
+                .zip(&bb.states)
+                .all(|(x, y)| x.trial == y.trial && x.state == y.state),
+            "{head}: bank states"
+        );
+        assert_eq!(one.as_defined, three.as_defined, "{head}: steps as defined");
+        assert!(
+            one.simulated.trials <= three.simulated.trials,
+            "{head}: one thread simulates nothing ahead of need"
+        );
     }
 }

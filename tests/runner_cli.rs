@@ -20,18 +20,57 @@ fn check_validates_and_estimates_without_running() {
         "{stdout}"
     );
     assert!(stdout.contains("models       6 compiled"), "{stdout}");
-    // The paper computer's estimate: flat cells 4 positions x (n + n^2) sequences plus
-    // 2 seeds x 10 episodes; slope cells replay about 4n sequences. V1 has 4 primitives, V2 5;
-    // 2 heads, one flat and two sloped grounds.
-    let per_head = |n: u64| 4 * (n + n * n) + 2 * 10 + 2 * 4 * n;
-    let sims = 2 * (per_head(4) + per_head(5));
-    assert!(
-        stdout.contains(&format!("simulations  {sims} (")),
-        "{stdout}"
-    );
+    // The paper computer's step model (docs/performance.md): every phase the grid has.
+    assert!(stdout.contains("steps        about"), "{stdout}");
+    for phase in [
+        "knockdown",
+        "search",
+        "half_dt",
+        "slope_replays",
+        "learning",
+    ] {
+        assert!(stdout.contains(&format!("{phase} ")), "{phase}: {stdout}");
+    }
     assert!(stdout.contains("time         about"), "{stdout}");
     assert!(stdout.contains("0 of 12 cells complete"), "{stdout}");
     assert!(!dir.path().join("results").exists(), "check writes nothing");
+
+    // --json: the figures scripts need, consistent with each other; --jobs changes the rate.
+    let json = |jobs: &str| {
+        let (code, stdout, stderr) = output(runner(
+            dir.path(),
+            &["check", "exp.yaml", "--json", "--jobs", jobs],
+            None,
+        ));
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str::<serde_json::Value>(&stdout).unwrap()
+    };
+    let j = json("1");
+    assert_eq!(j["cells"], 12);
+    assert_eq!(j["jobs"], 1);
+    let steps = j["simulated_steps"].as_u64().unwrap();
+    let phases: u64 = j["phases"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(steps, phases);
+    let (wall, rate) = (
+        j["estimated_wall_s"].as_f64().unwrap(),
+        j["steps_per_s"].as_f64().unwrap(),
+    );
+    assert!(wall > 0.0 && rate > 0.0);
+    assert!((wall - steps as f64 / rate).abs() < 1e-6 * wall);
+    assert_eq!(
+        json("2")["simulated_steps"],
+        steps,
+        "the steps do not depend on jobs"
+    );
+    assert!(
+        !dir.path().join("results").exists(),
+        "check --json writes nothing"
+    );
 }
 
 #[test]

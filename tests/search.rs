@@ -10,8 +10,11 @@ use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
 use minidog::robot::knockdown::KnockdownParams;
 use minidog::robot::servo::ServoParams;
+use minidog::robot::sim::RobotSnapshot;
 use minidog::robot::stand::StandCriteria;
-use minidog::search::{Naive, SearchSpec, naive_search, tree_search};
+use minidog::search::{
+    Naive, SearchOutcome, SearchSpec, naive_search, tree_search, tree_search_parallel,
+};
 
 #[test]
 fn tree_search_equals_naive_replay() {
@@ -195,4 +198,216 @@ fn shared_prefix_replays_equal_lone_replays() {
         "{posture}: simulated {} of {lone_steps}",
         shared.simulated_steps
     );
+}
+
+/// The sequential tree search and the parallel one from `state`, the latter run in a rayon pool
+/// of `threads` workers.
+fn both_searches<A, E, C>(
+    model: &std::sync::Arc<minidog::robot::model::RobotModel>,
+    state: &RobotSnapshot,
+    spec: &SearchSpec<'_, A, E, C>,
+    threads: usize,
+) -> (
+    minidog::mujoco::Result<SearchOutcome>,
+    minidog::mujoco::Result<SearchOutcome>,
+)
+where
+    A: Sync,
+    E: Fn(&mut Robot, &A) -> minidog::mujoco::Result<()> + Sync,
+    C: Fn(&Robot, &A) -> minidog::robot::MotorTargets + Sync,
+{
+    let servo = ServoParams::default();
+    let fresh = || {
+        let mut robot = Robot::new(model.clone(), servo)?;
+        robot.restore(state)?;
+        Ok(robot)
+    };
+    let sequential = fresh().and_then(|mut robot| tree_search(&mut robot, spec));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let parallel = pool.install(|| tree_search_parallel(fresh, spec));
+    (sequential, parallel)
+}
+
+/// The parallel search gives bitwise the sequential tree search's outcome (solutions in order,
+/// tried, end states, steps) from several initial states, in a pool of one thread and of three;
+/// in the latter the initial states are themselves searched in parallel, as a cell would.
+#[test]
+fn parallel_search_equals_tree_search() {
+    use rayon::prelude::*;
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let servo = ServoParams::default();
+    let initial =
+        canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
+    let states: Vec<_> = initial.iter().take(3).collect();
+    assert!(states.len() >= 2, "{} initial states", states.len());
+    let spec = SearchSpec {
+        actions: &POSTURES,
+        execute,
+        commands: posture_targets,
+        depth: 3,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: true,
+    };
+    for threads in [1, 3] {
+        let outcomes: Vec<_> = states
+            .par_iter()
+            .with_max_len(1)
+            .map(|(posture, start)| (posture, both_searches(&model, &start.state, &spec, threads)))
+            .collect();
+        let mut found = 0;
+        for (posture, (sequential, parallel)) in outcomes {
+            let (sequential, parallel) = (sequential.unwrap(), parallel.unwrap());
+            assert_eq!(
+                parallel.solutions, sequential.solutions,
+                "{posture}, {threads} threads"
+            );
+            assert_eq!(
+                parallel.tried, sequential.tried,
+                "{posture}, {threads} threads"
+            );
+            assert_eq!(
+                parallel.steps, sequential.steps,
+                "{posture}, {threads} threads"
+            );
+            assert!(
+                parallel.end_states == sequential.end_states,
+                "{posture}, {threads} threads: end states differ"
+            );
+            assert!(
+                sequential.tried > POSTURES.len() as u64,
+                "{posture}: no second level"
+            );
+            found += sequential.solutions.len();
+        }
+        assert!(found > 0, "no solutions to compare");
+    }
+}
+
+/// First-level actions that command the same targets (Don't-Care primitives: `++++xx` and
+/// `++++x0` from mid targets) are simulated once and mirrored by the parallel search too, with
+/// the same outcome as the sequential search's.
+#[test]
+fn parallel_search_mirrors_coinciding_first_actions() {
+    use minidog::primitives::{Primitive, commanded_targets, execute as execute_primitive};
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    let actions: Vec<Primitive> = ["000000", "++++xx", "++++x0", "xxxx+0", "--++xx"]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let servo = ServoParams::default();
+    let spec = SearchSpec {
+        actions: &actions,
+        execute: |r: &mut Robot, p: &Primitive| execute_primitive(r, p, 0.6),
+        commands: commanded_targets,
+        depth: 3,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: true,
+    };
+    for (roll_deg, threads) in [(180.0, 1), (180.0, 3), (90.0, 3)] {
+        let mut start = Robot::new(model.clone(), servo).unwrap();
+        let (spawn, tilt) = model.spawn_pose();
+        let roll = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), f64::to_radians(roll_deg));
+        let mid = minidog::robot::MOTORS.map(|m| model.position(m, 0));
+        start.place(spawn, tilt * roll, mid).unwrap();
+        start.advance(1.0).unwrap();
+        let firsts: Vec<_> = actions
+            .iter()
+            .map(|a| commanded_targets(&start, a))
+            .collect();
+        assert_eq!(firsts[1], firsts[2], "the first level has no twins");
+        let (sequential, parallel) = both_searches(&model, &start.snapshot(), &spec, threads);
+        let (sequential, parallel) = (sequential.unwrap(), parallel.unwrap());
+        let what = format!("roll {roll_deg}, {threads} threads");
+        assert_eq!(parallel.solutions, sequential.solutions, "{what}");
+        assert_eq!(parallel.tried, sequential.tried, "{what}");
+        assert_eq!(parallel.steps, sequential.steps, "{what}");
+        assert!(
+            parallel.end_states == sequential.end_states,
+            "{what}: end states differ"
+        );
+        let mirrored = |s: &[usize]| s[0] == 2;
+        assert!(
+            sequential.end_states.iter().any(|(s, _)| mirrored(s)),
+            "{what}: nothing under the mirrored action"
+        );
+    }
+}
+
+/// The parallel search fails with the error the sequential one meets first (the first in action
+/// order), not with whichever task failed first: here the last first-level action fails at
+/// once, and the first action's subtree fails later, at its second level.
+#[test]
+fn parallel_search_reports_the_first_error_in_action_order() {
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let servo = ServoParams::default();
+    let initial =
+        canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
+    let (_, start) = initial.iter().next().expect("an initial state");
+    let failing = POSTURES.len() - 1;
+    let spec = SearchSpec {
+        actions: &POSTURES,
+        execute: |r: &mut Robot, p: &[i8; 6]| {
+            if *p == POSTURES[failing] {
+                let at = r.ticks();
+                return Err(minidog::mujoco::Error::Mujoco(format!(
+                    "failed at tick {at}"
+                )));
+            }
+            execute(r, p)
+        },
+        commands: posture_targets,
+        depth: 2,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: false,
+    };
+    let mut robot = Robot::new(model.clone(), servo).unwrap();
+    robot.restore(&start.state).unwrap();
+    let first_level = format!("MuJoCo error: failed at tick {}", robot.ticks());
+    for threads in [1, 3] {
+        let (sequential, parallel) = both_searches(&model, &start.state, &spec, threads);
+        let (sequential, parallel) = (sequential.unwrap_err(), parallel.unwrap_err());
+        assert_ne!(
+            sequential.to_string(),
+            first_level,
+            "no deeper failure first"
+        );
+        assert_eq!(parallel, sequential, "{threads} threads");
+    }
+}
+
+/// Depth 0 tries no sequence, sequentially and in parallel.
+#[test]
+fn depth_zero_tries_nothing() {
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let spec = SearchSpec {
+        actions: &POSTURES,
+        execute,
+        commands: posture_targets,
+        depth: 0,
+        criteria: StandCriteria::default(),
+        gait: &gait,
+        record_end_states: true,
+    };
+    let start = Robot::new(model.clone(), ServoParams::default()).unwrap();
+    let (sequential, parallel) = both_searches(&model, &start.snapshot(), &spec, 2);
+    let empty = SearchOutcome {
+        solutions: Vec::new(),
+        tried: 0,
+        steps: 0,
+        end_states: Vec::new(),
+    };
+    assert_eq!(sequential.unwrap(), empty);
+    assert_eq!(parallel.unwrap(), empty);
 }

@@ -32,6 +32,33 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     let (code, text) = run(&two, "2");
     assert_eq!(code, 0, "{text}");
     assert_same_tree(&one, &two);
+    // Any worker count and any order of handing out cells: the same cells, byte for byte.
+    let smoke = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/smoke.yaml");
+    let exp = minidog::experiment::Experiment::load(&smoke).unwrap();
+    for (jobs, shuffle) in [(3, None), (7, None), (2, Some(1)), (3, Some(2))] {
+        let out = dir.path().join(format!("jobs{jobs}-{shuffle:?}"));
+        let mut opts = minidog::experiment::RunOptions::new(&out, jobs);
+        opts.shuffle = shuffle;
+        let computer = minidog::experiment::paper::PaperCells::new(&exp).unwrap();
+        let report = minidog::experiment::run(&exp, &computer, &opts).unwrap();
+        assert_eq!(report.ok, 4, "jobs {jobs}, shuffle {shuffle:?}");
+        assert!(report.accounting.simulated_steps > 0);
+        assert_same_tree(&one.join("cells"), &out.join("cells"));
+        assert_eq!(
+            std::fs::read(one.join("summary.json")).unwrap(),
+            std::fs::read(out.join("summary.json")).unwrap(),
+            "jobs {jobs}, shuffle {shuffle:?}: summary.json"
+        );
+        // Timings beside the cells: per phase, simulated and as defined.
+        let t: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(out.join("timings/V1_original_flat.json")).unwrap(),
+        )
+        .unwrap();
+        for phase in ["run_up", "knockdown", "search", "learning", "evaluation"] {
+            assert!(t["as_defined"][phase].as_u64().unwrap() > 0, "{phase}: {t}");
+            assert!(t["simulated"][phase].is_u64(), "{phase}: {t}");
+        }
+    }
     // Every cell document has the search fields, and flat cells learned.
     for cell in [
         "V1_original_flat",

@@ -386,6 +386,8 @@ struct GridFile {
 struct SearchFile {
     depth: Depth,
     hold_s: Seconds,
+    #[serde(default = "yes")]
+    sensitivity: Flag,
 }
 
 #[derive(Debug, Deserialize)]
@@ -452,6 +454,9 @@ pub struct SearchConfig {
     pub depth: usize,
     /// How long each primitive is held before the next starts, s.
     pub hold_s: f64,
+    /// Replay every flat solution at half the timestep (the paper grid does; `runner
+    /// --no-sensitivity` or `sensitivity: false` skips it).
+    pub sensitivity: bool,
 }
 
 /// Q(λ) settings; the defaults are the paper's.
@@ -705,6 +710,7 @@ impl Experiment {
             search: SearchConfig {
                 depth: file.search.depth.0 as usize,
                 hold_s: file.search.hold_s.0,
+                sensitivity: file.search.sensitivity.0,
             },
             gait,
             knockdown: overridden(path, "knockdown", file.knockdown.as_ref())?,

@@ -156,6 +156,7 @@ impl CellComputer for FakeCells {
         CellEstimate {
             simulations: 1,
             sim_seconds: self.duration(cell).as_secs_f64().max(1e-3),
+            ..CellEstimate::default()
         }
     }
 }

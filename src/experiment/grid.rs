@@ -230,6 +230,9 @@ pub struct RunOptions {
     pub shard: Shard,
     /// Start even if the estimate exceeds [`LONG_RUN_S`].
     pub allow_long_run: bool,
+    /// Test hook: hand out ready cells in an order drawn from this seed instead of by
+    /// priority, to show that results do not depend on the order.
+    pub shuffle: Option<u64>,
 }
 
 impl RunOptions {
@@ -242,6 +245,7 @@ impl RunOptions {
             cancel: Arc::new(AtomicBool::new(false)),
             shard: Shard::whole(),
             allow_long_run: false,
+            shuffle: None,
         }
     }
 }
@@ -277,6 +281,23 @@ pub struct RunReport {
     pub store_failure: Option<String>,
     /// Why `summary.json`/`summary.csv` could not be written (e.g. a full disk), if so.
     pub summary_error: Option<String>,
+    /// What this run cost: mj_step calls simulated, wall time, and how that compares with a
+    /// bare mj_step loop on as many threads.
+    pub accounting: RunAccounting,
+}
+
+/// A run's step accounting (written to `timings/run.json` too).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct RunAccounting {
+    pub jobs: usize,
+    /// mj_step calls the run made (every thread, the calibration not included).
+    pub simulated_steps: u64,
+    pub wall_s: f64,
+    /// Steps per second of `jobs` bare mj_step loops at once, measured at start-up.
+    pub raw_steps_per_s: f64,
+    /// (simulated_steps / raw_steps_per_s) / wall_s: 1 when every core stepped MuJoCo as fast
+    /// as the bare loop for the whole run.
+    pub efficiency: f64,
 }
 
 impl RunReport {
@@ -414,6 +435,7 @@ pub fn run(
         }
     }
     let record = experiment_record(exp, &hash, computer);
+    let started = Instant::now();
     let store = if opts.shard.is_whole() {
         Store::open(&opts.out, &record, opts.fresh)?
     } else {
@@ -448,12 +470,16 @@ pub fn run(
         .collect();
     let cost = |i: usize| plan.cells[i].estimate.sim_seconds.max(1e-9);
     let todo_cost: f64 = todo.iter().map(|&i| cost(i)).sum();
+    let priority = |i: usize| match opts.shuffle {
+        Some(seed) => crate::robot::knockdown::trial_seed(seed, i as u64) as f64,
+        None => plan.cells[i].priority,
+    };
     let mut dependents = vec![Vec::new(); n];
     let mut ready = BinaryHeap::new();
     for &i in &todo {
         match plan.cells[i].prerequisite {
             Some(p) if records[p].is_none() => dependents[p].push(i),
-            _ => ready.push(Ready(plan.cells[i].priority, i)),
+            _ => ready.push(Ready(priority(i), i)),
         }
     }
     let shared_work: Vec<Option<String>> = plan
@@ -462,6 +488,12 @@ pub fn run(
         .map(|c| computer.shared_work(&c.id))
         .collect();
     let jobs = opts.jobs.clamp(1, 512).min(todo.len().max(1));
+    let raw_steps_per_s = if todo.is_empty() {
+        0.0
+    } else {
+        calibrate(exp, &models, jobs)?
+    };
+    let steps_before = crate::mujoco::steps_simulated();
     let progress = Progress::new(opts.quiet, jobs, selected.len(), reused, todo_cost);
     let shared = (
         Mutex::new(Sched {
@@ -543,15 +575,21 @@ pub fn run(
             let result = catch_unwind(AssertUnwindSafe(|| computer.compute(&cell.id, &mut ctx)));
             let log = ctx.log.log.take();
             let mut rec = match result {
-                Ok(Ok(out)) => match out.status {
-                    CellStatus::Ok => record(Status::Ok, None, out.result),
-                    CellStatus::Failed { reason } => {
-                        record(Status::Failed, Some(reason), out.result)
+                Ok(Ok(out)) => {
+                    if let Some(t) = &out.timings {
+                        // Timings are informative: failing to write them loses no result.
+                        let _ = store.write_timings(&key, t);
                     }
-                    CellStatus::Diverged { reason } => {
-                        record(Status::Diverged, Some(reason), out.result)
+                    match out.status {
+                        CellStatus::Ok => record(Status::Ok, None, out.result),
+                        CellStatus::Failed { reason } => {
+                            record(Status::Failed, Some(reason), out.result)
+                        }
+                        CellStatus::Diverged { reason } => {
+                            record(Status::Diverged, Some(reason), out.result)
+                        }
                     }
-                },
+                }
                 Ok(Err(CellError::Cancelled)) => {
                     if let Some(log) = log {
                         log.abandon();
@@ -603,48 +641,77 @@ pub fn run(
 
     // Set when a result cannot be stored: computing more cells would only lose them too.
     let halted = AtomicBool::new(false);
+    // Cells whose shared work a worker has prepared ahead (or is preparing): once each.
+    let prepared: Mutex<HashSet<String>> = Mutex::new(HashSet::new());
+    // A cell waiting for its prerequisite whose shared work nobody has prepared yet.
+    let to_prepare = |s: &Sched| -> Option<usize> {
+        let done = prepared.lock().unwrap();
+        todo.iter().copied().find(|&i| {
+            s.records[i].is_none()
+                && plan.cells[i]
+                    .prerequisite
+                    .is_some_and(|p| s.records[p].is_none())
+                && shared_work[i].as_ref().is_some_and(|k| !done.contains(k))
+        })
+    };
     let worker_loop = |worker: usize| {
         loop {
-            let (i, prerequisite) = {
-                let mut s = shared.0.lock().unwrap();
-                loop {
-                    if opts.cancel.load(Ordering::Relaxed) || halted.load(Ordering::Relaxed) {
-                        return;
-                    }
-                    if let Some(i) = s.next(&shared_work) {
-                        s.running += 1;
-                        let p = plan.cells[i]
-                            .prerequisite
-                            .and_then(|p| s.records[p].clone());
-                        break (i, p);
-                    }
-                    if s.running == 0 {
-                        return;
-                    }
-                    // Timed, so a Ctrl-C (which cannot notify) is noticed.
-                    s = shared
-                        .1
-                        .wait_timeout(s, Duration::from_millis(100))
-                        .unwrap()
-                        .0;
-                }
-            };
-            let outcome = run_cell(i, worker, prerequisite);
             let mut s = shared.0.lock().unwrap();
-            s.running -= 1;
-            s.finished(i, &shared_work);
-            match outcome {
-                Outcome::Stored(rec) => {
-                    s.records[i] = Some(Arc::new(rec));
-                    for &j in &dependents[i] {
-                        s.ready.push(Ready(plan.cells[j].priority, j));
-                    }
-                }
-                Outcome::Unstored => halted.store(true, Ordering::Relaxed),
-                Outcome::Cancelled => {}
+            if opts.cancel.load(Ordering::Relaxed) || halted.load(Ordering::Relaxed) {
+                return;
             }
+            if let Some(i) = s.next(&shared_work) {
+                s.running += 1;
+                let prerequisite = plan.cells[i]
+                    .prerequisite
+                    .and_then(|p| s.records[p].clone());
+                drop(s);
+                let outcome = run_cell(i, worker, prerequisite);
+                let mut s = shared.0.lock().unwrap();
+                s.running -= 1;
+                s.finished(i, &shared_work);
+                match outcome {
+                    Outcome::Stored(rec) => {
+                        s.records[i] = Some(Arc::new(rec));
+                        for &j in &dependents[i] {
+                            s.ready.push(Ready(priority(j), j));
+                        }
+                    }
+                    Outcome::Unstored => halted.store(true, Ordering::Relaxed),
+                    Outcome::Cancelled => {}
+                }
+                drop(s);
+                shared.1.notify_all();
+                continue;
+            }
+            if s.running == 0 {
+                return;
+            }
+            // Nothing ready: help a running cell with its parallel pieces, else prepare the
+            // shared work of a cell that waits for its prerequisite, else wait a moment
+            // (timed, so that new pieces and a Ctrl-C, which cannot notify, are noticed).
+            let preparable = to_prepare(&s);
             drop(s);
-            shared.1.notify_all();
+            if matches!(rayon::yield_now(), Some(rayon::Yield::Executed)) {
+                continue;
+            }
+            if let Some(i) = preparable {
+                let fresh = prepared
+                    .lock()
+                    .unwrap()
+                    .insert(shared_work[i].clone().expect("has a key"));
+                if fresh {
+                    progress.start_cell(worker, &format!("{} (preparing)", plan.cells[i].id));
+                    progress.phase(worker, "initial states (knockdown)".into());
+                    let _ = catch_unwind(AssertUnwindSafe(|| {
+                        computer.prepare(&plan.cells[i].id, exp, &models)
+                    }));
+                    progress.idle(worker);
+                    continue;
+                }
+            }
+            let s = shared.0.lock().unwrap();
+            let _ = shared.1.wait_timeout(s, Duration::from_millis(2)).unwrap();
         }
     };
 
@@ -661,12 +728,9 @@ pub fn run(
                 progress.tick();
             }
         });
-        pool.scope(|s| {
-            for w in 0..jobs {
-                let worker_loop = &worker_loop;
-                s.spawn(move |_| worker_loop(w));
-            }
-        });
+        // One worker loop on every thread of the pool; cells' parallel pieces (knockdown
+        // trials, search subtrees, learning seeds) are tasks of the same pool.
+        pool.broadcast(|ctx| worker_loop(ctx.index()));
         finished.store(true, Ordering::Relaxed);
     });
     progress.close();
@@ -722,6 +786,22 @@ pub fn run(
             file: store.cell_path(&plan.cells[i].id),
         })
         .collect();
+    let wall_s = started.elapsed().as_secs_f64();
+    let simulated_steps = crate::mujoco::steps_simulated() - steps_before;
+    let accounting = RunAccounting {
+        jobs,
+        simulated_steps,
+        wall_s,
+        raw_steps_per_s,
+        efficiency: if raw_steps_per_s > 0.0 && wall_s > 0.0 {
+            simulated_steps as f64 / raw_steps_per_s / wall_s
+        } else {
+            0.0
+        },
+    };
+    if simulated_steps > 0 {
+        let _ = store.write_timings("run", &serde_json::to_value(accounting).expect("plain"));
+    }
     let done = records.iter().filter(|r| r.is_some()).count();
     // Cells of this shard never finished (interrupted, or not started after a store failure);
     // a cell whose result could not be stored counts as failed, not here.
@@ -742,6 +822,7 @@ pub fn run(
         interrupted: missing > 0 && opts.cancel.load(Ordering::Relaxed),
         store_failure,
         summary_error,
+        accounting,
     })
 }
 
@@ -791,6 +872,13 @@ pub struct CheckReport {
     pub done: usize,
     /// The cells counted (the shard's, or the whole grid), in grid order.
     pub selected: Vec<CellId>,
+    /// mj_step calls the cells are expected to simulate, per phase (the computer's step
+    /// model), and in all.
+    pub phases: BTreeMap<&'static str, u64>,
+    pub steps: u64,
+    /// mj_step calls per second of `jobs` threads each running a knockdown trial, measured
+    /// here: the rate the wall estimate divides by.
+    pub steps_per_s: f64,
 }
 
 /// Simulated seconds the speed measurement runs.
@@ -806,6 +894,42 @@ fn measure_speed(exp: &Experiment, models: &ModelCache) -> Result<f64, RunError>
     let t0 = Instant::now();
     robot.advance(SPEED_PROBE_S).map_err(|e| setup(&e))?;
     Ok(robot.time() / t0.elapsed().as_secs_f64().max(1e-9))
+}
+
+/// Steps per second of `threads` bare mj_step loops running at once, `steps` each, on `model`
+/// (the gait's spawn pose: a reference speed, not the speed of any phase).
+pub fn raw_step_rate(
+    model: &Arc<crate::robot::RobotModel>,
+    threads: usize,
+    steps: usize,
+) -> crate::mujoco::Result<f64> {
+    let mut datas = (0..threads)
+        .map(|_| crate::mujoco::Data::new(model.model.clone()))
+        .collect::<crate::mujoco::Result<Vec<_>>>()?;
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        let handles: Vec<_> = datas
+            .iter_mut()
+            .map(|d| s.spawn(move || d.step_raw_loop(steps)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("raw loop thread"))
+            .collect::<crate::mujoco::Result<Vec<()>>>()
+    })?;
+    Ok((threads * steps) as f64 / start.elapsed().as_secs_f64())
+}
+
+/// Bare mj_step loop steps per thread in the start-up calibration (about 0.2 s).
+const CALIBRATION_STEPS: usize = 10_000;
+
+/// The run's reference speed: `jobs` bare loops at once on the grid's first model.
+fn calibrate(exp: &Experiment, models: &ModelCache, jobs: usize) -> Result<f64, RunError> {
+    let setup = |e: &dyn std::fmt::Display| RunError::Setup(e.to_string());
+    let model = models
+        .get(exp.grid.heads[0], exp.grid.grounds[0])
+        .map_err(|e| setup(&e))?;
+    raw_step_rate(&model, jobs, CALIBRATION_STEPS).map_err(|e| setup(&e))
 }
 
 /// Simulated seconds of the longest worker with `jobs` workers, at best: cells cannot be split,
@@ -848,7 +972,21 @@ pub fn check(
         .map(|i| &plan.cells[i])
         .collect();
     let jobs = jobs.clamp(1, 512).min(cells.len().max(1));
-    let wall_seconds = lower_bound_s(&cells, jobs) / speed;
+    let mut phases: BTreeMap<&'static str, u64> = BTreeMap::new();
+    for c in &cells {
+        for (phase, n) in c.estimate.phases {
+            if !phase.is_empty() {
+                *phases.entry(phase).or_default() += n;
+            }
+        }
+    }
+    let steps: u64 = phases.values().sum();
+    let (steps_per_s, wall_seconds) = if steps > 0 {
+        let rate = trial_step_rate(exp, &models, jobs)?;
+        (rate, steps as f64 / rate)
+    } else {
+        (0.0, lower_bound_s(&cells, jobs) / speed)
+    };
     let sim_seconds: f64 = cells.iter().map(|c| c.estimate.sim_seconds).sum();
     let selected: Vec<CellId> = cells.iter().map(|c| c.id.clone()).collect();
     let done = Store::count_complete(out, &hash, &selected);
@@ -863,7 +1001,52 @@ pub fn check(
         jobs,
         done,
         selected,
+        phases,
+        steps,
+        steps_per_s,
     })
+}
+
+/// Wall seconds each thread of [`trial_step_rate`] keeps simulating trials.
+const TRIAL_CALIBRATION_S: f64 = 0.4;
+
+/// Steps per second of `jobs` threads at once, each running knockdown trials of the grid's
+/// first model from the start (settle, gait, push, fall, rest: the states the cells simulate)
+/// for [`TRIAL_CALIBRATION_S`].
+fn trial_step_rate(exp: &Experiment, models: &ModelCache, jobs: usize) -> Result<f64, RunError> {
+    let setup = |e: &dyn std::fmt::Display| RunError::Setup(e.to_string());
+    let model = models
+        .get(exp.grid.heads[0], exp.grid.grounds[0])
+        .map_err(|e| setup(&e))?;
+    let start = Instant::now();
+    let thread = |first: u64| -> crate::mujoco::Result<u64> {
+        let mut steps = 0;
+        let mut trial = first;
+        while start.elapsed().as_secs_f64() < TRIAL_CALIBRATION_S {
+            let mut robot = Robot::new(model.clone(), exp.servo)?;
+            let seed = crate::robot::knockdown::trial_seed(exp.seed, trial);
+            match crate::robot::knockdown::knock_down(&mut robot, &exp.gait, &exp.knockdown, seed) {
+                Ok(_) | Err(crate::mujoco::Error::Diverged { .. }) => steps += robot.steps(),
+                Err(e) => return Err(e),
+            }
+            trial += jobs as u64;
+        }
+        Ok(steps)
+    };
+    let steps = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..jobs as u64)
+            .map(|i| {
+                let thread = &thread;
+                s.spawn(move || thread(i))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("calibration thread"))
+            .collect::<crate::mujoco::Result<Vec<u64>>>()
+    })
+    .map_err(|e| setup(&e))?;
+    Ok(steps.iter().sum::<u64>() as f64 / start.elapsed().as_secs_f64().max(1e-9))
 }
 
 /// Computes one cell outside the scheduler (for a computer's own tests and for debugging):

@@ -2,17 +2,19 @@
 //!
 //! A *cell* is one (vocabulary, head, ground) combination. What a cell computes is behind
 //! [`CellComputer`], so the scheduling, storage, resume and logging here are independent of the
-//! analyses; the CLI picks the computer (`src/main.rs`, `cell_computer`).
+//! analyses; the CLI picks the computer (`src/bin/runner/commands/mod.rs`, `cell_computer`).
 //!
 //! Determinism: a cell's inputs are the experiment, its identity, a seed derived from (experiment
 //! seed, cell identity) alone, and — for a cell with a prerequisite — the prerequisite's record
 //! exactly as stored on disk. Thread count, completion order and interruptions cannot change them.
 
+pub mod compare;
 pub mod config;
 pub mod fake;
 pub mod grid;
 pub mod log;
 pub mod merge;
+pub mod once;
 pub mod paper;
 mod progress;
 pub mod shard;
@@ -108,11 +110,21 @@ pub enum CellStatus {
     },
 }
 
-/// What a cell computed: its JSON document and how it ended.
-#[derive(Debug, Clone, PartialEq)]
+/// What a cell computed: its JSON document and how it ended, and optionally what it cost in
+/// this run (mj_step calls, wall time), which depends on scheduling and so is stored beside the
+/// record (`timings/<cell>.json`), never in it.
+#[derive(Debug, Clone)]
 pub struct CellOutput {
     pub status: CellStatus,
     pub result: serde_json::Value,
+    pub timings: Option<serde_json::Value>,
+}
+
+/// Outputs are equal when their status and result are: timings differ run to run.
+impl PartialEq for CellOutput {
+    fn eq(&self, other: &Self) -> bool {
+        self.status == other.status && self.result == other.result
+    }
 }
 
 impl CellOutput {
@@ -120,7 +132,16 @@ impl CellOutput {
         Ok(CellOutput {
             status: CellStatus::Ok,
             result: to_json(result)?,
+            timings: None,
         })
+    }
+
+    /// The same output with the run's timings for it.
+    pub fn with_timings(self, timings: serde_json::Value) -> CellOutput {
+        CellOutput {
+            timings: Some(timings),
+            ..self
+        }
     }
 
     /// A diverged cell with whatever partial result it has.
@@ -133,6 +154,7 @@ impl CellOutput {
                 reason: reason.into(),
             },
             result: to_json(result)?,
+            timings: None,
         })
     }
 }
@@ -191,6 +213,16 @@ pub struct CellEstimate {
     pub simulations: u64,
     /// Simulated time the cell covers, s; 0 if unknown (then every cell counts the same).
     pub sim_seconds: f64,
+    /// mj_step calls the cell is expected to simulate, per phase (name, steps), shared work
+    /// spread over the cells that share it; all 0 if the computer has no step model.
+    pub phases: [(&'static str, u64); 8],
+}
+
+impl CellEstimate {
+    /// Expected mj_step calls in all.
+    pub fn steps(&self) -> u64 {
+        self.phases.iter().map(|(_, n)| n).sum()
+    }
 }
 
 /// Which log level a piece of simulation belongs to.
@@ -231,6 +263,12 @@ pub trait CellComputer: Sync {
     fn shared_work(&self, _cell: &CellId) -> Option<String> {
         None
     }
+
+    /// Computes ahead what `cell` will share with others of its [`Self::shared_work`] key and
+    /// does not need its prerequisite for (the paper's cells: its (head, ground)'s initial
+    /// states). The scheduler calls it on a worker that would otherwise be idle while `cell`
+    /// waits for its prerequisite. Must not change results; errors are left for the cell.
+    fn prepare(&self, _cell: &CellId, _experiment: &Experiment, _models: &ModelCache) {}
 }
 
 /// The robot models of the grid, compiled once per (head, ground) on first use and shared.

@@ -3,14 +3,17 @@
 //! bank are computed once per (head, ground) and shared by every vocabulary's cell.
 
 use std::collections::{BTreeMap, HashMap};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::once::HelpingOnce;
 use super::{
     CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, Experiment, LogKind,
+    ModelCache,
 };
-use crate::cell::{self, CellDocument, CellSettings};
+use crate::cell::{self, CellDocument, CellSettings, PhaseSteps};
 use crate::experiment::log::{CellLog, FrameScalars};
 use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionCache};
 use crate::primitives::{Vocabularies, Vocabulary, execute_observed};
@@ -28,11 +31,16 @@ struct Starts {
     /// The learners' decision steps from these starts, shared by every vocabulary (exact:
     /// keyed by the commanded targets; docs/learning.md).
     transitions: TransitionCache,
+    /// The knockdown trials' mj_step calls as defined (the same for every cell of the pair).
+    as_defined: PhaseSteps,
+    /// The knockdown trials' mj_step calls simulated, once for the pair.
+    simulated: PhaseSteps,
 }
 
-/// A value computed once per (head, ground name), shared by every worker; errors are kept (a
-/// divergence stays a divergence for every cell that needs the value).
-type PerModel<T> = Mutex<HashMap<(Head, String), Arc<OnceLock<Result<Arc<T>, CellError>>>>>;
+/// A value computed once per (head, ground name), shared by every worker (a worker that finds
+/// it being computed helps with its parallel pieces); errors are kept (a divergence stays a
+/// divergence for every cell that needs the value).
+type PerModel<T> = Mutex<HashMap<(Head, String), Arc<HelpingOnce<Result<Arc<T>, CellError>>>>>;
 
 /// A simulation error of a shared computation, prefixed with what was being computed.
 fn shared_error(what: &str, e: crate::mujoco::Error) -> CellError {
@@ -85,6 +93,7 @@ impl PaperCells {
         let settings = CellSettings {
             depth: exp.search.depth,
             hold_s: exp.search.hold_s,
+            sensitivity: exp.search.sensitivity,
             criteria: exp.criteria,
             servo: exp.servo,
             knockdown: exp.knockdown,
@@ -94,8 +103,8 @@ impl PaperCells {
         let mut learning = LearningParams {
             seeds: l.seeds as usize,
             episodes: l.episodes as usize,
-            // Seeds run inside one worker: the grid's pool already fills the cores.
-            parallel: false,
+            // Seeds are tasks on the grid's pool: a worker with nothing else to do takes some.
+            parallel: true,
             ..LearningParams::default()
         };
         learning.qlambda.epsilon = l.epsilon;
@@ -116,32 +125,45 @@ impl PaperCells {
             .ok_or_else(|| CellError::failed(format!("unknown vocabulary '{name}'")))
     }
 
-    /// Computes a shared per-(head, ground) value once; other workers asking wait for it.
+    /// Computes a shared per-(head, ground) value once; other workers asking help compute it.
+    /// The flag tells whether this call computed it.
     fn shared<T>(
         map: &PerModel<T>,
         key: (Head, String),
         make: impl FnOnce() -> Result<T, CellError>,
-    ) -> Result<Arc<T>, CellError> {
+    ) -> (Result<Arc<T>, CellError>, bool) {
         let slot = map
             .lock()
             .expect("cache lock")
             .entry(key)
             .or_default()
             .clone();
-        slot.get_or_init(|| make().map(Arc::new)).clone()
+        let mut computed = false;
+        let value = slot.get_or_init(|| {
+            computed = true;
+            make().map(Arc::new)
+        });
+        (value, computed)
     }
 
-    fn starts(&self, model: &Arc<RobotModel>, exp: &Experiment) -> Result<Arc<Starts>, CellError> {
+    /// The (head, ground)'s starts, and whether this call computed them.
+    fn starts(
+        &self,
+        model: &Arc<RobotModel>,
+        exp: &Experiment,
+    ) -> (Result<Arc<Starts>, CellError>, bool) {
         let key = (model.head, model.ground.name());
         let bank = exp.learning.applies_to(&model.ground);
         Self::shared(&self.starts, key, || {
-            let (states, bank) =
+            let prepared =
                 cell::initial_states_and_bank(model, &exp.gait, &self.settings, exp.seed, bank)
                     .map_err(|e| shared_error("knockdown", e))?;
             Ok(Starts {
-                states,
-                bank,
+                states: prepared.states,
+                bank: prepared.bank,
                 transitions: TransitionCache::default(),
+                as_defined: PhaseSteps::knockdowns(prepared.as_defined),
+                simulated: PhaseSteps::knockdowns(prepared.simulated),
             })
         })
     }
@@ -152,7 +174,7 @@ impl PaperCells {
         model: &Arc<RobotModel>,
         starts: &Starts,
         ctx: &CellContext<'_>,
-    ) -> Result<LearningResult, CellError> {
+    ) -> Result<(LearningResult, learning::LearnSteps), CellError> {
         let exp = ctx.experiment();
         let bank = starts
             .bank
@@ -168,12 +190,11 @@ impl PaperCells {
             seed: ctx.seed(),
             ..self.learning.clone()
         };
-        learning::learn_with(&task, &params, vocabulary.name(), Some(&starts.transitions)).map_err(
-            |e| match e {
+        learning::learn_counted(&task, &params, vocabulary.name(), Some(&starts.transitions))
+            .map_err(|e| match e {
                 learning::LearningError::Mujoco(m) => CellError::from(m),
                 other => CellError::failed(other),
-            },
-        )
+            })
     }
 
     /// Replays every solution of the cell into its MCAP log (the same execution path).
@@ -184,12 +205,13 @@ impl PaperCells {
         states: &States,
         doc: &CellDocument,
         ctx: &CellContext<'_>,
-    ) -> Result<(), CellError> {
+    ) -> Result<u64, CellError> {
         let Some(mut log) = ctx.log(LogKind::Solution)? else {
-            return Ok(());
+            return Ok(0);
         };
         ctx.phase("logging solutions");
         let mut id = 0;
+        let mut steps = 0;
         for (posture, result) in &doc.initial_positions {
             let Some(state) = states.get(posture) else {
                 continue;
@@ -211,13 +233,13 @@ impl PaperCells {
                     episode: None,
                     reward: 0.0,
                 };
-                self.replay_logged(
+                steps += self.replay_logged(
                     &mut log, id, &label, vocabulary, model, state, &actions, scalars,
                 )?;
                 id += 1;
             }
         }
-        Ok(())
+        Ok(steps)
     }
 
     /// Replays a sample of the learner's episodes into the MCAP log: seed 0's greedy
@@ -231,13 +253,14 @@ impl PaperCells {
         states: &States,
         learning: &LearningResult,
         ctx: &CellContext<'_>,
-    ) -> Result<(), CellError> {
+    ) -> Result<u64, CellError> {
         let Some(run) = learning.runs.first() else {
-            return Ok(());
+            return Ok(0);
         };
         let Some(mut log) = ctx.log(LogKind::Solution)? else {
-            return Ok(());
+            return Ok(0);
         };
+        let mut steps = 0;
         ctx.phase("logging learning episodes");
         let n = run.evaluations.len();
         let mut picks: Vec<usize> = [0, n / 4, n / 2, 3 * n / 4, n.saturating_sub(1)]
@@ -276,17 +299,18 @@ impl PaperCells {
                     }
                 };
                 let actions = &greedy.actions;
-                self.replay_logged(
+                steps += self.replay_logged(
                     &mut log, id, &label, vocabulary, model, state, actions, scalars,
                 )?;
                 id += 1;
             }
         }
-        Ok(())
+        Ok(steps)
     }
 
     /// Executes `actions` from `state` through the one primitive path, logging every control
     /// tick as sequence `id`; `scalars(step, action)` gives the plotted numbers of each step.
+    /// Returns the mj_step calls it made.
     #[allow(clippy::too_many_arguments)]
     fn replay_logged(
         &self,
@@ -298,7 +322,7 @@ impl PaperCells {
         state: &InitialState,
         actions: &[usize],
         scalars: impl Fn(usize, usize) -> FrameScalars,
-    ) -> Result<(), CellError> {
+    ) -> Result<u64, CellError> {
         let mut robot = Robot::new(model.clone(), self.settings.servo)?;
         robot.restore(&state.state)?;
         log.begin_sequence(id, label)?;
@@ -320,7 +344,21 @@ impl PaperCells {
             return Err(e.into());
         }
         log.end_sequence();
-        Ok(())
+        Ok(robot.steps())
+    }
+}
+
+/// Wall seconds per phase of one cell, for its timings file.
+#[derive(Default)]
+struct Walls(Vec<(&'static str, f64)>);
+
+impl Walls {
+    /// Runs `f`, adding its wall time to `phase`.
+    fn time<T>(&mut self, phase: &'static str, f: impl FnOnce() -> T) -> T {
+        let t0 = Instant::now();
+        let out = f();
+        self.0.push((phase, t0.elapsed().as_secs_f64()));
+        out
     }
 }
 
@@ -329,22 +367,32 @@ impl CellComputer for PaperCells {
         let exp = ctx.experiment();
         let vocabulary = self.vocabulary(&cell.vocabulary)?;
         let model = ctx.model()?;
+        let mut walls = Walls::default();
         ctx.phase("initial states (knockdown)");
-        let starts = self.starts(&model, exp)?;
+        let (starts, computed_here) = walls.time("initial_states", || self.starts(&model, exp));
+        let starts = starts?;
         let states: &States = &starts.states;
         ctx.check_cancelled()?;
+        // The pair's trials count as simulated for the cell that computed them.
+        let mut simulated = if computed_here {
+            starts.simulated
+        } else {
+            PhaseSteps::default()
+        };
         let phase = |p: &str| ctx.phase(p.to_owned());
         let doc = if cell.ground.is_flat() {
             let half = half_timestep(&model, ctx)?;
-            cell::search_cell(
-                vocabulary,
-                &model,
-                half.as_ref(),
-                states,
-                &exp.gait,
-                &self.settings,
-                phase,
-            )
+            walls.time("search", || {
+                cell::search_cell(
+                    vocabulary,
+                    &model,
+                    half.as_ref(),
+                    states,
+                    &exp.gait,
+                    &self.settings,
+                    phase,
+                )
+            })
         } else {
             let record = ctx
                 .prerequisite()
@@ -353,37 +401,70 @@ impl CellComputer for PaperCells {
                 serde_json::from_value(record.result.clone()).map_err(|e| {
                     CellError::failed(format!("the flat cell's result does not parse: {e}"))
                 })?;
-            cell::replay_cell(
-                vocabulary,
-                &model,
-                states,
-                &flat.cell,
-                &exp.gait,
-                &self.settings,
-                phase,
-            )
+            walls.time("slope_replays", || {
+                cell::replay_cell(
+                    vocabulary,
+                    &model,
+                    states,
+                    &flat.cell,
+                    &exp.gait,
+                    &self.settings,
+                    phase,
+                )
+            })
         };
-        let doc = match doc {
-            Ok(doc) => doc,
+        let mut doc = match doc {
+            Ok((doc, sim)) => {
+                simulated.add(&sim);
+                doc
+            }
             Err(cell::CellError::Simulation(e)) => return Err(e.into()),
             Err(cell::CellError::Model(e)) => return Err(e.into()),
             Err(e) => return Err(CellError::failed(e)),
         };
+        doc.steps.add(&starts.as_defined);
         ctx.check_cancelled()?;
         let learning = if exp.learning.applies_to(&cell.ground) {
-            Some(self.learn(vocabulary, &model, &starts, ctx)?)
+            let (result, steps) =
+                walls.time("learning", || self.learn(vocabulary, &model, &starts, ctx))?;
+            doc.steps.learning = steps.training_as_defined;
+            doc.steps.evaluation = steps.evaluation_as_defined;
+            simulated.learning = steps.training_simulated;
+            simulated.evaluation = steps.evaluation_simulated;
+            Some(result)
         } else {
             None
         };
         ctx.check_cancelled()?;
-        self.log_solutions(vocabulary, &model, states, &doc, ctx)?;
-        if let Some(l) = &learning {
-            self.log_learning(vocabulary, &model, states, l, ctx)?;
-        }
-        CellOutput::ok(PaperCellResult {
+        let logged = walls.time("logging", || {
+            let mut steps = self.log_solutions(vocabulary, &model, states, &doc, ctx)?;
+            if let Some(l) = &learning {
+                steps += self.log_learning(vocabulary, &model, states, l, ctx)?;
+            }
+            Ok::<_, CellError>(steps)
+        })?;
+        doc.steps.logging = logged;
+        simulated.logging = logged;
+        let timings = serde_json::json!({
+            "cell": cell.key(),
+            "simulated": simulated,
+            "as_defined": doc.steps,
+            "wall_s": walls.0.iter().map(|(p, s)| (p.to_string(), serde_json::json!(s)))
+                .collect::<serde_json::Map<_, _>>(),
+            "computed_shared_knockdowns": computed_here,
+        });
+        Ok(CellOutput::ok(PaperCellResult {
             cell: doc,
             learning,
-        })
+        })?
+        .with_timings(timings))
+    }
+
+    fn prepare(&self, cell: &CellId, exp: &Experiment, models: &ModelCache) {
+        // Errors are kept in the slot and reported by the cells that need it.
+        if let Ok(model) = models.get(cell.head, cell.ground) {
+            let _ = self.starts(&model, exp);
+        }
     }
 
     fn shared_work(&self, cell: &CellId) -> Option<String> {
@@ -392,7 +473,7 @@ impl CellComputer for PaperCells {
 
     fn fingerprint(&self) -> String {
         // Bump when a change to the computation changes results.
-        "paper-cells/2".into()
+        "paper-cells/3".into()
     }
 
     fn estimate(&self, cell: &CellId, exp: &Experiment) -> CellEstimate {
@@ -400,32 +481,134 @@ impl CellComputer for PaperCells {
             .vocabularies
             .get(&cell.vocabulary)
             .map_or(0, |v| v.primitives().len() as u64);
-        let judge_s = exp.criteria.settle_s + exp.criteria.run_s;
+        let dt = exp
+            .physics
+            .overrides(cell.head)
+            .timestep
+            .unwrap_or(cost::MJCF_TIMESTEP_S);
+        let phases = cost::phase_steps(cell, n, exp, dt, &self.settings, self.learning.eval_every);
+        let steps = phases.total();
+        CellEstimate {
+            simulations: cost::nodes(cell.head, n, exp.search.depth),
+            sim_seconds: steps as f64 * dt,
+            phases: phases.phases(),
+        }
+    }
+}
+
+/// The step model behind [`PaperCells::estimate`] and `runner check`: mj_step calls a cell
+/// simulates, per phase, from its settings. The coefficients were measured on the full grid
+/// (docs/performance.md, "The step model"); wall time then follows from a step rate measured
+/// when the estimate is made.
+mod cost {
+    use super::{CellId, CellSettings, Experiment, PhaseSteps};
+    use crate::robot::Head;
+
+    /// `<option timestep>` of mjcf/minidog6m.xml, for experiments that do not override it.
+    pub const MJCF_TIMESTEP_S: f64 = 0.002;
+    /// Simulated seconds of one knockdown trial after the shared run-up (pushes, fall, settle).
+    const KNOCKDOWN_TRIAL_S: f64 = 18.8;
+    /// Trials a pair runs when its head reaches all four classes on flat ground (the original
+    /// head finds them within about 40); every other pair misses a class and runs them all.
+    const TRIALS_ALL_CLASSES: f64 = 40.0;
+    /// Of the search tree's nodes, the share of the judge's time a node costs on average (most
+    /// sequences are rejected at once; those that end upright settle and run).
+    const JUDGED_SHARE: f64 = 0.045;
+    /// Solutions per search node.
+    const SOLUTIONS_PER_NODE: f64 = 0.078;
+    /// Simulated seconds of one judged replay of a solution (its holds, settle and run; shared
+    /// prefixes simulated once).
+    const REPLAY_S: f64 = 4.0;
+    /// Simulated seconds of one logged replay (holds only, no judge).
+    const LOGGED_S: f64 = 2.0;
+    /// Simulated seconds per learning episode (training or greedy), before the cache.
+    const EPISODE_S: f64 = 8.0;
+    /// Share of a seed's decision steps not yet in the cache after the first seed.
+    const CACHE_MISS: f64 = 0.25;
+    /// Share of a greedy evaluation's decision steps not in the cache after a seed's first.
+    const EVALUATION_MISS: f64 = 0.01;
+    /// Slope replays simulated per flat solution: shared prefixes and the knockdown's other
+    /// initial states make it less than one judged replay each.
+    const SLOPE_REPLAY_SHARE: f64 = 0.5;
+    /// Greedy evaluation episodes logged per initial position (before, ¼, ½, ¾, end).
+    const LOGGED_EVALUATIONS: f64 = 5.0;
+    /// A slope cell logs its surviving solutions, on the positions its ground reaches.
+    const SLOPE_LOGGED_SHARE: f64 = 0.24;
+
+    /// Initial positions a knockdown reaches for each head (docs/knockdown.md).
+    fn positions(head: Head) -> u64 {
+        match head {
+            Head::Original => 4,
+            Head::Vertical => 3,
+            Head::Round => 2,
+        }
+    }
+
+    /// Search tree nodes: every sequence up to the depth from every reachable position.
+    pub fn nodes(head: Head, n: u64, depth: usize) -> u64 {
+        let per_position: u64 = (1..=depth as u32).map(|d| n.saturating_pow(d)).sum();
+        per_position.saturating_mul(positions(head))
+    }
+
+    pub fn phase_steps(
+        cell: &CellId,
+        n: u64,
+        exp: &Experiment,
+        dt: f64,
+        settings: &CellSettings,
+        eval_every: usize,
+    ) -> PhaseSteps {
+        let evaluations = (exp.learning.episodes / eval_every.max(1) as u64) as f64 + 1.0;
+        let steps = |seconds: f64| (seconds / dt).round().max(0.0) as u64;
+        // The pair's knockdown trials and run-up, shared by its vocabularies' cells.
+        let sharing = exp.grid.vocabularies.len().max(1) as f64;
+        let all_classes = positions(cell.head) == 4 && cell.ground.is_flat();
+        let trials = if all_classes {
+            TRIALS_ALL_CLASSES.min(settings.initial_trials as f64)
+        } else {
+            settings.initial_trials as f64
+        };
+        let mut p = PhaseSteps {
+            knockdown: steps(trials * KNOCKDOWN_TRIAL_S / sharing),
+            run_up: steps(
+                (crate::robot::gait::SETTLE_S + exp.knockdown.run_before_push_s[1]) / sharing,
+            ),
+            ..PhaseSteps::default()
+        };
+        let positions = positions(cell.head) as f64;
+        let nodes = nodes(cell.head, n, exp.search.depth) as f64;
+        let solutions = nodes * SOLUTIONS_PER_NODE;
+        let judge = exp.criteria.settle_s + exp.criteria.run_s;
+        let learns = exp.learning.applies_to(&cell.ground);
         if cell.ground.is_flat() {
-            // Four positions at most; roughly one node in ten is judged beyond quick rejection.
-            let nodes: u64 = (1..=exp.search.depth as u32)
-                .map(|d| n.saturating_pow(d))
-                .sum::<u64>()
-                * 4;
-            let mut sim_seconds = nodes as f64 * (exp.search.hold_s + 0.1 * judge_s);
-            let mut simulations = nodes;
-            if exp.learning.applies_to(&cell.ground) {
-                let episodes = exp.learning.seeds * exp.learning.episodes;
-                simulations += episodes;
-                sim_seconds += episodes as f64 * 4.0 * exp.search.hold_s;
+            p.search = steps(nodes * (exp.search.hold_s + JUDGED_SHARE * judge));
+            if exp.search.sensitivity {
+                // Half the timestep: twice the steps.
+                p.half_dt = 2 * steps(solutions * REPLAY_S);
             }
-            CellEstimate {
-                simulations,
-                sim_seconds,
+            if exp.logging != crate::experiment::LogLevel::None {
+                let greedy = if learns {
+                    LOGGED_EVALUATIONS.min(evaluations) * positions * EPISODE_S
+                } else {
+                    0.0
+                };
+                p.logging = steps(solutions * LOGGED_S + greedy);
             }
         } else {
-            // Replays of the flat solutions: a few dozen sequences.
-            let replays = 4 * n;
-            CellEstimate {
-                simulations: replays,
-                sim_seconds: replays as f64 * (2.0 * exp.search.hold_s + judge_s),
+            p.slope_replays = steps(solutions * REPLAY_S * SLOPE_REPLAY_SHARE);
+            if exp.logging != crate::experiment::LogLevel::None {
+                p.logging = steps(solutions * SLOPE_LOGGED_SHARE * LOGGED_S);
             }
         }
+        if learns {
+            let seeds = exp.learning.seeds as f64;
+            let episodes = exp.learning.episodes as f64;
+            let miss = (1.0 + (seeds - 1.0) * CACHE_MISS) / seeds.max(1.0);
+            p.learning = steps(seeds * episodes * EPISODE_S * miss);
+            let per_seed = positions * EPISODE_S * (1.0 + (evaluations - 1.0) * EVALUATION_MISS);
+            p.evaluation = steps(seeds * per_seed * miss);
+        }
+        p
     }
 }
 

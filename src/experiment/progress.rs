@@ -223,6 +223,14 @@ impl Progress {
         self.refresh();
     }
 
+    /// A worker back to idle without finishing a cell (after preparing shared work ahead).
+    pub(crate) fn idle(&self, worker: usize) {
+        self.state.lock().unwrap().workers[worker] = None;
+        if let Mode::Bars { workers, .. } = &self.mode {
+            workers[worker].set_message("idle");
+        }
+    }
+
     /// A cell stopped by Ctrl-C.
     pub(crate) fn abandon_cell(&self, worker: usize) {
         self.state.lock().unwrap().workers[worker] = None;

@@ -544,6 +544,25 @@ impl Store {
             .count()
     }
 
+    /// `timings/`: what each cell cost in the run that computed it (mj_step calls simulated and
+    /// as defined per phase, wall seconds per phase) and `run.json` for the run as a whole.
+    /// Beside the records, not in them: these depend on scheduling and the machine.
+    pub fn timings_dir(&self) -> PathBuf {
+        self.out.join("timings")
+    }
+
+    /// Writes `timings/<name>.json` atomically.
+    pub fn write_timings(&self, name: &str, timings: &serde_json::Value) -> Result<(), StoreError> {
+        let dir = self.timings_dir();
+        std::fs::create_dir_all(&dir).map_err(|e| StoreError::Io {
+            path: dir.clone(),
+            message: e.to_string(),
+        })?;
+        let mut bytes = serde_json::to_vec_pretty(timings).expect("JSON serialises");
+        bytes.push(b'\n');
+        atomic_write(&dir.join(format!("{name}.json")), &bytes)
+    }
+
     /// Writes a cell's record and returns it as a later run will read it back, so dependent
     /// cells see the same input whether their prerequisite ran now or earlier.
     pub fn write_cell(&self, record: &CellRecord) -> Result<CellRecord, StoreError> {

@@ -134,6 +134,25 @@ pub struct SeedRun {
     pub mj_steps: u64,
 }
 
+/// mj_step calls of learning runs, as defined (every decision step simulated) and as simulated
+/// (cache hits cost nothing), split into training and greedy evaluation episodes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct LearnSteps {
+    pub training_as_defined: u64,
+    pub training_simulated: u64,
+    pub evaluation_as_defined: u64,
+    pub evaluation_simulated: u64,
+}
+
+impl LearnSteps {
+    fn add(&mut self, o: &LearnSteps) {
+        self.training_as_defined += o.training_as_defined;
+        self.training_simulated += o.training_simulated;
+        self.evaluation_as_defined += o.evaluation_as_defined;
+        self.evaluation_simulated += o.evaluation_simulated;
+    }
+}
+
 /// What `learn` reports for one (vocabulary, head, ground).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LearningResult {
@@ -223,7 +242,7 @@ fn run_seed_inner<A, E>(
     r: usize,
     mut hook: Option<EpisodeHook<'_>>,
     cache: Option<&TransitionCache>,
-) -> Result<SeedRun, LearningError>
+) -> Result<(SeedRun, LearnSteps), LearningError>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
@@ -280,8 +299,11 @@ where
     let evaluate_after = |done: usize| {
         params.eval_every > 0 && (done.is_multiple_of(params.eval_every) || done == n)
     };
+    // (as defined, simulated) mj_step calls of the evaluations so far.
+    let mut evaluation = (0, 0);
     for done in 0..=n {
         if evaluate_after(done) {
+            let before = (env.simulated_steps(), env.robot.steps());
             let mut runs = Vec::with_capacity(task.evaluation.len());
             for (&posture, initial) in task.evaluation.iter() {
                 env.reset_at(evaluation_ids[&posture], &initial.state)?;
@@ -301,6 +323,8 @@ where
                 success: solved as f64 / runs.len() as f64,
                 runs,
             });
+            evaluation.0 += env.simulated_steps() - before.0;
+            evaluation.1 += env.robot.steps() - before.1;
         }
         if done == n {
             break;
@@ -320,7 +344,13 @@ where
         run.actions.push(stats.steps);
     }
     run.mj_steps = env.simulated_steps() - steps0;
-    Ok(run)
+    let steps = LearnSteps {
+        training_as_defined: run.mj_steps - evaluation.0,
+        training_simulated: env.robot.steps() - steps0 - evaluation.1,
+        evaluation_as_defined: evaluation.0,
+        evaluation_simulated: evaluation.1,
+    };
+    Ok((run, steps))
 }
 
 /// One seed's run: its generators derive from (params.seed, r) alone.
@@ -332,7 +362,7 @@ pub fn run_seed<A, E>(
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
-    run_seed_inner(task, params, r, None, Some(&TransitionCache::default()))
+    run_seed_inner(task, params, r, None, Some(&TransitionCache::default())).map(|(run, _)| run)
 }
 
 /// `params.seeds` independent runs and their summary. The runs share one
@@ -360,21 +390,46 @@ where
     A: Sync,
     E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
 {
+    learn_counted(task, params, vocabulary, cache).map(|(result, _)| result)
+}
+
+/// [`learn_with`], also returning the mj_step calls per kind of episode. With
+/// `params.parallel` the seeds are tasks on the current rayon pool (idle threads take them).
+pub fn learn_counted<A, E>(
+    task: &LearningTask<'_, A, E>,
+    params: &LearningParams,
+    vocabulary: &str,
+    cache: Option<&TransitionCache>,
+) -> Result<(LearningResult, LearnSteps), LearningError>
+where
+    A: Sync,
+    E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
+{
     check(task, params)?;
     if params.seeds == 0 {
         return Err(LearningError::Empty("at least one seed"));
     }
-    let runs: Vec<SeedRun> = if params.parallel {
+    // Collected in seed order, the first error in seed order reported: the same as a
+    // sequential run whatever the threads did.
+    let results: Vec<Result<(SeedRun, LearnSteps), LearningError>> = if params.parallel {
         (0..params.seeds)
             .into_par_iter()
+            .with_max_len(1)
             .map(|r| run_seed_inner(task, params, r, None, cache))
-            .collect::<Result<_, _>>()?
+            .collect()
     } else {
         (0..params.seeds)
             .map(|r| run_seed_inner(task, params, r, None, cache))
-            .collect::<Result<_, _>>()?
+            .collect()
     };
-    Ok(summarise(task, params, vocabulary, runs))
+    let mut runs = Vec::with_capacity(results.len());
+    let mut steps = LearnSteps::default();
+    for result in results {
+        let (run, s) = result?;
+        steps.add(&s);
+        runs.push(run);
+    }
+    Ok((summarise(task, params, vocabulary, runs), steps))
 }
 
 fn summarise<A, E>(
@@ -520,7 +575,7 @@ where
             episode += 1;
             Ok(())
         };
-        let run = run_seed_inner(task, &params, 0, Some(&mut hook), None)?;
+        let (run, _) = run_seed_inner(task, &params, 0, Some(&mut hook), None)?;
         mj_steps = run.mj_steps;
         match &first {
             None => first = Some(run),

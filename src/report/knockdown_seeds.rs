@@ -43,11 +43,23 @@ pub struct KnockdownSeeds {
     pub same_rank_as_grid: BTreeMap<String, Option<f64>>,
 }
 
+/// A configuration section as far as it decides a flat cell's search and BDI: the search's
+/// `sensitivity` (whether solutions are also replayed at half the timestep) does not.
+fn deciding(config: &serde_json::Value, section: &str) -> serde_json::Value {
+    let mut value = config[section].clone();
+    if section == "search"
+        && let Some(search) = value.as_object_mut()
+    {
+        search.remove("sensitivity");
+    }
+    value
+}
+
 /// Checks that `run` is the grid's flat search under another seed.
 fn check_compatible(grid: &GridResults, run: &GridResults) -> Result<(), ReportError> {
     let meta = run.dir.join("experiment.json");
     for section in SAME_SECTIONS {
-        if grid.experiment.config[section] != run.experiment.config[section] {
+        if deciding(&grid.experiment.config, section) != deciding(&run.experiment.config, section) {
             return Err(read_error(
                 &meta,
                 format!(

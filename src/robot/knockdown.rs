@@ -122,6 +122,11 @@ pub struct KnockdownOutcome {
     pub held_targets: MotorTargets,
     /// The robot came to rest within `max_settle_s`.
     pub settled: bool,
+    /// Control ticks from the robot's creation to the first push (all of them if it toppled
+    /// before one): the part of the trial the shared [`RunUp`] can stand in for, for step
+    /// accounting only.
+    #[serde(skip)]
+    pub run_up_ticks: u64,
 }
 
 /// A per-trial seed from the base seed, so trials are independent of order and thread.
@@ -283,6 +288,7 @@ pub fn knock_down_from(
     let gait_time = |r: &Robot| r.time() - t0;
     let push_ticks = robot.ticks_for(params.push_duration_s);
     let mut pushes = 0;
+    let mut run_up_ticks = None;
     let mut last_push = None;
     let mut drawn = true;
     loop {
@@ -315,6 +321,7 @@ pub fn knock_down_from(
             let direction: Vector3<f64> =
                 (forward * az.cos() + left * az.sin()) * el.cos() + normal * el.sin();
             let force = direction * plan.magnitude_n;
+            run_up_ticks.get_or_insert(robot.ticks());
             pushes += 1;
             last_push = Some(Push {
                 at_s: gait_time(robot),
@@ -361,6 +368,7 @@ pub fn knock_down_from(
                 pushes,
                 held_targets: robot.targets(),
                 settled,
+                run_up_ticks: run_up_ticks.unwrap_or(robot.ticks()),
             });
         }
     }
@@ -426,9 +434,15 @@ pub struct Histogram {
     pub counts: BTreeMap<Posture, u64>,
     /// Trials that had not come to rest within the settling time (still classified).
     pub unsettled: u64,
+    /// Trials whose simulation diverged (they never came to rest; not in `counts`).
+    pub diverged: u64,
     /// The smallest classification margin ([`Posture::margin`]) over the trials: how close the
     /// most ambiguous rest came to a class boundary (1 if there were no trials).
     pub min_margin: f64,
+    /// mj_step calls simulated: the shared run-up once, then each trial from its first push.
+    pub simulated_steps: u64,
+    /// mj_step calls of every trial simulated alone from the start.
+    pub as_defined_steps: u64,
 }
 
 impl Histogram {
@@ -450,7 +464,9 @@ impl Histogram {
     }
 }
 
-/// Runs `trials` seeded trials, trial `i` with [`trial_seed`]`(seed, i)`.
+/// Runs `trials` seeded trials, trial `i` with [`trial_seed`]`(seed, i)`, in parallel on the
+/// current rayon pool (the counts do not depend on it). A diverged trial is counted as such
+/// and the others go on; any other error stops the histogram (the first in trial order).
 pub fn histogram(
     model: &Arc<RobotModel>,
     servo: ServoParams,
@@ -459,19 +475,44 @@ pub fn histogram(
     trials: u64,
     seed: u64,
 ) -> mujoco::Result<Histogram> {
+    use rayon::prelude::*;
     let mut counts: BTreeMap<Posture, u64> = Posture::ALL.iter().map(|&p| (p, 0)).collect();
     let mut unsettled = 0;
+    let mut diverged = 0;
     let mut min_margin: f64 = 1.0;
-    let run_up = RunUp::record(&mut Robot::new(model.clone(), servo)?, gait, params)?;
-    for trial in 0..trials {
-        let mut robot = Robot::new(model.clone(), servo)?;
-        let outcome = knock_down_seeded(
-            &mut robot,
-            Some(&run_up),
-            gait,
-            params,
-            trial_seed(seed, trial),
-        )?;
+    let mut recorder = Robot::new(model.clone(), servo)?;
+    let run_up = RunUp::record(&mut recorder, gait, params)?;
+    let mut simulated_steps = recorder.steps();
+    let mut as_defined_steps = 0;
+    let runs: Vec<(mujoco::Result<KnockdownOutcome>, u64, u64)> = (0..trials)
+        .into_par_iter()
+        .map(|trial| {
+            let mut robot = match Robot::new(model.clone(), servo) {
+                Ok(robot) => robot,
+                Err(e) => return (Err(e), 0, 0),
+            };
+            let outcome = knock_down_seeded(
+                &mut robot,
+                Some(&run_up),
+                gait,
+                params,
+                trial_seed(seed, trial),
+            );
+            let from_start = robot.ticks() * robot.steps_per_tick() as u64;
+            (outcome, robot.steps(), from_start)
+        })
+        .collect();
+    for (outcome, simulated, from_start) in runs {
+        simulated_steps += simulated;
+        as_defined_steps += from_start;
+        let outcome = match outcome {
+            Ok(outcome) => outcome,
+            Err(mujoco::Error::Diverged { .. }) => {
+                diverged += 1;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         *counts.entry(outcome.posture).or_default() += 1;
         unsettled += u64::from(!outcome.settled);
         min_margin = min_margin.min(Posture::margin(Vector3::from(outcome.normal_in_torso)));
@@ -480,6 +521,9 @@ pub fn histogram(
         trials,
         counts,
         unsettled,
+        diverged,
         min_margin,
+        simulated_steps,
+        as_defined_steps,
     })
 }

@@ -112,6 +112,10 @@ impl Robot {
     pub fn ticks(&self) -> u64 {
         self.ticks
     }
+    /// Physics steps per control tick.
+    pub fn steps_per_tick(&self) -> usize {
+        self.steps_per_tick
+    }
     /// Seconds per control tick as actually simulated (a whole number of physics steps).
     pub fn tick_seconds(&self) -> f64 {
         self.steps_per_tick as f64 * self.model.model.timestep()

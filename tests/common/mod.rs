@@ -61,13 +61,17 @@ pub fn with_line(line: usize, new: &str) -> String {
 }
 
 /// Every file under `dir` (relative path → bytes), except the lock files (`.lock`, and the
-/// `.lock-*` files of shard runs: empty, only their locks matter).
+/// `.lock-*` files of shard runs: empty, only their locks matter) and `timings/` (what the run
+/// cost: wall seconds and the steps simulated depend on scheduling, not results).
 pub fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
         for e in std::fs::read_dir(dir).unwrap() {
             let e = e.unwrap();
             let p = e.path();
             if p.is_dir() {
+                if dir == root && e.file_name() == "timings" {
+                    continue;
+                }
                 walk(root, &p, out);
             } else if !e.file_name().to_string_lossy().starts_with(".lock") {
                 let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();

@@ -1,0 +1,291 @@
+//! `runner bench ...`: benchmarks that print ratios against baselines measured in the same run.
+
+use std::path::PathBuf;
+
+use clap::Subcommand;
+use minidog::bench;
+use minidog::robot::Head;
+
+use super::AnyError;
+
+#[derive(Subcommand)]
+pub enum BenchCommand {
+    /// Every benchmark below, each against its own baseline, and a table of the targets.
+    All {
+        /// Also run this experiment as the full-grid benchmark (wall time, mj_step calls,
+        /// steps per second per core, peak memory), e.g. experiments/full_grid.yaml.
+        #[arg(long, value_name = "EXPERIMENT")]
+        full_grid: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// A grid with MCAP logging at the default level against none, in alternating rounds.
+    Logging {
+        #[arg(long, default_value = "experiments/bench_grid.yaml")]
+        experiment: PathBuf,
+        /// Rounds of each; each side keeps its fastest.
+        #[arg(long, default_value_t = 2)]
+        rounds: usize,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The grid's 2-thread speedup against a raw 2-thread mj_step loop's, in one run.
+    Grid {
+        /// The grid to run twice (1 and 2 workers).
+        #[arg(long, default_value = "experiments/bench_grid.yaml")]
+        experiment: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Learning speed and the share of time spent outside mj_step.
+    Learn {
+        #[arg(long, default_value = "V5")]
+        vocabulary: String,
+        #[arg(long, default_value = "original")]
+        head: Head,
+        #[arg(long, default_value_t = 30)]
+        episodes: usize,
+        /// Seeds of the cached-versus-uncached learning comparison.
+        #[arg(long, default_value_t = 3)]
+        cache_seeds: usize,
+        /// Episodes per seed of that comparison (evaluations every 5, as configured).
+        #[arg(long, default_value_t = 100)]
+        cache_episodes: usize,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The prefix-tree search against naive replay of every sequence.
+    Search {
+        /// A vocabulary, or "all" for each of the six and their totals.
+        #[arg(long, default_value = "all")]
+        vocabulary: String,
+        #[arg(long, default_value = "original")]
+        head: Head,
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=5))]
+        depth: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Stepping through our wrapper (checks, servo model) against a raw mj_step loop.
+    Step {
+        /// Alternating measurement rounds; each side keeps its best.
+        #[arg(long, default_value_t = 7)]
+        blocks: u32,
+        /// Control ticks (5 steps each) per round.
+        #[arg(long, default_value_t = 4000)]
+        ticks: u64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
+    match command {
+        BenchCommand::All { full_grid, json } => {
+            let b = bench::all(full_grid.as_deref())?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!("bench all: each figure against its own baseline, measured in this run");
+                println!(
+                    "  {:<10} {:<52} {:>14} {:>16} {:>4}",
+                    "benchmark", "figure", "value", "target", "met"
+                );
+                for t in &b.targets {
+                    println!(
+                        "  {:<10} {:<52} {:>14.3} {:>16} {:>4}",
+                        t.benchmark,
+                        t.figure,
+                        t.value,
+                        t.target,
+                        if t.met { "yes" } else { "NO" }
+                    );
+                }
+                if let Some(f) = &b.full_grid {
+                    println!(
+                        "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls as defined \
+                         ({:.0}/s per core), {} simulated ({:.0}/s per core), efficiency {:.3} \
+                         against a bare loop at {:.0} steps/s",
+                        f.experiment,
+                        f.cells,
+                        f.jobs,
+                        f.wall_s,
+                        f.mj_steps,
+                        f.steps_per_s_per_core,
+                        f.simulated_mj_steps,
+                        f.simulated_steps_per_s_per_core,
+                        f.efficiency,
+                        f.raw_steps_per_s
+                    );
+                }
+            }
+        }
+        BenchCommand::Logging {
+            experiment,
+            rounds,
+            json,
+        } => {
+            let b = bench::logging(experiment, *rounds)?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench logging: {} ({} cells), {} alternating rounds, fastest of each",
+                    b.experiment, b.cells, b.rounds
+                );
+                println!(
+                    "  logging none {:.1} s, {} {:.1} s: {:+.1}% (target <= +10%), {} bytes of logs; \
+                     identical results: {}",
+                    b.none_s,
+                    b.level,
+                    b.logged_s,
+                    100.0 * b.extra,
+                    b.log_bytes,
+                    b.identical
+                );
+            }
+        }
+        BenchCommand::Grid { experiment, json } => {
+            let b = bench::grid(experiment)?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!("bench grid: {} ({} cells)", b.experiment, b.cells);
+                println!(
+                    "  raw mj_step loop   1 thread {:.0} steps/s, 2 threads {:.0} steps/s: \
+                     scaling {:.3}",
+                    b.raw_1_steps_per_s, b.raw_2_steps_per_s, b.raw_scaling
+                );
+                println!(
+                    "  grid               --jobs 1 {:.1} s, --jobs 2 {:.1} s: scaling {:.3}",
+                    b.grid_1_s, b.grid_2_s, b.grid_scaling
+                );
+                println!(
+                    "  ratio              {:.3} of the raw scaling (target >= 0.95); \
+                     identical results: {}",
+                    b.ratio, b.identical
+                );
+            }
+        }
+        BenchCommand::Learn {
+            vocabulary,
+            head,
+            episodes,
+            cache_seeds,
+            cache_episodes,
+            json,
+        } => {
+            let r = bench::learn(
+                vocabulary,
+                *head,
+                (*episodes).max(1),
+                (*cache_seeds).max(1),
+                (*cache_episodes).max(1),
+            )?;
+            let b = &r.speed;
+            if *json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "bench learn: {vocabulary} on the {head} head, flat, {} episodes",
+                    b.episodes
+                );
+                println!("  episodes per second     {:.2}", b.episodes_per_s);
+                println!(
+                    "  share outside mj_step   {:.3} (target <= 0.05)",
+                    b.share_outside_mj_step
+                );
+                println!("  learner share           {:.3}", b.share_learner);
+                println!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
+                let c = &r.cache;
+                println!(
+                    "  transition cache ({} seeds x {} episodes): mj_step calls {:.3}, wall {:.3} \
+                     of uncached, identical results: {}, {} entries",
+                    c.seeds, c.episodes, c.step_ratio, c.wall_ratio, c.identical, c.entries
+                );
+            }
+        }
+        BenchCommand::Search {
+            vocabulary,
+            head,
+            depth,
+            json,
+        } => {
+            let b = if vocabulary == "all" {
+                bench::search_all(*head, *depth as usize)?
+            } else {
+                bench::search(vocabulary, *head, *depth as usize)?
+            };
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench search: tree search vs naive replay, {} head, flat, depth {}",
+                    b.head, b.depth
+                );
+                println!(
+                    "  {:<10} {:>10} {:>10} {:>11} {:>10} {:>12} {:>9}",
+                    "vocabulary",
+                    "tree",
+                    "naive",
+                    "step ratio",
+                    "wall ratio",
+                    "vs pruned",
+                    "identical"
+                );
+                let rows = if b.per_vocabulary.is_empty() {
+                    std::slice::from_ref(&b)
+                } else {
+                    &b.per_vocabulary[..]
+                };
+                let row = |r: &bench::SearchBench| {
+                    println!(
+                        "  {:<10} {:>10} {:>10} {:>11.3} {:>10.3} {:>12.3} {:>9}",
+                        r.vocabulary,
+                        r.tree_steps,
+                        r.naive_steps,
+                        r.step_ratio,
+                        r.wall_ratio,
+                        r.pruned_step_ratio,
+                        r.identical
+                    )
+                };
+                rows.iter().for_each(row);
+                if !b.per_vocabulary.is_empty() {
+                    row(&b);
+                }
+                println!(
+                    "  (mj_step calls; target: step ratio <= 0.4 with identical solutions; \
+                     \"vs pruned\": against a naive replay that also skips extensions of solutions)"
+                );
+            }
+        }
+        &BenchCommand::Step {
+            blocks,
+            ticks,
+            json,
+        } => {
+            let b = bench::step(blocks.max(1), ticks.max(1))?;
+            if json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench step: {} rounds of {} steps, best round each",
+                    b.blocks, b.steps_per_block
+                );
+                println!("  raw mj_step loop   {:>10.0} steps/s", b.raw_steps_per_s);
+                println!(
+                    "  our wrapper        {:>10.0} steps/s",
+                    b.wrapper_steps_per_s
+                );
+                println!("  ratio              {:>10.3}   (target >= 0.97)", b.ratio);
+                println!(
+                    "  snapshot+restore   {:>10.3}   of one step",
+                    b.snapshot_restore_over_step
+                );
+                println!("  same trajectory    {:>10}", b.identical_trajectories);
+            }
+        }
+    }
+    Ok(())
+}

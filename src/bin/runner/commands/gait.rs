@@ -1,0 +1,54 @@
+//! `runner gait`: run the gait; distance, speed, whether the robot fell.
+
+use clap::Args;
+use minidog::robot::Robot;
+use minidog::robot::gait::{self, GaitParams};
+use minidog::robot::servo::ServoParams;
+
+use super::{AnyError, ModelArgs, load, positive_seconds};
+
+#[derive(Args)]
+pub struct GaitArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Running time, s.
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true, value_parser = positive_seconds)]
+    seconds: f64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &GaitArgs) -> Result<(), AnyError> {
+    let model = load(&args.model)?;
+    let mut robot = Robot::new(model, ServoParams::default())?;
+    let report = gait::run_gait(&mut robot, &GaitParams::builtin(), args.seconds)?;
+    if args.json {
+        let out = serde_json::json!({
+            "head": args.model.head.name(),
+            "ground": args.model.ground.name(),
+            "seconds": args.seconds,
+            "distance_m": report.distance_m,
+            "speed_mps": report.speed_mps,
+            "body_lengths_per_s": report.body_lengths_per_s,
+            "fell": report.fell,
+            "fell_at_s": report.fell_at_s,
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "gait: head {}, ground {}, {} s",
+            args.model.head, args.model.ground, args.seconds
+        );
+        println!("  distance  {:.3} m", report.distance_m);
+        println!(
+            "  speed     {:.3} m/s = {:.2} body lengths/s",
+            report.speed_mps, report.body_lengths_per_s
+        );
+        match report.fell_at_s {
+            Some(t) => println!("  fell      yes, at {t:.2} s"),
+            None => println!("  fell      no"),
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,98 @@
+//! `runner knockdown`: many knockdown trials, the resting-posture histogram.
+
+use clap::Args;
+use minidog::robot::Posture;
+use minidog::robot::gait::GaitParams;
+use minidog::robot::knockdown::{self, KnockdownParams};
+use minidog::robot::servo::ServoParams;
+
+use super::{AnyError, JobsArg, ModelArgs, load};
+
+#[derive(Args)]
+pub struct KnockdownArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Number of knockdown trials.
+    #[arg(long, default_value_t = 300)]
+    trials: u64,
+    /// Base seed; trial i uses a seed derived from (seed, i).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    jobs: JobsArg,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
+    let model = load(&args.model)?;
+    let clock = std::time::Instant::now();
+    let hist = args.jobs.install(|| {
+        knockdown::histogram(
+            &model,
+            ServoParams::default(),
+            &GaitParams::builtin(),
+            &KnockdownParams::default(),
+            args.trials,
+            args.seed,
+        )
+    })??;
+    let wall_s = clock.elapsed().as_secs_f64();
+    if args.json {
+        let counts: serde_json::Map<String, serde_json::Value> = Posture::ALL
+            .iter()
+            .map(|&p| (p.name().to_owned(), hist.count(p).into()))
+            .collect();
+        let out = serde_json::json!({
+            "head": args.model.head.name(),
+            "ground": args.model.ground.name(),
+            "trials": args.trials,
+            "seed": args.seed,
+            "counts": counts,
+            "diverged": hist.diverged,
+            "unsettled": hist.unsettled,
+            "timings": {
+                "jobs": args.jobs.jobs,
+                "simulated": {"knockdown": hist.simulated_steps},
+                "as_defined": {"knockdown": hist.as_defined_steps},
+                "wall_s": {"knockdown": wall_s},
+            },
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "knockdown: head {}, ground {}, {} trials, seed {}",
+            args.model.head, args.model.ground, args.trials, args.seed
+        );
+        let toppled = hist.toppled().max(1) as f64;
+        for p in Posture::ALL {
+            let n = hist.count(p);
+            let share = if p == Posture::Upright {
+                String::new()
+            } else {
+                format!("  {:5.1}% of toppled", 100.0 * n as f64 / toppled)
+            };
+            println!("  {:<8} {:>5}{share}", p.name(), n);
+        }
+        if hist.diverged > 0 {
+            println!(
+                "  {:<8} {:>5}  (simulation diverged; never came to rest)",
+                "diverged", hist.diverged
+            );
+        }
+        println!(
+            "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {wall_s:.1} s on {} threads",
+            hist.simulated_steps as f64 / 1e6,
+            hist.as_defined_steps as f64 / 1e6,
+            args.jobs.jobs
+        );
+        if hist.unsettled > 0 {
+            println!(
+                "  ({} trials had not come to rest when classified)",
+                hist.unsettled
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,121 @@
+//! `runner learn`: Q(λ) learning progress of one (vocabulary, head, ground).
+
+use clap::Args;
+use minidog::cell::{self, CellSettings, PhaseSteps};
+use minidog::primitives::Vocabularies;
+use minidog::robot::gait::GaitParams;
+use minidog::robot::model::MjcfSource;
+
+use super::{AnyError, JobsArg, ModelArgs, find_vocabulary};
+
+#[derive(Args)]
+pub struct LearnArgs {
+    /// Vocabulary name (V1..V6).
+    #[arg(long)]
+    vocabulary: String,
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Independent learning runs.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    seeds: u64,
+    /// Training episodes per run.
+    #[arg(long, default_value_t = 150, value_parser = clap::value_parser!(u64).range(1..=100000))]
+    episodes: u64,
+    /// Experiment seed (initial states, start bank and learner streams derive from it).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    jobs: JobsArg,
+    /// Print the learning result as JSON, with `timings`: mj_step calls per phase, simulated
+    /// and as defined, and wall seconds.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
+    use minidog::learning::{self, LearningParams};
+    let vocabularies = Vocabularies::builtin();
+    let vocabulary = find_vocabulary(&vocabularies, &args.vocabulary)?;
+    let settings = CellSettings::default();
+    let gait = GaitParams::builtin();
+    let (model, _) = cell::load_models(
+        &MjcfSource::builtin(),
+        args.model.head,
+        args.model.ground,
+        false,
+    )?;
+    let (knockdowns, (result, steps), walls) = args
+        .jobs
+        .install(|| {
+            let clock = std::time::Instant::now();
+            let prepared =
+                cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;
+            let knockdown_s = clock.elapsed().as_secs_f64();
+            let bank = prepared.bank.as_ref().expect("asked for a bank");
+            let task =
+                cell::learning_task(vocabulary, &model, &gait, &settings, bank, &prepared.states);
+            let params = LearningParams {
+                seeds: args.seeds as usize,
+                episodes: args.episodes as usize,
+                seed: args.seed,
+                ..LearningParams::default()
+            };
+            let cache = learning::TransitionCache::default();
+            let learned = learning::learn_counted(&task, &params, vocabulary.name(), Some(&cache))?;
+            let learn_s = clock.elapsed().as_secs_f64() - knockdown_s;
+            let knockdowns = (prepared.as_defined, prepared.simulated);
+            Ok::<_, Box<dyn std::error::Error + Send + Sync>>((
+                knockdowns,
+                learned,
+                [knockdown_s, learn_s],
+            ))
+        })?
+        .map_err(|e| e as AnyError)?;
+    let mut defined = PhaseSteps::knockdowns(knockdowns.0);
+    defined.learning = steps.training_as_defined;
+    defined.evaluation = steps.evaluation_as_defined;
+    let mut simulated = PhaseSteps::knockdowns(knockdowns.1);
+    simulated.learning = steps.training_simulated;
+    simulated.evaluation = steps.evaluation_simulated;
+    if args.json {
+        let mut value = serde_json::to_value(&result)?;
+        value["timings"] = serde_json::json!({
+            "jobs": args.jobs.jobs,
+            "simulated": simulated,
+            "as_defined": defined,
+            "wall_s": {"initial_states": walls[0], "learning": walls[1]},
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    println!(
+        "learn: vocabulary {}, head {}, ground {}, {} seeds × {} episodes",
+        vocabulary.name(),
+        args.model.head,
+        args.model.ground,
+        args.seeds,
+        args.episodes
+    );
+    let reached: Vec<String> = result
+        .episodes_to_full_success
+        .iter()
+        .map(|e| e.map_or("never".into(), |n| n.to_string()))
+        .collect();
+    println!(
+        "  episodes to 100% greedy success, per seed: {}",
+        reached.join(", ")
+    );
+    println!(
+        "  mean (never counts as episodes + 1): {:.1}",
+        result.mean_episodes_to_full_success
+    );
+    println!("  area under the success curve: {:.3}", result.auc);
+    println!(
+        "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {:.1} s on {} threads",
+        simulated.total() as f64 / 1e6,
+        defined.total() as f64 / 1e6,
+        walls[0] + walls[1],
+        args.jobs.jobs
+    );
+    Ok(())
+}

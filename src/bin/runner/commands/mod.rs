@@ -1,0 +1,132 @@
+//! The subcommands, one module each (its clap arguments and its `run`), and what several of
+//! them share: the error type, model loading, the cell computer, the results folder, the report.
+
+pub mod bench;
+pub mod check;
+pub mod compare;
+pub mod gait;
+pub mod indices;
+pub mod knockdown;
+pub mod learn;
+pub mod merge;
+pub mod report;
+pub mod run;
+pub mod search;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use clap::Args;
+use minidog::experiment::fake::FakeCells;
+use minidog::experiment::paper::PaperCells;
+use minidog::experiment::{CellComputer, Experiment};
+use minidog::primitives::Vocabularies;
+use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
+use minidog::robot::{Ground, Head};
+
+/// Any error a subcommand reports; `main` prints it and exits 2.
+pub type AnyError = Box<dyn std::error::Error>;
+
+#[derive(Args)]
+pub struct ModelArgs {
+    /// Head shape: original, vertical or round.
+    #[arg(long, default_value = "original")]
+    pub head: Head,
+    /// Ground: flat, up22, down22, left22, right22, up30, down30, left30, right30 (22 = 22.5°).
+    #[arg(long, default_value = "flat")]
+    pub ground: Ground,
+}
+
+pub fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!(
+            "'{text}' is not a positive, finite number of seconds"
+        )),
+    }
+}
+
+pub fn load(model: &ModelArgs) -> Result<Arc<RobotModel>, AnyError> {
+    Ok(Arc::new(RobotModel::load(
+        &MjcfSource::builtin(),
+        model.head,
+        model.ground,
+        PhysicsOverrides::default(),
+    )?))
+}
+
+/// A built-in vocabulary by name, or an error listing the valid ones.
+pub fn find_vocabulary<'a>(
+    vocabularies: &'a Vocabularies,
+    name: &str,
+) -> Result<&'a minidog::primitives::Vocabulary, AnyError> {
+    vocabularies.get(name).ok_or_else(|| {
+        let valid: Vec<&str> = vocabularies.all().iter().map(|v| v.name()).collect();
+        format!(
+            "unknown vocabulary '{name}'; valid vocabularies: {}",
+            valid.join(", ")
+        )
+        .into()
+    })
+}
+
+/// The seam between the runner and the analyses: which computer fills the cells.
+/// `RUNNER_FAKE_CELLS` (test-only) selects the fake computer with the given spec.
+pub fn cell_computer(exp: &Experiment) -> Result<Box<dyn CellComputer>, AnyError> {
+    if let Some(spec) = std::env::var_os("RUNNER_FAKE_CELLS") {
+        return Ok(Box::new(FakeCells::from_spec(&spec.to_string_lossy())?));
+    }
+    Ok(Box::new(PaperCells::new(exp)?))
+}
+
+pub fn default_out(exp: &Experiment, out: &Option<PathBuf>) -> PathBuf {
+    out.clone()
+        .unwrap_or_else(|| Path::new("results").join(&exp.name))
+}
+
+pub fn print_report_written(dir: &Path, written: &minidog::report::Written) {
+    println!(
+        "report: {} ({} files)",
+        dir.join("report.md").display(),
+        written.files.len()
+    );
+    if let Some(why) = &written.plots_skipped {
+        println!("report: plots skipped: {why}");
+    }
+}
+
+/// Writes the report of a results folder of the paper's cells (the last step of a grid run
+/// and of `runner merge`); other cell computers (the test fake) have no report.
+pub fn write_report(dir: &Path) -> Result<(), AnyError> {
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("experiment.json"))?)?;
+    if !meta["computer"]
+        .as_str()
+        .is_some_and(|c| c.starts_with("paper-cells"))
+    {
+        return Ok(());
+    }
+    let written = minidog::report::write(dir)?;
+    print_report_written(dir, &written);
+    Ok(())
+}
+
+/// `--jobs N` of the single-cell commands (search, learn, knockdown): threads for their
+/// parallel parts (knockdown trials, search subtrees, learning seeds). Results do not depend
+/// on it.
+#[derive(Args)]
+pub struct JobsArg {
+    /// Worker threads for the parallel parts; results are the same for any number.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=512))]
+    pub jobs: u64,
+}
+
+impl JobsArg {
+    /// Runs `f` on a pool of this many threads.
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T, AnyError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.jobs as usize)
+            .build()?;
+        Ok(pool.install(f))
+    }
+}

@@ -1,0 +1,225 @@
+//! `runner <experiment.yaml>`: run an experiment's grid into its results folder.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use clap::Args;
+use minidog::experiment::grid::{self, RunOptions};
+use minidog::experiment::shard::Shard;
+use minidog::experiment::{Experiment, Status};
+
+use super::{AnyError, cell_computer, default_out, write_report};
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// Worker threads (default: the file's `jobs`, else 2).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=512))]
+    jobs: Option<u64>,
+    /// Results folder (default: results/<experiment name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Discard earlier results in the results folder and compute every cell.
+    #[arg(long)]
+    fresh: bool,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+    /// Run only shard I of N (e.g. 2/8): disjoint parts of the grid, balanced by estimated cost
+    /// (docs/cluster.md). Default: from SLURM_ARRAY_TASK_ID/COUNT, else from
+    /// JOB_COMPLETION_INDEX with RUNNER_SHARD_COUNT, else the whole grid.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
+    /// Start even if the estimated time exceeds two days (such runs are refused otherwise;
+    /// `runner check` prints the estimate).
+    #[arg(long)]
+    allow_long_run: bool,
+    /// Run with this seed instead of the file's (initial states and learning seeds derive
+    /// from it); the default results folder becomes results/<name>_seed<N>.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Skip replaying every flat solution at half the timestep (the sensitivity check; the
+    /// paper grid keeps it). Same as `search: { sensitivity: false }` in the file.
+    #[arg(long)]
+    no_sensitivity: bool,
+    /// Test hook: hand out ready cells in an order drawn from this seed (results must not
+    /// change).
+    #[arg(long, hide = true, value_name = "SEED")]
+    shuffle_priorities: Option<u64>,
+}
+
+/// The command that resumes this run: the same, without --fresh.
+fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
+    let mut cmd = format!("runner {}", path.display());
+    if !shard.is_whole() {
+        cmd += &format!(" --shard {shard}");
+    }
+    if let Some(j) = args.jobs {
+        cmd += &format!(" --jobs {j}");
+    }
+    if let Some(out) = &args.out {
+        cmd += &format!(" --out {}", out.display());
+    }
+    if args.allow_long_run {
+        cmd += " --allow-long-run";
+    }
+    if args.no_sensitivity {
+        cmd += " --no-sensitivity";
+    }
+    cmd
+}
+
+/// The shard to run: `--shard`, else the cluster job's environment, else the whole grid.
+fn select_shard(flag: Option<Shard>) -> Result<Shard, AnyError> {
+    if let Some(s) = flag {
+        return Ok(s);
+    }
+    Ok(Shard::from_env(|k| std::env::var(k).ok())?.unwrap_or_else(Shard::whole))
+}
+
+pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
+    let shard = select_shard(args.shard)?;
+    let mut exp = Experiment::load(path)?;
+    let mut out = default_out(&exp, &args.out);
+    if let Some(seed) = args.seed {
+        exp.seed = seed;
+        if args.out.is_none() {
+            out = Path::new("results").join(format!("{}_seed{seed}", exp.name));
+        }
+    }
+    if args.no_sensitivity {
+        exp.search.sensitivity = false;
+    }
+    let computer = cell_computer(&exp)?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = cancel.clone();
+        ctrlc::set_handler(move || {
+            if cancel.swap(true, Ordering::SeqCst) {
+                eprintln!("\nsecond interrupt: exiting now (unfinished cells are not counted)");
+                std::process::exit(130);
+            }
+            eprintln!(
+                "\ninterrupt: no new cells start; finishing or abandoning the running ones \
+                 (Ctrl-C again exits at once)"
+            );
+        })?;
+    }
+    let opts = RunOptions {
+        jobs: args.jobs.map_or(exp.jobs, |j| j as usize),
+        out,
+        fresh: args.fresh,
+        quiet: args.quiet,
+        cancel,
+        shard,
+        allow_long_run: args.allow_long_run,
+        shuffle: args.shuffle_priorities,
+    };
+    let report = grid::run(&exp, computer.as_ref(), &opts)?;
+    let a = report.accounting;
+    let diverged = report
+        .problems
+        .iter()
+        .filter(|p| p.status == Status::Diverged)
+        .count();
+    let name = if report.shard.is_whole() {
+        exp.name.clone()
+    } else {
+        format!("{}, shard {}", exp.name, report.shard)
+    };
+    // The simulated work of this run, on the same line (scripts read one summary line).
+    let work = if report.computed > 0 {
+        format!(
+            " in {:.1} s on {} workers, {:.2} M mj_step calls simulated, efficiency {:.2} \
+             against a bare mj_step loop on {} threads at {:.0} steps/s",
+            a.wall_s,
+            a.jobs,
+            a.simulated_steps as f64 / 1e6,
+            a.efficiency,
+            a.jobs,
+            a.raw_steps_per_s
+        )
+    } else {
+        String::new()
+    };
+    println!(
+        "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier runs, \
+         {} computed now{work}); results in {}",
+        name,
+        report.ok,
+        report.total,
+        report.failed(),
+        diverged,
+        report.missing,
+        report.reused,
+        report.computed,
+        report.out.display()
+    );
+    if !report.problems.is_empty() {
+        let w = report
+            .problems
+            .iter()
+            .map(|p| p.cell.key().len())
+            .max()
+            .unwrap_or(4)
+            .max(4);
+        println!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
+        for p in &report.problems {
+            // One row per cell: a multi-line reason (MuJoCo's) is joined.
+            let reason: Vec<&str> = p
+                .reason
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
+            println!(
+                "  {:<w$}  {:<8}  {}, {}",
+                p.cell.key(),
+                p.status.name(),
+                reason.join("; "),
+                p.file.display()
+            );
+        }
+    }
+    if let Some(e) = &report.store_failure {
+        eprintln!(
+            "error: {e}\nno new cells were started after that; make room (or fix the folder) and \
+             resume with: {}",
+            resume_command(path, args, report.shard)
+        );
+    }
+    if let Some(e) = &report.summary_error {
+        eprintln!("error: the summaries could not be written: {e}");
+    }
+    // A shard leaves the report to `runner merge` (the array's dependent job): shards that
+    // finish at different times would otherwise race to write it.
+    let mut report_failed = false;
+    if !report.interrupted
+        && report.shard.is_whole()
+        && let Err(e) = write_report(&report.out)
+    {
+        eprintln!("error: report: {e}");
+        report_failed = true;
+    }
+    if report.interrupted {
+        eprintln!(
+            "interrupted: {} of {} cells not done; resume with: {}",
+            report.missing,
+            report.total,
+            resume_command(path, args, report.shard)
+        );
+        return Ok(ExitCode::from(130));
+    }
+    Ok(
+        if report.problems.is_empty()
+            && report.missing == 0
+            && report.summary_error.is_none()
+            && !report_failed
+        {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
+}

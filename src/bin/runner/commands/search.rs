@@ -1,0 +1,133 @@
+//! `runner search`: the full search for stand-up sequences in one cell.
+
+use clap::Args;
+use minidog::cell::{self, CellSettings, PhaseSteps};
+use minidog::primitives::Vocabularies;
+use minidog::robot::gait::GaitParams;
+use minidog::robot::model::MjcfSource;
+
+use super::{AnyError, JobsArg, ModelArgs, find_vocabulary, positive_seconds};
+
+#[derive(Args)]
+pub struct SearchArgs {
+    /// Vocabulary name (V1..V6 in experiments/vocabularies.yaml).
+    #[arg(long)]
+    vocabulary: String,
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Longest sequence searched.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=6))]
+    depth: u64,
+    /// Hold time of each primitive, s.
+    #[arg(long, default_value_t = 0.75, value_parser = positive_seconds)]
+    hold: f64,
+    /// Experiment seed the initial states derive from.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    jobs: JobsArg,
+    /// Skip the half-timestep replays of the solutions.
+    #[arg(long)]
+    no_sensitivity: bool,
+    /// Print the cell's JSON document, with `timings`: mj_step calls per phase, simulated and
+    /// as defined, and wall seconds.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
+    let vocabularies = Vocabularies::builtin();
+    let vocabulary = find_vocabulary(&vocabularies, &args.vocabulary)?;
+    let settings = CellSettings {
+        depth: args.depth as usize,
+        hold_s: args.hold,
+        sensitivity: !args.no_sensitivity,
+        ..CellSettings::default()
+    };
+    let gait = GaitParams::builtin();
+    let (model, half) = cell::load_models(
+        &MjcfSource::builtin(),
+        args.model.head,
+        args.model.ground,
+        settings.sensitivity,
+    )?;
+    let quiet = args.json;
+    let (prepared, (doc, searched), walls) = args
+        .jobs
+        .install(|| {
+            let clock = std::time::Instant::now();
+            let prepared =
+                cell::initial_states_and_bank(&model, &gait, &settings, args.seed, false)?;
+            let knockdown_s = clock.elapsed().as_secs_f64();
+            let searched = cell::search_cell(
+                vocabulary,
+                &model,
+                half.as_ref(),
+                &prepared.states,
+                &gait,
+                &settings,
+                |phase| {
+                    if !quiet {
+                        eprintln!("  {phase} ...");
+                    }
+                },
+            )?;
+            let search_s = clock.elapsed().as_secs_f64() - knockdown_s;
+            Ok::<_, Box<dyn std::error::Error + Send + Sync>>((
+                prepared,
+                searched,
+                [knockdown_s, search_s],
+            ))
+        })?
+        .map_err(|e| e as AnyError)?;
+    let mut defined = doc.steps;
+    defined.add(&PhaseSteps::knockdowns(prepared.as_defined));
+    let mut simulated = searched;
+    simulated.add(&PhaseSteps::knockdowns(prepared.simulated));
+    if args.json {
+        let mut value = serde_json::to_value(&doc)?;
+        value["steps"] = serde_json::to_value(defined)?;
+        value["timings"] = serde_json::json!({
+            "jobs": args.jobs.jobs,
+            "simulated": simulated,
+            "as_defined": defined,
+            "wall_s": {"initial_states": walls[0], "search": walls[1]},
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    println!(
+        "search: vocabulary {}, head {}, ground {}, depth {}, hold {} s",
+        doc.vocabulary, doc.head, doc.ground, args.depth, args.hold
+    );
+    println!("  Flx {:.3}  Co {:.3}  BDI {:.2}", doc.flx, doc.co, doc.bdi);
+    for (posture, p) in &doc.initial_positions {
+        if !p.reachable {
+            println!("  {posture:<6} not reachable by this head on this ground (no initial state)");
+            continue;
+        }
+        let dt = p
+            .dt_stable
+            .map(|t| format!(", {}/{} keep it at half dt", t.succeeded, t.tried))
+            .unwrap_or_default();
+        println!(
+            "  {posture:<6} {} solutions of {} sequences tried{dt}",
+            p.solutions.len(),
+            p.tried
+        );
+        for s in &p.solutions {
+            println!("           {}", s.join(" → "));
+        }
+    }
+    if let Some(share) = doc.dt_stable_share {
+        println!("  dt_stable_share {share:.3}");
+    }
+    println!(
+        "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {:.1} s on {} threads",
+        simulated.total() as f64 / 1e6,
+        defined.total() as f64 / 1e6,
+        walls[0] + walls[1],
+        args.jobs.jobs
+    );
+    Ok(())
+}
