@@ -133,6 +133,9 @@ pub struct SearchBench {
     pub pruned_step_ratio: f64,
     /// Same solutions, in the same order, from every initial position (all three).
     pub identical: bool,
+    /// mj_step calls per phase of the tree side (its initial states' knockdowns included),
+    /// simulated and as defined.
+    pub phases: PhaseTotals,
     /// With `vocabulary` "all": each vocabulary's own figures (the totals above sum them).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub per_vocabulary: Vec<SearchBench>,
@@ -148,6 +151,7 @@ struct SearchTotals {
     tree_s: f64,
     naive_s: f64,
     disagreed: bool,
+    phases: PhaseTotals,
 }
 
 impl SearchTotals {
@@ -159,6 +163,7 @@ impl SearchTotals {
             tree_s: b.tree_wall_s,
             naive_s: b.naive_wall_s,
             disagreed: !b.identical,
+            phases: b.phases,
         }
     }
 
@@ -170,6 +175,7 @@ impl SearchTotals {
             tree_s: self.tree_s + o.tree_s,
             naive_s: self.naive_s + o.naive_s,
             disagreed: self.disagreed || o.disagreed,
+            phases: self.phases.plus(&o.phases),
         }
     }
 
@@ -193,6 +199,7 @@ impl SearchTotals {
             pruned_naive_steps: self.pruned_steps,
             pruned_step_ratio: self.tree_steps as f64 / self.pruned_steps.max(1) as f64,
             identical: !self.disagreed,
+            phases: self.phases,
             per_vocabulary,
         }
     }
@@ -233,7 +240,8 @@ pub fn search(
     };
     let gait = GaitParams::builtin();
     let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
-    let initial = cell::initial_states(&model, &gait, &settings, 1)?;
+    let prepared = cell::initial_states_and_bank(&model, &gait, &settings, 1, false)?;
+    let initial = &prepared.states;
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
     let spec = SearchSpec {
@@ -245,7 +253,13 @@ pub fn search(
         gait: &gait,
         record_end_states: false,
     };
-    let mut totals = SearchTotals::default();
+    let mut totals = SearchTotals {
+        phases: PhaseTotals {
+            simulated: crate::cell::PhaseSteps::knockdowns(prepared.simulated),
+            as_defined: crate::cell::PhaseSteps::knockdowns(prepared.as_defined),
+        },
+        ..SearchTotals::default()
+    };
     for state in initial.values() {
         let mut robot = Robot::new(model.clone(), settings.servo)?;
         robot.restore(&state.state)?;
@@ -265,6 +279,7 @@ pub fn search(
             tree_s,
             naive_s,
             disagreed: tree.solutions != naive.solutions || tree.solutions != pruned.solutions,
+            phases: PhaseTotals::search(tree.steps),
         });
     }
     Ok(totals.bench(vocabulary, head, depth, Vec::new()))
@@ -276,6 +291,8 @@ pub struct LearnReport {
     #[serde(flatten)]
     pub speed: crate::learning::LearnBench,
     pub cache: crate::learning::CacheBench,
+    /// The initial states' and start bank's knockdowns, simulated and as defined.
+    pub initial_states: PhaseTotals,
 }
 
 /// `runner bench learn`: episodes per second, the share of time outside mj_step, and what the
@@ -308,6 +325,10 @@ pub fn learn(
     Ok(LearnReport {
         speed: learning::bench(&task, &params, episodes, 3)?,
         cache: learning::bench_cache(&task, &params, cache_seeds, cache_episodes)?,
+        initial_states: PhaseTotals {
+            simulated: crate::cell::PhaseSteps::knockdowns(prepared.simulated),
+            as_defined: crate::cell::PhaseSteps::knockdowns(prepared.as_defined),
+        },
     })
 }
 
@@ -330,9 +351,62 @@ pub struct GridBench {
     pub ratio: f64,
     /// Both runs wrote byte-identical cell files.
     pub identical: bool,
+    /// The 2-worker run's mj_step calls per phase, simulated and as defined, and its
+    /// efficiency against its own start-up calibration.
+    pub phases: PhaseTotals,
+    pub efficiency_2: f64,
 }
 
 use crate::experiment::grid::raw_step_rate as raw_loop_rate;
+
+/// mj_step calls per phase of a results folder's cells, from `timings/` (simulated) and the
+/// results (as defined).
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct PhaseTotals {
+    pub simulated: crate::cell::PhaseSteps,
+    pub as_defined: crate::cell::PhaseSteps,
+}
+
+impl PhaseTotals {
+    fn plus(&self, o: &PhaseTotals) -> PhaseTotals {
+        let mut sum = *self;
+        sum.simulated.add(&o.simulated);
+        sum.as_defined.add(&o.as_defined);
+        sum
+    }
+
+    /// A tree search's steps: simulated as defined.
+    fn search(steps: u64) -> PhaseTotals {
+        let search = crate::cell::PhaseSteps {
+            search: steps,
+            ..Default::default()
+        };
+        PhaseTotals {
+            simulated: search,
+            as_defined: search,
+        }
+    }
+}
+
+fn phase_totals(dir: &std::path::Path) -> Result<PhaseTotals, Box<dyn std::error::Error>> {
+    use crate::cell::PhaseSteps;
+    let mut totals = PhaseTotals::default();
+    for entry in std::fs::read_dir(dir.join("cells"))? {
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(entry?.path())?)?;
+        let steps: PhaseSteps =
+            serde_json::from_value(v["result"]["steps"].clone()).unwrap_or_default();
+        totals.as_defined.add(&steps);
+        let key = v["cell"].clone();
+        let key: crate::experiment::CellId = serde_json::from_value(key)?;
+        if let Ok(bytes) = std::fs::read(dir.join("timings").join(format!("{}.json", key.key()))) {
+            let t: serde_json::Value = serde_json::from_slice(&bytes)?;
+            let simulated: PhaseSteps =
+                serde_json::from_value(t["simulated"].clone()).unwrap_or_default();
+            totals.simulated.add(&simulated);
+        }
+    }
+    Ok(totals)
+}
 
 /// Runs `experiment` (a YAML file) once with one worker and once with two into temporary
 /// folders, between two rounds of the raw loop on one and two threads (best of each kept).
@@ -349,6 +423,7 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
     let mut raw = [0.0f64; 2];
     let mut wall = [0.0f64; 2];
     let mut cells = 0;
+    let mut efficiency_2 = 0.0;
     for round in 0..2 {
         for (k, threads) in [1, 2].into_iter().enumerate() {
             raw[k] = raw[k].max(raw_loop_rate(&model, threads, steps)?);
@@ -363,10 +438,12 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
                 let report = grid_run::run(&exp, &computer, &opts)?;
                 wall[k] = start.elapsed().as_secs_f64();
                 cells = report.total;
+                efficiency_2 = report.accounting.efficiency;
             }
         }
     }
     let identical = same_files(&dirs[0].join("cells"), &dirs[1].join("cells"))?;
+    let phases = phase_totals(&dirs[1])?;
     let _ = std::fs::remove_dir_all(&base);
     let raw_scaling = raw[1] / raw[0];
     let grid_scaling = wall[0] / wall[1];
@@ -381,6 +458,8 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
         grid_scaling,
         ratio: grid_scaling / raw_scaling,
         identical,
+        phases,
+        efficiency_2,
     })
 }
 
@@ -533,6 +612,7 @@ pub struct FullGridBench {
     /// (measured at the run's start) ÷ wall.
     pub raw_steps_per_s: f64,
     pub efficiency: f64,
+    pub phases: PhaseTotals,
 }
 
 pub fn full_grid(
@@ -553,14 +633,8 @@ pub fn full_grid(
     let report = grid_run::run(&exp, &computer, &opts)?;
     let wall_s = start.elapsed().as_secs_f64();
     let simulated_mj_steps = crate::mujoco::steps_simulated() - simulated_before;
-    let mut mj_steps = 0;
-    for entry in std::fs::read_dir(out.join("cells"))? {
-        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(entry?.path())?)?;
-        let result = &v["result"];
-        let steps: crate::cell::PhaseSteps =
-            serde_json::from_value(result["steps"].clone()).unwrap_or_default();
-        mj_steps += steps.total();
-    }
+    let phases = phase_totals(&out)?;
+    let mj_steps = phases.as_defined.total();
     let _ = std::fs::remove_dir_all(&out);
     Ok(FullGridBench {
         experiment: exp.name.clone(),
@@ -574,6 +648,7 @@ pub fn full_grid(
         peak_rss_bytes: peak_rss_bytes(),
         raw_steps_per_s: report.accounting.raw_steps_per_s,
         efficiency: report.accounting.efficiency,
+        phases,
     })
 }
 

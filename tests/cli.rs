@@ -280,4 +280,11 @@ fn bench_search_json_has_the_issue_keys() {
     // At depth 1 there are no prefixes to share: the tree replays exactly what naive does.
     assert_eq!(v["tree_steps"], v["naive_steps"], "{stdout}");
     assert_eq!(v["identical"], true);
+    // Per phase, simulated and as defined: the initial states' knockdowns and the tree.
+    let phases = &v["phases"];
+    assert_eq!(phases["simulated"]["search"], v["tree_steps"], "{phases}");
+    assert_eq!(phases["as_defined"]["search"], v["tree_steps"], "{phases}");
+    for side in ["simulated", "as_defined"] {
+        assert!(phases[side]["knockdown"].as_u64().unwrap() > 0, "{phases}");
+    }
 }

@@ -800,7 +800,13 @@ pub fn run(
         },
     };
     if simulated_steps > 0 {
-        let _ = store.write_timings("run", &serde_json::to_value(accounting).expect("plain"));
+        // Shards sharing a folder each keep their own.
+        let name = if opts.shard.is_whole() {
+            "run".to_owned()
+        } else {
+            format!("run_shard_{}", opts.shard.to_string().replace('/', "_of_"))
+        };
+        let _ = store.write_timings(&name, &serde_json::to_value(accounting).expect("plain"));
     }
     let done = records.iter().filter(|r| r.is_some()).count();
     // Cells of this shard never finished (interrupted, or not started after a store failure);
