@@ -612,6 +612,8 @@ pub struct FullGridBench {
     /// (measured at the run's start) ÷ wall.
     pub raw_steps_per_s: f64,
     pub efficiency: f64,
+    /// Worker threads' CPU time ÷ (jobs × wall), where /proc has it.
+    pub busy_share: Option<f64>,
     pub phases: PhaseTotals,
 }
 
@@ -648,6 +650,7 @@ pub fn full_grid(
         peak_rss_bytes: peak_rss_bytes(),
         raw_steps_per_s: report.accounting.raw_steps_per_s,
         efficiency: report.accounting.efficiency,
+        busy_share: report.accounting.busy_share,
         phases,
     })
 }

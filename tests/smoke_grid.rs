@@ -42,7 +42,9 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
         let computer = minidog::experiment::paper::PaperCells::new(&exp).unwrap();
         let report = minidog::experiment::run(&exp, &computer, &opts).unwrap();
         assert_eq!(report.ok, 4, "jobs {jobs}, shuffle {shuffle:?}");
-        assert!(report.accounting.simulated_steps > 0);
+        let a = report.accounting;
+        assert!(a.simulated_steps > 0 && a.raw_steps_per_s > 0.0 && a.efficiency > 0.0);
+        assert!(a.busy_share.is_some_and(|b| b > 0.0 && b <= 1.05), "{a:?}");
         assert_same_tree(&one.join("cells"), &out.join("cells"));
         assert_eq!(
             std::fs::read(one.join("summary.json")).unwrap(),

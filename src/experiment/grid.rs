@@ -298,6 +298,19 @@ pub struct RunAccounting {
     /// (simulated_steps / raw_steps_per_s) / wall_s: 1 when every core stepped MuJoCo as fast
     /// as the bare loop for the whole run.
     pub efficiency: f64,
+    /// CPU time of the worker threads ÷ (jobs × wall): the share of the time the workers were
+    /// busy at all, whatever they simulated (Linux: /proc/thread-self/stat; else absent).
+    pub busy_share: Option<f64>,
+}
+
+/// This thread's CPU time (user + system) so far, where /proc has it. /proc reports it in
+/// clock ticks of 1/100 s (USER_HZ, fixed for this interface).
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // Fields after the command name, which is in parentheses and may contain spaces.
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i)?.parse::<u64>().ok();
+    Some((ticks(11)? + ticks(12)?) as f64 / 100.0)
 }
 
 impl RunReport {
@@ -435,7 +448,6 @@ pub fn run(
         }
     }
     let record = experiment_record(exp, &hash, computer);
-    let started = Instant::now();
     let store = if opts.shard.is_whole() {
         Store::open(&opts.out, &record, opts.fresh)?
     } else {
@@ -493,6 +505,8 @@ pub fn run(
     } else {
         calibrate(exp, &models, jobs)?
     };
+    // The run's wall time and steps start after the calibration.
+    let started = Instant::now();
     let steps_before = crate::mujoco::steps_simulated();
     let progress = Progress::new(opts.quiet, jobs, selected.len(), reused, todo_cost);
     let shared = (
@@ -654,7 +668,11 @@ pub fn run(
                 && shared_work[i].as_ref().is_some_and(|k| !done.contains(k))
         })
     };
+    // Per worker thread: its CPU time over the run, for the busy share.
+    let busy: Mutex<Vec<Option<f64>>> = Mutex::new(Vec::new());
     let worker_loop = |worker: usize| {
+        let cpu0 = thread_cpu_seconds();
+        let _record = RecordBusy { busy: &busy, cpu0 };
         loop {
             let mut s = shared.0.lock().unwrap();
             if opts.cancel.load(Ordering::Relaxed) || halted.load(Ordering::Relaxed) {
@@ -798,6 +816,13 @@ pub fn run(
         } else {
             0.0
         },
+        busy_share: busy
+            .into_inner()
+            .unwrap_or_default()
+            .into_iter()
+            .sum::<Option<f64>>()
+            .filter(|_| wall_s > 0.0)
+            .map(|cpu| cpu / (jobs as f64 * wall_s)),
     };
     if simulated_steps > 0 {
         // Shards sharing a folder each keep their own.
@@ -902,6 +927,21 @@ fn measure_speed(exp: &Experiment, models: &ModelCache) -> Result<f64, RunError>
     Ok(robot.time() / t0.elapsed().as_secs_f64().max(1e-9))
 }
 
+/// Adds a worker thread's CPU time since `cpu0` to `busy` when the worker loop returns.
+struct RecordBusy<'a> {
+    busy: &'a Mutex<Vec<Option<f64>>>,
+    cpu0: Option<f64>,
+}
+
+impl Drop for RecordBusy<'_> {
+    fn drop(&mut self) {
+        let used = self.cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
+        if let Ok(mut busy) = self.busy.lock() {
+            busy.push(used);
+        }
+    }
+}
+
 /// Steps per second of `threads` bare mj_step loops running at once, `steps` each, on `model`
 /// (the gait's spawn pose: a reference speed, not the speed of any phase).
 pub fn raw_step_rate(
@@ -926,16 +966,19 @@ pub fn raw_step_rate(
     Ok((threads * steps) as f64 / start.elapsed().as_secs_f64())
 }
 
-/// Bare mj_step loop steps per thread in the start-up calibration (about 0.2 s).
-const CALIBRATION_STEPS: usize = 10_000;
+/// Bare mj_step loop steps per thread and round in the start-up calibration (two rounds,
+/// about 0.5 s in all): shorter rounds scattered by ±25% from run to run.
+const CALIBRATION_STEPS: usize = 25_000;
 
-/// The run's reference speed: `jobs` bare loops at once on the grid's first model.
+/// The run's reference speed: `jobs` bare loops at once on the grid's first model, the faster
+/// of two rounds.
 fn calibrate(exp: &Experiment, models: &ModelCache, jobs: usize) -> Result<f64, RunError> {
     let setup = |e: &dyn std::fmt::Display| RunError::Setup(e.to_string());
     let model = models
         .get(exp.grid.heads[0], exp.grid.grounds[0])
         .map_err(|e| setup(&e))?;
-    raw_step_rate(&model, jobs, CALIBRATION_STEPS).map_err(|e| setup(&e))
+    let round = || raw_step_rate(&model, jobs, CALIBRATION_STEPS).map_err(|e| setup(&e));
+    Ok(round()?.max(round()?))
 }
 
 /// Simulated seconds of the longest worker with `jobs` workers, at best: cells cannot be split,

@@ -130,9 +130,13 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     };
     // The simulated work of this run, on the same line (scripts read one summary line).
     let work = if report.computed > 0 {
+        let busy = a
+            .busy_share
+            .map(|b| format!(", workers busy {:.0}% of the time", 100.0 * b))
+            .unwrap_or_default();
         format!(
             " in {:.1} s on {} workers, {:.2} M mj_step calls simulated, efficiency {:.2} \
-             against a bare mj_step loop on {} threads at {:.0} steps/s",
+             against a bare mj_step loop on {} threads at {:.0} steps/s{busy}",
             a.wall_s,
             a.jobs,
             a.simulated_steps as f64 / 1e6,
