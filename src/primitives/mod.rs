@@ -4,6 +4,7 @@
 //! indices and the vocabulary file are checked by fast unit tests.
 
 pub mod execute;
+pub mod grammar;
 pub mod indices;
 pub mod primitive;
 pub mod vocabulary;

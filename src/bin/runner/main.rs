@@ -64,6 +64,9 @@ enum Command {
     /// Compare the cell results (and table2.json/md) of two results folders, e.g. runs on two
     /// machines; prints every differing value. Exit 0 identical, 1 different, 2 unreadable.
     Compare(CompareArgs),
+    /// The ensemble of vocabularies sampled from the pre-registered grammar (docs/ensemble.md).
+    #[command(subcommand)]
+    Ensemble(commands::ensemble::EnsembleCommand),
 }
 
 /// Sends `log` records (MuJoCo's warnings among them) to stderr.
@@ -106,6 +109,7 @@ fn main() -> ExitCode {
         (Some(Command::Report(args)), _) => done(commands::report::run(args)),
         (Some(Command::Merge(args)), _) => commands::merge::run(args),
         (Some(Command::Compare(args)), _) => commands::compare::run(args),
+        (Some(Command::Ensemble(e)), _) => done(commands::ensemble::run(e)),
         (None, Some(path)) => commands::run::run(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),
     };

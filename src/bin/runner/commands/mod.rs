@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod check;
 pub mod compare;
+pub mod ensemble;
 pub mod gait;
 pub mod indices;
 pub mod knockdown;
