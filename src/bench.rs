@@ -357,8 +357,6 @@ pub struct GridBench {
     pub efficiency_2: f64,
 }
 
-use crate::experiment::grid::raw_step_rate as raw_loop_rate;
-
 /// mj_step calls per phase of a results folder's cells, from `timings/` (simulated) and the
 /// results (as defined).
 #[derive(Debug, Clone, Copy, Default, Serialize)]
@@ -426,7 +424,7 @@ pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::erro
     let mut efficiency_2 = 0.0;
     for round in 0..2 {
         for (k, threads) in [1, 2].into_iter().enumerate() {
-            raw[k] = raw[k].max(raw_loop_rate(&model, threads, steps)?);
+            raw[k] = raw[k].max(grid_run::raw_step_rate(&model, threads, steps)?);
         }
         if round == 0 {
             for (k, jobs) in [1, 2].into_iter().enumerate() {
