@@ -6,7 +6,8 @@ use minidog::robot::gait::GaitParams;
 use minidog::robot::knockdown::{self, KnockdownParams};
 use minidog::robot::servo::ServoParams;
 
-use super::{AnyError, JobsArg, ModelArgs, load};
+use super::{AnyError, JobsArg, ModelArgs, Timings, load};
+use minidog::cell::PhaseSteps;
 
 #[derive(Args)]
 pub struct KnockdownArgs {
@@ -29,16 +30,27 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
     let model = load(&args.model)?;
     let clock = std::time::Instant::now();
     let hist = args.jobs.install(|| {
-        knockdown::histogram(
+        Ok(knockdown::histogram(
             &model,
             ServoParams::default(),
             &GaitParams::builtin(),
             &KnockdownParams::default(),
             args.trials,
             args.seed,
-        )
-    })??;
-    let wall_s = clock.elapsed().as_secs_f64();
+        )?)
+    })?;
+    let timings = Timings {
+        jobs: args.jobs.jobs,
+        simulated: PhaseSteps {
+            knockdown: hist.simulated_steps,
+            ..PhaseSteps::default()
+        },
+        as_defined: PhaseSteps {
+            knockdown: hist.as_defined_steps,
+            ..PhaseSteps::default()
+        },
+        wall_s: vec![("knockdown", clock.elapsed().as_secs_f64())],
+    };
     if args.json {
         let counts: serde_json::Map<String, serde_json::Value> = Posture::ALL
             .iter()
@@ -52,12 +64,7 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
             "counts": counts,
             "diverged": hist.diverged,
             "unsettled": hist.unsettled,
-            "timings": {
-                "jobs": args.jobs.jobs,
-                "simulated": {"knockdown": hist.simulated_steps},
-                "as_defined": {"knockdown": hist.as_defined_steps},
-                "wall_s": {"knockdown": wall_s},
-            },
+            "timings": timings.json(),
         });
         println!("{out}");
     } else {
@@ -81,12 +88,7 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
                 "diverged", hist.diverged
             );
         }
-        println!(
-            "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {wall_s:.1} s on {} threads",
-            hist.simulated_steps as f64 / 1e6,
-            hist.as_defined_steps as f64 / 1e6,
-            args.jobs.jobs
-        );
+        println!("{}", timings.line());
         if hist.unsettled > 0 {
             println!(
                 "  ({} trials had not come to rest when classified)",

@@ -6,7 +6,7 @@ use minidog::primitives::Vocabularies;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
 
-use super::{AnyError, JobsArg, ModelArgs, find_vocabulary};
+use super::{AnyError, JobsArg, ModelArgs, Timings, find_vocabulary};
 
 #[derive(Args)]
 pub struct LearnArgs {
@@ -44,47 +44,38 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         args.model.ground,
         false,
     )?;
-    let (knockdowns, (result, steps), walls) = args
-        .jobs
-        .install(|| {
-            let clock = std::time::Instant::now();
-            let prepared =
-                cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;
-            let knockdown_s = clock.elapsed().as_secs_f64();
-            let bank = prepared.bank.as_ref().expect("asked for a bank");
-            let task =
-                cell::learning_task(vocabulary, &model, &gait, &settings, bank, &prepared.states);
-            let params = LearningParams {
-                seeds: args.seeds as usize,
-                episodes: args.episodes as usize,
-                seed: args.seed,
-                ..LearningParams::default()
-            };
-            let cache = learning::TransitionCache::default();
-            let learned = learning::learn_counted(&task, &params, vocabulary.name(), Some(&cache))?;
-            let learn_s = clock.elapsed().as_secs_f64() - knockdown_s;
-            let knockdowns = (prepared.as_defined, prepared.simulated);
-            Ok::<_, Box<dyn std::error::Error + Send + Sync>>((
-                knockdowns,
-                learned,
-                [knockdown_s, learn_s],
-            ))
-        })?
-        .map_err(|e| e as AnyError)?;
-    let mut defined = PhaseSteps::knockdowns(knockdowns.0);
-    defined.learning = steps.training_as_defined;
-    defined.evaluation = steps.evaluation_as_defined;
-    let mut simulated = PhaseSteps::knockdowns(knockdowns.1);
-    simulated.learning = steps.training_simulated;
-    simulated.evaluation = steps.evaluation_simulated;
+    let (knockdowns, (result, steps), walls) = args.jobs.install(|| {
+        let clock = std::time::Instant::now();
+        let prepared = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;
+        let knockdown_s = clock.elapsed().as_secs_f64();
+        let bank = prepared.bank.as_ref().expect("asked for a bank");
+        let task =
+            cell::learning_task(vocabulary, &model, &gait, &settings, bank, &prepared.states);
+        let params = LearningParams {
+            seeds: args.seeds as usize,
+            episodes: args.episodes as usize,
+            seed: args.seed,
+            ..LearningParams::default()
+        };
+        let cache = learning::TransitionCache::default();
+        let learned = learning::learn_counted(&task, &params, vocabulary.name(), Some(&cache))?;
+        let learn_s = clock.elapsed().as_secs_f64() - knockdown_s;
+        let knockdowns = (prepared.as_defined, prepared.simulated);
+        Ok((knockdowns, learned, [knockdown_s, learn_s]))
+    })?;
+    let mut timings = Timings {
+        jobs: args.jobs.jobs,
+        simulated: PhaseSteps::knockdowns(knockdowns.1),
+        as_defined: PhaseSteps::knockdowns(knockdowns.0),
+        wall_s: vec![("initial_states", walls[0]), ("learning", walls[1])],
+    };
+    timings.as_defined.learning = steps.training_as_defined;
+    timings.as_defined.evaluation = steps.evaluation_as_defined;
+    timings.simulated.learning = steps.training_simulated;
+    timings.simulated.evaluation = steps.evaluation_simulated;
     if args.json {
         let mut value = serde_json::to_value(&result)?;
-        value["timings"] = serde_json::json!({
-            "jobs": args.jobs.jobs,
-            "simulated": simulated,
-            "as_defined": defined,
-            "wall_s": {"initial_states": walls[0], "learning": walls[1]},
-        });
+        value["timings"] = timings.json();
         println!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
@@ -110,12 +101,6 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         result.mean_episodes_to_full_success
     );
     println!("  area under the success curve: {:.3}", result.auc);
-    println!(
-        "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {:.1} s on {} threads",
-        simulated.total() as f64 / 1e6,
-        defined.total() as f64 / 1e6,
-        walls[0] + walls[1],
-        args.jobs.jobs
-    );
+    println!("{}", timings.line());
     Ok(())
 }

@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Args;
+use minidog::cell::PhaseSteps;
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::paper::PaperCells;
 use minidog::experiment::{CellComputer, Experiment};
@@ -122,12 +123,53 @@ pub struct JobsArg {
     pub jobs: u64,
 }
 
+/// An error that may cross the threads of a [`JobsArg`] pool.
+pub type SendError = Box<dyn std::error::Error + Send + Sync>;
+
 impl JobsArg {
     /// Runs `f` on a pool of this many threads.
-    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T, AnyError> {
+    pub fn install<T: Send>(
+        &self,
+        f: impl FnOnce() -> Result<T, SendError> + Send,
+    ) -> Result<T, AnyError> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(self.jobs as usize)
             .build()?;
-        Ok(pool.install(f))
+        pool.install(f).map_err(|e| e as AnyError)
+    }
+}
+
+/// What a single-cell command cost: mj_step calls per phase, simulated and as defined, and wall
+/// seconds per phase; the `timings` of its `--json` and the last line of its text.
+pub struct Timings {
+    pub jobs: u64,
+    pub simulated: PhaseSteps,
+    pub as_defined: PhaseSteps,
+    pub wall_s: Vec<(&'static str, f64)>,
+}
+
+impl Timings {
+    pub fn json(&self) -> serde_json::Value {
+        let wall: serde_json::Map<String, serde_json::Value> = self
+            .wall_s
+            .iter()
+            .map(|(phase, s)| ((*phase).to_owned(), (*s).into()))
+            .collect();
+        serde_json::json!({
+            "jobs": self.jobs,
+            "simulated": self.simulated,
+            "as_defined": self.as_defined,
+            "wall_s": wall,
+        })
+    }
+
+    pub fn line(&self) -> String {
+        format!(
+            "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {:.1} s on {} threads",
+            self.simulated.total() as f64 / 1e6,
+            self.as_defined.total() as f64 / 1e6,
+            self.wall_s.iter().map(|(_, s)| s).sum::<f64>(),
+            self.jobs
+        )
     }
 }

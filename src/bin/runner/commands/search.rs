@@ -6,7 +6,7 @@ use minidog::primitives::Vocabularies;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
 
-use super::{AnyError, JobsArg, ModelArgs, find_vocabulary, positive_seconds};
+use super::{AnyError, JobsArg, ModelArgs, Timings, find_vocabulary, positive_seconds};
 
 #[derive(Args)]
 pub struct SearchArgs {
@@ -52,47 +52,42 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         settings.sensitivity,
     )?;
     let quiet = args.json;
-    let (prepared, (doc, searched), walls) = args
-        .jobs
-        .install(|| {
-            let clock = std::time::Instant::now();
-            let prepared =
-                cell::initial_states_and_bank(&model, &gait, &settings, args.seed, false)?;
-            let knockdown_s = clock.elapsed().as_secs_f64();
-            let searched = cell::search_cell(
-                vocabulary,
-                &model,
-                half.as_ref(),
-                &prepared.states,
-                &gait,
-                &settings,
-                |phase| {
-                    if !quiet {
-                        eprintln!("  {phase} ...");
-                    }
-                },
-            )?;
-            let search_s = clock.elapsed().as_secs_f64() - knockdown_s;
-            Ok::<_, Box<dyn std::error::Error + Send + Sync>>((
-                prepared,
-                searched,
-                [knockdown_s, search_s],
-            ))
-        })?
-        .map_err(|e| e as AnyError)?;
-    let mut defined = doc.steps;
-    defined.add(&PhaseSteps::knockdowns(prepared.as_defined));
-    let mut simulated = searched;
-    simulated.add(&PhaseSteps::knockdowns(prepared.simulated));
+    let (prepared, (doc, searched), walls) = args.jobs.install(|| {
+        let clock = std::time::Instant::now();
+        let prepared = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, false)?;
+        let knockdown_s = clock.elapsed().as_secs_f64();
+        let searched = cell::search_cell(
+            vocabulary,
+            &model,
+            half.as_ref(),
+            &prepared.states,
+            &gait,
+            &settings,
+            |phase| {
+                if !quiet {
+                    eprintln!("  {phase} ...");
+                }
+            },
+        )?;
+        let search_s = clock.elapsed().as_secs_f64() - knockdown_s;
+        Ok((prepared, searched, [knockdown_s, search_s]))
+    })?;
+    let mut timings = Timings {
+        jobs: args.jobs.jobs,
+        simulated: searched,
+        as_defined: doc.steps,
+        wall_s: vec![("initial_states", walls[0]), ("search", walls[1])],
+    };
+    timings
+        .as_defined
+        .add(&PhaseSteps::knockdowns(prepared.as_defined));
+    timings
+        .simulated
+        .add(&PhaseSteps::knockdowns(prepared.simulated));
     if args.json {
         let mut value = serde_json::to_value(&doc)?;
-        value["steps"] = serde_json::to_value(defined)?;
-        value["timings"] = serde_json::json!({
-            "jobs": args.jobs.jobs,
-            "simulated": simulated,
-            "as_defined": defined,
-            "wall_s": {"initial_states": walls[0], "search": walls[1]},
-        });
+        value["steps"] = serde_json::to_value(timings.as_defined)?;
+        value["timings"] = timings.json();
         println!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
@@ -122,12 +117,6 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
     if let Some(share) = doc.dt_stable_share {
         println!("  dt_stable_share {share:.3}");
     }
-    println!(
-        "  {:.2} M mj_step calls simulated ({:.2} M as defined) in {:.1} s on {} threads",
-        simulated.total() as f64 / 1e6,
-        defined.total() as f64 / 1e6,
-        walls[0] + walls[1],
-        args.jobs.jobs
-    );
+    println!("{}", timings.line());
     Ok(())
 }
