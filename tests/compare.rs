@@ -2,22 +2,20 @@
 //! reproduction (`results/full_grid/`), identical, then with one value, one cell or one line
 //! changed, and folders that are not results.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const CELLS: [&str; 3] = ["V1_original_flat", "V1_original_up22", "V5_round_flat"];
 
+/// Runs `runner compare` with `args` (folders, flags).
 fn runner(args: &[&Path]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_runner"))
-        .arg("compare")
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
+    let mut all = vec!["compare"];
+    all.extend(
+        args.iter()
+            .map(|p| p.to_str().expect("UTF-8 temporary paths")),
+    );
+    common::output(common::runner(Path::new("."), &all, None))
 }
 
 /// A results folder with a few committed cells and the committed table2.json/md.

@@ -1,19 +1,15 @@
 //! `runner ensemble sample`: the sampled vocabularies file as a user meets it (docs/ensemble.md).
 
+mod common;
+
+use std::path::Path;
 use std::process::Command;
 
 use minidog::primitives::Vocabularies;
 
+/// Runs the binary (the real cell computer; no experiment folder needed).
 fn runner(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_runner"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
+    common::output(common::runner(Path::new("."), args, None))
 }
 
 fn names(yaml: &str) -> Vec<String> {
@@ -123,7 +119,7 @@ fn counts_out_of_range_exit_2() {
 /// vocabularies, primitives in the same action order. Skipped where python3 is missing.
 #[test]
 fn the_reference_sampler_draws_the_same_vocabularies() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let Ok(reference) = Command::new("python3")
         .arg(root.join("scripts/ensemble/reference_sampler.py"))
         .args(["20", "1"])
