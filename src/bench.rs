@@ -2,6 +2,9 @@
 //! figures mean something on a shared, noisy machine. Blocks of the two contenders alternate and
 //! each side keeps its best block.
 
+mod ensemble;
+pub use ensemble::{EnsembleBench, VocabularyCost, ensemble};
+
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -252,6 +255,7 @@ pub fn search(
         criteria: settings.criteria,
         gait: &gait,
         record_end_states: false,
+        store: None,
     };
     let mut totals = SearchTotals {
         phases: PhaseTotals {

@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 use crate::diversity::{self, SolutionSet, Weights};
 use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
-use crate::primitives::{NamedPrimitive, Vocabulary, commanded_targets, execute, indices};
+use crate::primitives::{
+    NamedPrimitive, TransitionStore, Vocabulary, commanded_targets, execute, indices,
+};
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{
     InitialState, KnockdownSteps, Knockdowns, canonical_from, canonical_initial_states,
@@ -262,10 +264,12 @@ fn replay_from(
     sequences: &[Vec<usize>],
     gait: &GaitParams,
     settings: &CellSettings,
+    store: &TransitionStore,
 ) -> mujoco::Result<(Vec<bool>, u64, u64)> {
     use rayon::prelude::*;
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let commands = |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors);
     let mut groups: BTreeMap<Option<usize>, Vec<usize>> = BTreeMap::new();
     for (i, sequence) in sequences.iter().enumerate() {
         groups.entry(sequence.first().copied()).or_default().push(i);
@@ -280,9 +284,11 @@ fn replay_from(
                 || robot_at(model, settings.servo, state),
                 vocabulary.primitives(),
                 &exec,
+                &commands,
                 &group,
                 &settings.criteria,
                 gait,
+                Some(store),
             )
         })
         .collect();
@@ -304,6 +310,15 @@ fn first_error<T, E>(results: Vec<Result<T, E>>) -> Result<Vec<T>, E> {
     results.into_iter().collect()
 }
 
+/// How a cell simulates: the gait the judge runs, the cell's settings, and the run's store of
+/// decision steps (shared by every cell; results never depend on what it holds).
+#[derive(Clone, Copy)]
+pub struct Simulation<'a> {
+    pub gait: &'a GaitParams,
+    pub settings: &'a CellSettings,
+    pub store: &'a TransitionStore,
+}
+
 /// The flat cell: full search from every reachable initial position, BDI, sensitivity.
 /// `half_dt` is the same (head, flat) model at half the timestep, for the sensitivity replays.
 /// Positions, and the first level's subtrees of each search, are parallel tasks on the current
@@ -314,10 +329,14 @@ pub fn search_cell(
     model: &Arc<RobotModel>,
     half_dt: Option<&Arc<RobotModel>>,
     initial: &BTreeMap<Posture, InitialState>,
-    gait: &GaitParams,
-    settings: &CellSettings,
+    sim: &Simulation<'_>,
     mut phase: impl FnMut(&str),
 ) -> Result<(CellDocument, PhaseSteps), CellError> {
+    let Simulation {
+        gait,
+        settings,
+        store,
+    } = *sim;
     use rayon::prelude::*;
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
@@ -329,6 +348,7 @@ pub fn search_cell(
         criteria: settings.criteria,
         gait,
         record_end_states: false,
+        store: Some(store),
     };
     let sensitivity = settings.sensitivity && half_dt.is_some();
     phase(if sensitivity {
@@ -350,11 +370,21 @@ pub fn search_cell(
                 search: found.steps,
                 ..PhaseSteps::default()
             };
-            let mut simulated = defined;
+            let mut simulated = PhaseSteps {
+                search: found.simulated_steps,
+                ..PhaseSteps::default()
+            };
             let dt_stable = match half_dt.filter(|_| sensitivity) {
                 Some(half) => {
-                    let (ran, logical, sim) =
-                        replay_from(half, state, vocabulary, &found.solutions, gait, settings)?;
+                    let (ran, logical, sim) = replay_from(
+                        half,
+                        state,
+                        vocabulary,
+                        &found.solutions,
+                        gait,
+                        settings,
+                        store,
+                    )?;
                     defined.half_dt = logical;
                     simulated.half_dt = sim;
                     let mut tally = Tally::default();
@@ -415,10 +445,14 @@ pub fn replay_cell(
     model: &Arc<RobotModel>,
     initial: &BTreeMap<Posture, InitialState>,
     flat: &CellDocument,
-    gait: &GaitParams,
-    settings: &CellSettings,
+    sim: &Simulation<'_>,
     mut phase: impl FnMut(&str),
 ) -> Result<(CellDocument, PhaseSteps), CellError> {
+    let Simulation {
+        gait,
+        settings,
+        store,
+    } = *sim;
     use rayon::prelude::*;
     phase("slope replays");
     let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
@@ -439,7 +473,7 @@ pub fn replay_cell(
                 .map(|s| indices_of(vocabulary, s))
                 .collect();
             let (ran, logical, sim) =
-                replay_from(model, state, vocabulary, &sequences, gait, settings)?;
+                replay_from(model, state, vocabulary, &sequences, gait, settings, store)?;
             Ok::<_, mujoco::Error>((posture, state, flat_solutions, ran, logical, sim))
         })
         .collect();

@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::diversity::Sequence;
 use crate::mujoco;
+use crate::primitives::transitions::{Path, TransitionStore};
 use crate::robot::gait::GaitParams;
-use crate::robot::sim::RobotSnapshot;
 use crate::robot::stand::{Achievement, StandCriteria};
-use crate::robot::{Head, Posture, Robot};
+use crate::robot::{Head, MotorTargets, Posture, Robot};
 
 /// Executes `sequence` (action indices) from the robot's current state and judges it.
 pub fn replay<A, E>(
@@ -47,23 +47,30 @@ pub struct Replays {
     pub simulated_steps: u64,
 }
 
-/// Replays every sequence from one start and judges it, as [`replay`] does, simulating each
-/// shared prefix once: the state after a prefix is snapshotted and restored for the next
-/// sequence that shares it (sequences go in sorted order). The simulation is deterministic and
-/// snapshots restore bitwise, so every outcome is what replaying that sequence alone from
-/// `start()` gives. A replay whose simulation diverges did not stand the robot up: a failure
-/// for it and for every sequence sharing the diverged prefix, not an error. `start` makes a
-/// robot at the start state (again after a divergence, as a lone replay would start afresh).
-pub fn replay_all<A, E>(
+/// Replays every sequence from one start and judges it, as [`replay`] does, one decision step
+/// at a time through a [`TransitionStore`] (`store`, or one of this call's own): a step some
+/// earlier sequence, search or learner already took from this start with the same commanded
+/// targets (`commands`, which must be what `execute` commands) is not simulated again. The
+/// simulation is deterministic and snapshots restore bitwise, so every outcome is what
+/// replaying that sequence alone from `start()` gives. Intermediate steps are judged too (the
+/// store's records are whole decision steps); their judgement is not used, the replay goes on
+/// from the state right after the primitive, and `logical_steps` counts what a lone replay
+/// spends. A replay whose simulation diverges did not stand the robot up: a failure, not an
+/// error; any other MuJoCo error is an error.
+#[allow(clippy::too_many_arguments)]
+pub fn replay_all<A, E, C>(
     start: impl Fn() -> mujoco::Result<Robot>,
     actions: &[A],
     execute: &E,
+    commands: &C,
     sequences: &[Vec<usize>],
     criteria: &StandCriteria,
     gait: &GaitParams,
+    store: Option<&TransitionStore>,
 ) -> mujoco::Result<Replays>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
+    C: Fn(&Robot, &A) -> MotorTargets,
 {
     let mut out = Replays {
         ran: vec![false; sequences.len()],
@@ -73,76 +80,63 @@ where
     if sequences.is_empty() {
         return Ok(out);
     }
-    let mut order: Vec<usize> = (0..sequences.len()).collect();
-    order.sort_by(|&a, &b| sequences[a].cmp(&sequences[b]));
     let mut robot = start()?;
-    // The executed prefix; `at[d]` is the state after its first d actions, `cost[d]` the
-    // mj_step calls a lone replay spends reaching it.
-    let mut path: Vec<usize> = Vec::new();
-    let mut at: Vec<RobotSnapshot> = vec![robot.snapshot()];
-    let mut cost: Vec<u64> = vec![0];
-    // The prefix length whose last action diverged, and what a lone replay spent up to there.
-    let mut diverged: Option<(usize, u64)> = None;
-    // The robot has moved on from the states in `at` (judged, or started afresh).
-    let mut moved = false;
-    for i in order {
-        let sequence = &sequences[i];
-        let common = path
-            .iter()
-            .zip(sequence)
-            .take_while(|(a, b)| a == b)
-            .count();
-        if let Some((length, spent)) = diverged {
-            if common >= length {
-                out.logical_steps += spent;
-                continue;
-            }
-            diverged = None;
-            robot = start()?;
-            moved = true;
+    let local;
+    let store = match store {
+        Some(store) => store,
+        None => {
+            local = TransitionStore::default();
+            &local
         }
-        path.truncate(common);
-        at.truncate(common + 1);
-        cost.truncate(common + 1);
-        if moved {
-            robot.restore(&at[common])?;
-        }
-        for &a in &sequence[common..] {
+    };
+    let mut path = Path::new(store, &robot);
+    for (i, sequence) in sequences.iter().enumerate() {
+        path.reset();
+        let Some((&last, prefix)) = sequence.split_last() else {
+            // Nothing to execute: judge the start itself.
+            let mut robot = start()?;
             let before = robot.steps();
-            let result = execute(&mut robot, &actions[a]);
+            let judged = criteria.judge(&mut robot, gait);
             let spent = robot.steps() - before;
+            out.logical_steps += spent;
             out.simulated_steps += spent;
-            path.push(a);
-            let reached = cost[cost.len() - 1] + spent;
-            match result {
-                Ok(()) => {
-                    at.push(robot.snapshot());
-                    cost.push(reached);
-                }
-                Err(mujoco::Error::Diverged { .. }) => {
-                    diverged = Some((path.len(), reached));
-                    break;
-                }
-                Err(e) => return Err(e),
+            out.ran[i] = judged_ran(judged)?;
+            continue;
+        };
+        let mut failed = None;
+        for (d, &a) in prefix.iter().chain([&last]).enumerate() {
+            path.sync(&mut robot)?;
+            let targets = commands(&robot, &actions[a]).map(f64::to_bits);
+            let record = path.step(
+                &mut robot,
+                targets,
+                |r| execute(r, &actions[a]),
+                criteria,
+                gait,
+            )?;
+            out.logical_steps += record.execute_steps;
+            if record.after.is_none() {
+                failed = Some(record.outcome.clone());
+                break;
+            }
+            if d == prefix.len() {
+                out.logical_steps += record.judge_steps;
+                failed = Some(record.outcome.clone());
             }
         }
-        if let Some((_, spent)) = diverged {
-            out.logical_steps += spent;
-            continue;
-        }
-        let before = robot.steps();
-        let judged = criteria.judge(&mut robot, gait);
-        let spent = robot.steps() - before;
-        out.simulated_steps += spent;
-        out.logical_steps += cost[cost.len() - 1] + spent;
-        moved = true;
-        match judged {
-            Ok(achieved) => out.ran[i] = achieved == Achievement::Running,
-            Err(mujoco::Error::Diverged { .. }) => robot = start()?,
-            Err(e) => return Err(e),
-        }
+        out.ran[i] = judged_ran(failed.expect("the last step sets the outcome"))?;
     }
+    out.simulated_steps += path.simulated;
     Ok(out)
+}
+
+/// A replay's judgement as success: diverged is a failure, another MuJoCo error an error.
+fn judged_ran(judged: mujoco::Result<Achievement>) -> mujoco::Result<bool> {
+    match judged {
+        Ok(achieved) => Ok(achieved == Achievement::Running),
+        Err(mujoco::Error::Diverged { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
 }
 
 /// Successes out of trials; `share` is `None` with no trials.

@@ -13,8 +13,8 @@
 use rayon::prelude::*;
 
 use crate::mujoco;
+use crate::primitives::transitions::{Path, TargetBits, TransitionStore};
 use crate::robot::gait::GaitParams;
-use crate::robot::sim::RobotSnapshot;
 use crate::robot::stand::{Achievement, StandCriteria};
 use crate::robot::{MotorTargets, Robot};
 
@@ -26,8 +26,10 @@ pub struct SearchOutcome {
     /// Sequences tried (every tree node: prefixes count, extensions of solutions do not; a
     /// mirrored subtree counts as tried).
     pub tried: u64,
-    /// mj_step calls spent.
+    /// mj_step calls the walk spends with no [`TransitionStore`] (the search as defined).
     pub steps: u64,
+    /// mj_step calls actually simulated: `steps` less what the store's records stood in for.
+    pub simulated_steps: u64,
     /// With `SearchSpec::record_end_states`: each executed sequence and the bits of qpos right
     /// after its last primitive (before judging), in execution order. For equivalence tests.
     pub end_states: Vec<(Vec<usize>, Vec<u64>)>,
@@ -47,6 +49,10 @@ pub struct SearchSpec<'a, A, E, C> {
     pub criteria: StandCriteria,
     pub gait: &'a GaitParams,
     pub record_end_states: bool,
+    /// Decision steps shared with other searches, replays and learners of the same settings
+    /// (keyed by `commands`, which must be the targets `execute` commands); `None`: a store of
+    /// this search's own.
+    pub store: Option<&'a TransitionStore>,
 }
 
 /// A sequence is a solution when, after its last primitive, the robot is standing and then runs.
@@ -56,6 +62,14 @@ fn is_solution(
     gait: &GaitParams,
 ) -> mujoco::Result<bool> {
     Ok(criteria.judge(robot, gait)? == Achievement::Running)
+}
+
+/// Runs `f` with the spec's store, or a store of its own.
+fn with_store<T>(store: Option<&TransitionStore>, f: impl FnOnce(&TransitionStore) -> T) -> T {
+    match store {
+        Some(store) => f(store),
+        None => f(&TransitionStore::default()),
+    }
 }
 
 /// Depth-first search over the prefix tree. `robot` must be at the initial state; it is left in
@@ -68,12 +82,13 @@ where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
     C: Fn(&Robot, &A) -> MotorTargets,
 {
-    let start_steps = robot.steps();
-    let mut walker = Walker::new(robot, spec);
-    if spec.depth > 0 {
-        walker.walk(robot)?;
-    }
-    Ok(walker.finish(robot, start_steps))
+    with_store(spec.store, |store| {
+        let mut walker = Walker::new(store, robot, spec);
+        if spec.depth > 0 {
+            walker.walk(robot)?;
+        }
+        Ok(walker.finish())
+    })
 }
 
 /// [`tree_search`] with the first level's subtrees as parallel rayon tasks, each on its own robot
@@ -106,17 +121,18 @@ where
     let distinct: Vec<usize> = (0..commands.len())
         .filter(|&index| twins[index].is_none())
         .collect();
-    let subtrees: Vec<mujoco::Result<SearchOutcome>> = distinct
-        .into_par_iter()
-        .with_max_len(1)
-        .map(|index| {
-            let mut robot = make_robot()?;
-            let start_steps = robot.steps();
-            let mut walker = Walker::new(&robot, spec);
-            walker.explore(&mut robot, index)?;
-            Ok(walker.finish(&robot, start_steps))
-        })
-        .collect();
+    let subtrees: Vec<mujoco::Result<SearchOutcome>> = with_store(spec.store, |store| {
+        distinct
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|index| {
+                let mut robot = make_robot()?;
+                let mut walker = Walker::new(store, &robot, spec);
+                walker.explore(&mut robot, index, commands[index])?;
+                Ok(walker.finish())
+            })
+            .collect()
+    });
     // Merge in action order; the first error in that order wins.
     let mut subtrees = subtrees.into_iter();
     let mut simulated: Vec<Subtree> = Vec::new();
@@ -141,6 +157,7 @@ where
         out.end_states.extend(subtree.end_states);
         out.tried += subtree.tried;
         out.steps += subtree.steps;
+        out.simulated_steps += subtree.simulated_steps;
     }
     Ok(out)
 }
@@ -151,13 +168,14 @@ impl SearchOutcome {
             solutions: Vec::new(),
             tried: 0,
             steps: 0,
+            simulated_steps: 0,
             end_states: Vec::new(),
         }
     }
 }
 
 /// The bits of the targets each action commands from the robot's state.
-fn commands_at<A, E, C>(robot: &Robot, spec: &SearchSpec<'_, A, E, C>) -> Vec<[u64; 6]>
+fn commands_at<A, E, C>(robot: &Robot, spec: &SearchSpec<'_, A, E, C>) -> Vec<TargetBits>
 where
     C: Fn(&Robot, &A) -> MotorTargets,
 {
@@ -177,15 +195,14 @@ struct Subtree {
     tried: u64,
 }
 
-/// One depth-first walk's state: the current prefix, its snapshot buffers and what it found.
+/// One depth-first walk's state: the current prefix, its place in the store and what it found.
 /// The sequential search walks the whole tree with one; each parallel task explores one
 /// first-level subtree with its own.
 struct Walker<'s, 'a, A, E, C> {
     spec: &'s SearchSpec<'a, A, E, C>,
     prefix: Vec<usize>,
-    /// One snapshot buffer per depth: the state at the prefix whose children are being tried.
-    at_prefix: Vec<RobotSnapshot>,
-    after_action: RobotSnapshot,
+    /// The prefix's commanded targets through the store, and the states along it.
+    path: Path<'s>,
     out: SearchOutcome,
 }
 
@@ -194,26 +211,26 @@ where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
     C: Fn(&Robot, &A) -> MotorTargets,
 {
-    fn new(robot: &Robot, spec: &'s SearchSpec<'a, A, E, C>) -> Self {
+    /// A walk from the robot's current state.
+    fn new(store: &'s TransitionStore, robot: &Robot, spec: &'s SearchSpec<'a, A, E, C>) -> Self {
         Walker {
             spec,
             prefix: Vec::with_capacity(spec.depth),
-            at_prefix: (0..=spec.depth).map(|_| robot.snapshot()).collect(),
-            after_action: robot.snapshot(),
+            path: Path::new(store, robot),
             out: SearchOutcome::empty(),
         }
     }
 
-    /// The outcome, with the steps `robot` spent since `start_steps`.
-    fn finish(mut self, robot: &Robot, start_steps: u64) -> SearchOutcome {
-        self.out.steps = robot.steps() - start_steps;
+    /// The outcome, with the mj_step calls simulated along the walk.
+    fn finish(mut self) -> SearchOutcome {
+        self.out.simulated_steps = self.path.simulated;
         self.out
     }
 
-    /// Tries every child of the current prefix; `robot` is at the prefix's state.
+    /// Tries every child of the current prefix.
     fn walk(&mut self, robot: &mut Robot) -> mujoco::Result<()> {
         let level = self.prefix.len();
-        robot.snapshot_into(&mut self.at_prefix[level]);
+        self.path.sync(robot)?;
         let commands = commands_at(robot, self.spec);
         let mut simulated: Vec<Subtree> = Vec::new();
         for (index, &commands) in commands.iter().enumerate() {
@@ -221,13 +238,11 @@ where
                 mirror(twin, index, level, &mut self.out);
                 continue;
             }
-            if !simulated.is_empty() {
-                robot.restore(&self.at_prefix[level])?;
-            }
+            self.path.truncate(level);
             let out = &self.out;
             let (solutions, end_states, tried) =
                 (out.solutions.len(), out.end_states.len(), out.tried);
-            self.explore(robot, index)?;
+            self.explore(robot, index, commands)?;
             let out = &self.out;
             simulated.push(Subtree {
                 commands,
@@ -240,28 +255,38 @@ where
         Ok(())
     }
 
-    /// Tries the child `index` of the current prefix, `robot` at the prefix's state: executes
-    /// the action, counts and records the sequence, and walks its subtree unless it is a
-    /// solution or at full depth. Leaves `robot` in an unspecified state.
-    fn explore(&mut self, robot: &mut Robot, index: usize) -> mujoco::Result<()> {
+    /// Tries the child `index` of the current prefix, which commands `targets`: one decision
+    /// step (the store's record, or simulated on `robot`), counts and records the sequence,
+    /// and walks its subtree unless it is a solution or at full depth.
+    fn explore(
+        &mut self,
+        robot: &mut Robot,
+        index: usize,
+        targets: TargetBits,
+    ) -> mujoco::Result<()> {
         let spec = self.spec;
         let level = self.prefix.len();
-        (spec.execute)(robot, &spec.actions[index])?;
+        let action = &spec.actions[index];
+        let record = self.path.step(
+            robot,
+            targets,
+            |r| (spec.execute)(r, action),
+            &spec.criteria,
+            spec.gait,
+        )?;
+        self.out.steps += record.steps();
+        let achieved = record.outcome.clone()?;
         self.out.tried += 1;
         self.prefix.push(index);
         if spec.record_end_states {
+            self.path.sync(robot)?;
             self.out
                 .end_states
                 .push((self.prefix.clone(), qpos_bits(robot)));
         }
-        let extend = level + 1 < spec.depth;
-        if extend {
-            robot.snapshot_into(&mut self.after_action);
-        }
-        if is_solution(robot, &spec.criteria, spec.gait)? {
+        if achieved == Achievement::Running {
             self.out.solutions.push(self.prefix.clone());
-        } else if extend {
-            robot.restore(&self.after_action)?;
+        } else if level + 1 < spec.depth {
             self.walk(robot)?;
         }
         self.prefix.pop();
@@ -344,6 +369,7 @@ where
     solved.sort();
     out.solutions = solved;
     out.steps = robot.steps() - start_steps;
+    out.simulated_steps = out.steps;
     Ok(out)
 }
 

@@ -148,3 +148,58 @@ fn the_reference_sampler_draws_the_same_vocabularies() {
     let reference: Vec<&str> = reference.lines().collect();
     assert_eq!(ours, reference);
 }
+
+/// The committed ensemble is what the sampler writes, and its experiment is an ordinary grid
+/// of every vocabulary in it.
+#[test]
+fn the_committed_ensemble_is_the_samplers_and_runs_as_a_grid() {
+    let (code, yaml, stderr) = runner(&[
+        "ensemble",
+        "sample",
+        "--count",
+        "300",
+        "--seed",
+        "1",
+        "--include-paper",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let committed = std::fs::read_to_string("experiments/ensemble_vocabularies.yaml").unwrap();
+    assert!(
+        committed == yaml,
+        "experiments/ensemble_vocabularies.yaml is not the sampler's"
+    );
+    let (code, check, stderr) = runner(&["check", "experiments/ensemble.yaml", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let check: serde_json::Value = serde_json::from_str(&check).unwrap();
+    assert_eq!(check["cells"], 306 * 27, "{check}");
+}
+
+/// The seeds pilot, computed from the committed full grid, decides the seed count written in
+/// experiments/ensemble.yaml (docs/ensemble.md §3).
+#[test]
+fn the_seeds_pilot_decides_the_ensembles_learning_seeds() {
+    let (code, json, stderr) = runner(&["ensemble", "pilot", "results/full_grid", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let pilot: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let rhos: Vec<f64> = pilot["heads"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|h| h["rho"].as_f64().unwrap())
+        .collect();
+    // The figures quoted in experiments/ensemble.yaml.
+    let quoted = [0.886, 0.771, 0.943];
+    for (rho, q) in rhos.iter().zip(quoted) {
+        assert!((rho - q).abs() < 5e-4, "{rhos:?} vs {quoted:?}");
+    }
+    let exp =
+        minidog::experiment::Experiment::load(Path::new("experiments/ensemble.yaml")).unwrap();
+    assert_eq!(
+        exp.learning.seeds,
+        pilot["seeds"].as_u64().unwrap(),
+        "{pilot}"
+    );
+    let (code, _, stderr) = runner(&["ensemble", "pilot", "experiments"]);
+    assert_eq!(code, 2, "not a results folder: {stderr}");
+    assert!(stderr.contains("experiments"), "{stderr}");
+}

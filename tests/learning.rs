@@ -7,7 +7,8 @@ use common::{POSTURES, execute_posture as execute, original_flat, posture_target
 
 use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
-    TransitionCache, bench, default_state, learn, learn_with, rank_learning_progress,
+    TransitionStore, bench, default_state, learn, learn_with, observing_store,
+    rank_learning_progress,
 };
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
@@ -69,8 +70,8 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     // Bitwise: the JSON prints every float exactly.
     let json = serde_json::to_string(&parallel).unwrap();
     assert_eq!(json, serde_json::to_string(&sequential).unwrap());
-    // The transition cache changes what is simulated, never what is learned or counted.
-    let cache = TransitionCache::default();
+    // The transition store changes what is simulated, never what is learned or counted.
+    let cache = observing_store(&params.state, TransitionStore::DEFAULT_BUDGET);
     let longer = LearningParams {
         episodes: 24,
         parallel: false,
@@ -152,6 +153,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
             criteria: StandCriteria::default(),
             gait: &gait,
             record_end_states: false,
+            store: None,
         },
     )
     .unwrap();

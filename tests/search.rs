@@ -32,6 +32,7 @@ fn tree_search_equals_naive_replay() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: true,
+        store: None,
     };
     let mut compared = 0;
     for (posture, start) in initial.iter().take(2) {
@@ -93,6 +94,7 @@ fn coinciding_primitives_are_simulated_once() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: true,
+        store: None,
     };
     // The same walk with every action told apart: what the tree would cost without mirroring.
     let distinct = SearchSpec {
@@ -106,6 +108,7 @@ fn coinciding_primitives_are_simulated_once() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: true,
+        store: None,
     };
     for roll_deg in [180.0, 90.0] {
         let mut start = Robot::new(model.clone(), servo).unwrap();
@@ -168,6 +171,7 @@ fn shared_prefix_replays_equal_lone_replays() {
         criteria,
         gait: &gait,
         record_end_states: false,
+        store: None,
     };
     let solutions = tree_search(&mut fresh().unwrap(), &spec).unwrap().solutions;
     let mut sequences = vec![
@@ -179,7 +183,17 @@ fn shared_prefix_replays_equal_lone_replays() {
     ];
     sequences.extend(solutions.iter().cloned());
     sequences.push(vec![0, 2, 1]);
-    let shared = replay_all(fresh, &POSTURES, &execute, &sequences, &criteria, &gait).unwrap();
+    let shared = replay_all(
+        fresh,
+        &POSTURES,
+        &execute,
+        &posture_targets,
+        &sequences,
+        &criteria,
+        &gait,
+        None,
+    )
+    .unwrap();
     let mut lone_steps = 0;
     for (sequence, &ran) in sequences.iter().zip(&shared.ran) {
         let mut robot = fresh().unwrap();
@@ -252,6 +266,7 @@ fn parallel_search_equals_tree_search() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: true,
+        store: None,
     };
     for threads in [1, 3] {
         let outcomes: Vec<_> = states
@@ -311,6 +326,7 @@ fn parallel_search_mirrors_coinciding_first_actions() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: true,
+        store: None,
     };
     for (roll_deg, threads) in [(180.0, 1), (180.0, 3), (90.0, 3)] {
         let mut start = Robot::new(model.clone(), servo).unwrap();
@@ -370,6 +386,7 @@ fn parallel_search_reports_the_first_error_in_action_order() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: false,
+        store: None,
     };
     let mut robot = Robot::new(model.clone(), servo).unwrap();
     robot.restore(&start.state).unwrap();
@@ -399,6 +416,7 @@ fn depth_zero_tries_nothing() {
         criteria: StandCriteria::default(),
         gait: &gait,
         record_end_states: true,
+        store: None,
     };
     let start = Robot::new(model.clone(), ServoParams::default()).unwrap();
     let (sequential, parallel) = both_searches(&model, &start.snapshot(), &spec, 2);
@@ -406,6 +424,7 @@ fn depth_zero_tries_nothing() {
         solutions: Vec::new(),
         tried: 0,
         steps: 0,
+        simulated_steps: 0,
         end_states: Vec::new(),
     };
     assert_eq!(sequential.unwrap(), empty);

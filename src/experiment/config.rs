@@ -4,6 +4,17 @@
 //! Values are range-checked while they are deserialised (the newtypes below), so serde-saphyr
 //! attaches the location of the value itself; checks across values use [`Spanned`] locations.
 //!
+//! The grid's vocabularies are a list of names defined in the vocabularies document, or `all`:
+//!
+//! ```yaml
+//! grid:
+//!   vocabularies: [V1, V3]   # these, in this order
+//!   vocabularies: all        # or: every vocabulary of the document, in its order
+//! ```
+//!
+//! `all` resolves to the list of names, so it is the same experiment (and config hash) as
+//! listing every name in document order.
+//!
 //! Besides the grid, search, learning and parameter overrides (README), two optional keys serve
 //! studies of the model itself and fault injection:
 //!
@@ -376,9 +387,83 @@ type Overrides = BTreeMap<String, Spanned<serde_json::Value>>;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GridFile {
-    vocabularies: Spanned<Vec<Spanned<Name>>>,
+    /// A list of names, or `all`; see [`VocabularyAxis`].
+    vocabularies: Spanned<VocabularyAxis>,
     heads: Spanned<Vec<Spanned<Head>>>,
     grounds: Spanned<Vec<Spanned<Ground>>>,
+}
+
+/// `grid.vocabularies` as written: names of vocabularies in the vocabularies document (each with
+/// its location, for the errors about it), or `all`: every vocabulary the document defines, in
+/// its order (expanded to the names once the document is read, see [`all_vocabularies`]).
+#[derive(Debug)]
+enum VocabularyAxis {
+    All,
+    Listed(Vec<Spanned<Name>>),
+}
+
+const VOCABULARY_AXIS_RULE: &str = "valid: a list of vocabulary names such as [V1, V2], or all \
+     (every vocabulary of the vocabularies document, in its order)";
+
+/// Accepts a sequence of names or the string `all`, without buffering (serde-saphyr's [`Spanned`]
+/// locations of the listed names survive only if they are read straight from the YAML).
+struct VocabularyAxisVisitor;
+
+impl<'de> serde::de::Visitor<'de> for VocabularyAxisVisitor {
+    type Value = VocabularyAxis;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a list of vocabulary names, or all")
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(
+        self,
+        mut seq: A,
+    ) -> Result<VocabularyAxis, A::Error> {
+        let mut names = Vec::new();
+        while let Some(name) = seq.next_element::<Spanned<Name>>()? {
+            names.push(name);
+        }
+        Ok(VocabularyAxis::Listed(names))
+    }
+    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<VocabularyAxis, E> {
+        if v == "all" {
+            return Ok(VocabularyAxis::All);
+        }
+        Err(E::custom(format!(
+            "grid.vocabularies: '{v}' is neither a list of vocabulary names nor all; \
+             {VOCABULARY_AXIS_RULE}"
+        )))
+    }
+    fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<VocabularyAxis, E> {
+        Err(not_an_axis(v))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<VocabularyAxis, E> {
+        Err(not_an_axis(v))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<VocabularyAxis, E> {
+        Err(not_an_axis(v))
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<VocabularyAxis, E> {
+        Err(not_an_axis(v))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<VocabularyAxis, E> {
+        Err(not_an_axis("an empty value"))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, _: A) -> Result<VocabularyAxis, A::Error> {
+        Err(not_an_axis("a mapping"))
+    }
+}
+
+fn not_an_axis<E: serde::de::Error>(what: impl fmt::Display) -> E {
+    E::custom(format!(
+        "grid.vocabularies: {what} is neither a list of vocabulary names nor all; \
+         {VOCABULARY_AXIS_RULE}"
+    ))
+}
+
+impl<'de> Deserialize<'de> for VocabularyAxis {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(VocabularyAxisVisitor)
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -563,6 +648,14 @@ impl VocabularyDoc {
             })
             .collect()
     }
+
+    /// Where the vocabularies are written, for messages.
+    fn origin(&self) -> String {
+        self.source.as_ref().map_or_else(
+            || "the inline vocabularies".to_owned(),
+            |p| p.display().to_string(),
+        )
+    }
 }
 
 /// A validated experiment with its included files resolved.
@@ -612,28 +705,31 @@ impl Experiment {
     pub fn from_yaml(path: &Path, text: &str) -> Result<Experiment, ConfigError> {
         let file: ExperimentFile = parse_yaml(path, text)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        let grid = resolve_grid(path, &file.grid)?;
+        let mut grid = resolve_grid(path, &file.grid)?;
         let vocabularies = resolve_vocabularies(path, base, &file.vocabularies)?;
         check_vocabularies(path, &file.vocabularies, &vocabularies)?;
-        if let Some(outline) = vocabularies.outline() {
-            let defined: Vec<&str> = outline.iter().map(|(n, _)| n.as_str()).collect();
-            for v in &file.grid.vocabularies.value {
-                if !defined.contains(&v.value.0.as_str()) {
-                    let origin = vocabularies
-                        .source
-                        .as_ref()
-                        .map_or("the inline vocabularies".to_owned(), |p| {
-                            p.display().to_string()
-                        });
-                    return Err(ConfigError::at(
-                        path,
-                        v.referenced,
-                        format!(
-                            "grid.vocabularies: '{}' is not defined in {origin}; defined: {}",
-                            v.value.0,
-                            defined.join(", ")
-                        ),
-                    ));
+        match &file.grid.vocabularies.value {
+            VocabularyAxis::All => {
+                grid.vocabularies =
+                    all_vocabularies(path, file.grid.vocabularies.referenced, &vocabularies)?;
+            }
+            VocabularyAxis::Listed(listed) => {
+                if let Some(outline) = vocabularies.outline() {
+                    let defined: Vec<&str> = outline.iter().map(|(n, _)| n.as_str()).collect();
+                    for v in listed {
+                        if !defined.contains(&v.value.0.as_str()) {
+                            return Err(ConfigError::at(
+                                path,
+                                v.referenced,
+                                format!(
+                                    "grid.vocabularies: '{}' is not defined in {}; defined: {}",
+                                    v.value.0,
+                                    vocabularies.origin(),
+                                    defined.join(", ")
+                                ),
+                            ));
+                        }
+                    }
                 }
             }
         }
@@ -753,22 +849,24 @@ pub fn canonical(value: &serde_json::Value) -> String {
 }
 
 fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
+    /// `list` is written at `at`.
     fn axis<T: Clone, K: Ord + fmt::Display>(
         path: &Path,
         name: &str,
-        list: &Spanned<Vec<Spanned<T>>>,
+        at: Location,
+        list: &[Spanned<T>],
         key: impl Fn(&T) -> K,
         valid: &str,
     ) -> Result<Vec<T>, ConfigError> {
-        if list.value.is_empty() {
+        if list.is_empty() {
             return Err(ConfigError::at(
                 path,
-                list.referenced,
+                at,
                 format!("grid.{name} is empty; list at least one ({valid})"),
             ));
         }
         let mut seen = BTreeSet::new();
-        for item in &list.value {
+        for item in list {
             let k = key(&item.value);
             let text = k.to_string();
             if !seen.insert(k) {
@@ -786,23 +884,29 @@ fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
                 ));
             }
         }
-        Ok(list.value.iter().map(|s| s.value.clone()).collect())
+        Ok(list.iter().map(|s| s.value.clone()).collect())
     }
     Ok(GridAxes {
-        vocabularies: axis(
-            path,
-            "vocabularies",
-            &grid.vocabularies,
-            |n: &Name| n.0.clone(),
-            "vocabulary names",
-        )?
-        .into_iter()
-        .map(|n| n.0)
-        .collect(),
+        vocabularies: match &grid.vocabularies.value {
+            VocabularyAxis::Listed(names) => axis(
+                path,
+                "vocabularies",
+                grid.vocabularies.referenced,
+                names,
+                |n: &Name| n.0.clone(),
+                "vocabulary names, or all",
+            )?
+            .into_iter()
+            .map(|n| n.0)
+            .collect(),
+            // Filled in from the vocabularies document once it is read (`all_vocabularies`).
+            VocabularyAxis::All => Vec::new(),
+        },
         heads: axis(
             path,
             "heads",
-            &grid.heads,
+            grid.heads.referenced,
+            &grid.heads.value,
             |h: &Head| h.name(),
             "original, vertical, round",
         )?,
@@ -810,11 +914,58 @@ fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
         grounds: axis(
             path,
             "grounds",
-            &grid.grounds,
+            grid.grounds.referenced,
+            &grid.grounds.value,
             |g: &Ground| g.name(),
             crate::robot::ground::GROUND_HELP,
         )?,
     })
+}
+
+/// `grid.vocabularies: all` (written at `at`): the names of every vocabulary in `doc`, in its
+/// order. Each must be usable as a name, as if it were listed.
+fn all_vocabularies(
+    path: &Path,
+    at: Location,
+    doc: &VocabularyDoc,
+) -> Result<Vec<String>, ConfigError> {
+    let origin = doc.origin();
+    let Some(outline) = doc.outline() else {
+        return Err(ConfigError::at(
+            path,
+            at,
+            format!(
+                "grid.vocabularies: all needs the vocabularies in {origin} written as \
+                 vocabularies: [{{name, primitives: [...]}}, ...] with text names, and they are \
+                 not; valid: that shape, or a list of the vocabulary names to grid"
+            ),
+        ));
+    };
+    if outline.is_empty() {
+        return Err(ConfigError::at(
+            path,
+            at,
+            format!(
+                "grid.vocabularies: all, but {origin} defines no vocabularies; define at least \
+                 one there"
+            ),
+        ));
+    }
+    let mut names = Vec::with_capacity(outline.len());
+    for (name, _) in outline {
+        check_name(&name).map_err(|m| {
+            ConfigError::at(
+                path,
+                at,
+                format!(
+                    "grid.vocabularies: all takes every vocabulary of {origin}, and vocabulary \
+                     {m}; rename it there, or list the vocabularies to grid"
+                ),
+            )
+        })?;
+        names.push(name);
+    }
+    Ok(names)
 }
 
 fn resolve_vocabularies(
@@ -1102,5 +1253,108 @@ mod tests {
         for bad in ["", ".hidden", "a/b", "a b", "é", &"x".repeat(101)] {
             assert!(check_name(bad).is_err(), "{bad}");
         }
+    }
+
+    fn grid_file(vocabularies: &str) -> Result<GridFile, String> {
+        let text = format!("vocabularies: {vocabularies}\nheads: [round]\ngrounds: [flat]\n");
+        parse_yaml(Path::new("g.yaml"), &text).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn grid_vocabularies_are_a_list_or_all() {
+        let grid = grid_file("all").unwrap();
+        assert!(matches!(grid.vocabularies.value, VocabularyAxis::All));
+        assert_eq!(
+            (
+                grid.vocabularies.referenced.line(),
+                grid.vocabularies.referenced.column()
+            ),
+            (1, 15)
+        );
+        let grid = grid_file("\"all\"").unwrap();
+        assert!(matches!(grid.vocabularies.value, VocabularyAxis::All));
+        // A listed name keeps its own location (for 'listed twice' and 'not defined').
+        let grid = grid_file("[V1, V2]").unwrap();
+        let VocabularyAxis::Listed(names) = &grid.vocabularies.value else {
+            panic!("a list is Listed");
+        };
+        let at: Vec<(&str, u64, u64)> = names
+            .iter()
+            .map(|n| {
+                let r = n.referenced;
+                (n.value.0.as_str(), r.line(), r.column())
+            })
+            .collect();
+        assert_eq!(at, [("V1", 1, 16), ("V2", 1, 20)]);
+        let grid = grid_file("\n  - V1\n  - V2").unwrap();
+        let VocabularyAxis::Listed(names) = &grid.vocabularies.value else {
+            panic!("a block list is Listed");
+        };
+        assert_eq!(names[1].referenced.line(), 3);
+        for bad in ["V1", "ALL", "'all, V1'", "3", "true", "{ V1: x }", "~"] {
+            let err = grid_file(bad).expect_err(bad);
+            assert!(err.starts_with("g.yaml:1:"), "{bad}: {err}");
+            assert!(
+                err.contains("neither a list of vocabulary names nor all")
+                    && err.contains("valid: a list of vocabulary names such as [V1, V2], or all"),
+                "{bad}: {err}"
+            );
+        }
+        let err = grid_file("[V1, a/b]").unwrap_err();
+        assert!(
+            err.starts_with("g.yaml:1:") && err.contains("'a/b' is not a usable name"),
+            "{err}"
+        );
+    }
+
+    fn doc(document: serde_json::Value) -> VocabularyDoc {
+        VocabularyDoc {
+            source: Some(PathBuf::from("v.yaml")),
+            yaml: String::new(),
+            document,
+        }
+    }
+
+    #[test]
+    fn all_takes_the_names_in_document_order_or_says_why_not() {
+        let at = grid_file("all").unwrap().vocabularies.referenced;
+        let path = Path::new("g.yaml");
+        let named = |names: &[&str]| {
+            let list: Vec<serde_json::Value> = names
+                .iter()
+                .map(|n| serde_json::json!({ "name": n, "primitives": ["a", "b", "c", "d"] }))
+                .collect();
+            doc(serde_json::json!({ "vocabularies": list }))
+        };
+        assert_eq!(
+            all_vocabularies(path, at, &named(&["V3", "V1", "V2"])).unwrap(),
+            ["V3", "V1", "V2"]
+        );
+        let err = |d: &VocabularyDoc| all_vocabularies(path, at, d).unwrap_err().to_string();
+        for shapeless in [
+            serde_json::json!({ "vocabularies": "elsewhere" }),
+            serde_json::json!({ "vocabularies": [{ "name": 7, "primitives": [] }] }),
+            serde_json::json!({ "vocabularies": [{ "name": "V1" }] }),
+        ] {
+            let e = err(&doc(shapeless));
+            assert!(
+                e.starts_with(
+                    "g.yaml:1:15: grid.vocabularies: all needs the vocabularies in v.yaml"
+                ) && e.contains("valid: that shape, or a list of the vocabulary names"),
+                "{e}"
+            );
+        }
+        let e = err(&named(&[]));
+        assert!(
+            e.starts_with("g.yaml:1:15:") && e.contains("v.yaml defines no vocabularies"),
+            "{e}"
+        );
+        let e = err(&named(&["V1", "../V2"]));
+        assert!(
+            e.starts_with("g.yaml:1:15:")
+                && e.contains("'../V2' is not a usable name")
+                && e.contains(NAME_RULE),
+            "{e}"
+        );
     }
 }

@@ -831,7 +831,11 @@ pub fn run(
         } else {
             format!("run_shard_{}", opts.shard.to_string().replace('/', "_of_"))
         };
-        let _ = store.write_timings(&name, &serde_json::to_value(accounting).expect("plain"));
+        let mut timings = serde_json::to_value(accounting).expect("plain");
+        if let Some(sharing) = computer.sharing() {
+            timings["sharing"] = sharing;
+        }
+        let _ = store.write_timings(&name, &timings);
     }
     let done = records.iter().filter(|r| r.is_some()).count();
     // Cells of this shard never finished (interrupted, or not started after a store failure);

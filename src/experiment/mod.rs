@@ -269,6 +269,12 @@ pub trait CellComputer: Sync {
     /// states). The scheduler calls it on a worker that would otherwise be idle while `cell`
     /// waits for its prerequisite. Must not change results; errors are left for the cell.
     fn prepare(&self, _cell: &CellId, _experiment: &Experiment, _models: &ModelCache) {}
+
+    /// What the computer shared across cells during the run, for `timings/run.json` (the
+    /// paper's cells: the transition store's counts). Default: nothing.
+    fn sharing(&self) -> Option<serde_json::Value> {
+        None
+    }
 }
 
 /// The robot models of the grid, compiled once per (head, ground) on first use and shared.

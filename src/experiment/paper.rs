@@ -15,7 +15,7 @@ use super::{
 };
 use crate::cell::{self, CellDocument, CellSettings, PhaseSteps};
 use crate::experiment::log::{CellLog, FrameScalars};
-use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionCache};
+use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionStore};
 use crate::primitives::{Vocabularies, Vocabulary, execute_observed};
 use crate::robot::initial::InitialState;
 use crate::robot::model::{PhysicsOverrides, RobotModel};
@@ -28,9 +28,6 @@ type States = BTreeMap<Posture, InitialState>;
 struct Starts {
     states: States,
     bank: Option<StartBank>,
-    /// The learners' decision steps from these starts, shared by every vocabulary (exact:
-    /// keyed by the commanded targets; docs/learning.md).
-    transitions: TransitionCache,
     /// The knockdown trials' mj_step calls as defined (the same for every cell of the pair).
     as_defined: PhaseSteps,
     /// The knockdown trials' mj_step calls simulated, once for the pair.
@@ -65,6 +62,10 @@ pub struct PaperCells {
     settings: CellSettings,
     learning: LearningParams,
     starts: PerModel<Starts>,
+    /// Every decision step of the run (search nodes, replays, learning and evaluation
+    /// episodes, of every vocabulary and model), simulated once while remembered (exact:
+    /// keyed by model, start and commanded targets; src/primitives/transitions.rs).
+    transitions: TransitionStore,
 }
 
 impl PaperCells {
@@ -111,12 +112,49 @@ impl PaperCells {
         learning.qlambda.alpha = l.alpha;
         learning.qlambda.gamma = l.gamma;
         learning.qlambda.lambda = l.lambda;
+        let transitions =
+            learning::observing_store(&learning.state, TransitionStore::DEFAULT_BUDGET);
         Ok(PaperCells {
             vocabularies,
             settings,
             learning,
             starts: Mutex::default(),
+            transitions,
         })
+    }
+
+    /// The same computer with a transition store of `bytes` (results never depend on it).
+    pub fn with_store_budget(mut self, bytes: usize) -> PaperCells {
+        self.transitions = learning::observing_store(&self.learning.state, bytes);
+        self
+    }
+
+    fn simulation<'a>(&'a self, exp: &'a Experiment) -> cell::Simulation<'a> {
+        cell::Simulation {
+            gait: &exp.gait,
+            settings: &self.settings,
+            store: &self.transitions,
+        }
+    }
+
+    /// The cells' search settings.
+    pub fn settings(&self) -> &CellSettings {
+        &self.settings
+    }
+
+    /// The learners' settings (the seed is each cell's own, [`super::cell_seed`]).
+    pub fn learning_params(&self) -> &LearningParams {
+        &self.learning
+    }
+
+    /// A vocabulary of the experiment's vocabularies file, by name.
+    pub fn vocabulary_named(&self, name: &str) -> Option<&Vocabulary> {
+        self.vocabularies.get(name)
+    }
+
+    /// What the run's transition store did so far.
+    pub fn store_stats(&self) -> crate::primitives::StoreStats {
+        self.transitions.stats()
     }
 
     fn vocabulary(&self, name: &str) -> Result<&Vocabulary, CellError> {
@@ -161,7 +199,6 @@ impl PaperCells {
             Ok(Starts {
                 states: prepared.states,
                 bank: prepared.bank,
-                transitions: TransitionCache::default(),
                 as_defined: PhaseSteps::knockdowns(prepared.as_defined),
                 simulated: PhaseSteps::knockdowns(prepared.simulated),
             })
@@ -190,11 +227,12 @@ impl PaperCells {
             seed: ctx.seed(),
             ..self.learning.clone()
         };
-        learning::learn_counted(&task, &params, vocabulary.name(), Some(&starts.transitions))
-            .map_err(|e| match e {
+        learning::learn_counted(&task, &params, vocabulary.name(), Some(&self.transitions)).map_err(
+            |e| match e {
                 learning::LearningError::Mujoco(m) => CellError::from(m),
                 other => CellError::failed(other),
-            })
+            },
+        )
     }
 
     /// Replays every solution of the cell into its MCAP log (the same execution path).
@@ -388,8 +426,7 @@ impl CellComputer for PaperCells {
                     &model,
                     half.as_ref(),
                     states,
-                    &exp.gait,
-                    &self.settings,
+                    &self.simulation(exp),
                     phase,
                 )
             })
@@ -407,8 +444,7 @@ impl CellComputer for PaperCells {
                     &model,
                     states,
                     &flat.cell,
-                    &exp.gait,
-                    &self.settings,
+                    &self.simulation(exp),
                     phase,
                 )
             })
@@ -469,6 +505,11 @@ impl CellComputer for PaperCells {
 
     fn shared_work(&self, cell: &CellId) -> Option<String> {
         Some(format!("{}/{}", cell.head, cell.ground))
+    }
+
+    fn sharing(&self) -> Option<serde_json::Value> {
+        let stats = self.transitions.stats();
+        Some(serde_json::json!({ "transitions": stats, "budget_bytes": self.transitions.budget() }))
     }
 
     fn fingerprint(&self) -> String {

@@ -5,9 +5,8 @@
 //! Generic over the action type and its execution exactly like [`crate::search`], so a sequence
 //! the search reports as a solution is a successful episode here and vice versa.
 
-use std::collections::{BTreeMap, HashMap};
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
+use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -16,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::qlambda::{Environment, Transition};
 use super::rbf::Dimension;
 use crate::mujoco;
+use crate::primitives::transitions::{Path, TransitionStore};
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{Divergences, InitialState, Knockdowns};
 use crate::robot::knockdown::KnockdownParams;
@@ -305,76 +305,19 @@ pub(crate) struct Recorded {
     pub action: usize,
 }
 
-/// What one decision step did, remembered by [`TransitionCache`].
-struct CachedStep {
-    /// The judgement, or `None` for a MuJoCo failure.
-    achieved: Option<Achievement>,
-    /// The state the next step starts from (only kept when the episode goes on).
-    after: Option<RobotSnapshot>,
-    /// The observation right after the step, as the uncached path reads it.
-    observation: Vec<f64>,
-    /// mj_step calls the step cost when it was simulated.
-    steps: u64,
+/// A [`TransitionStore`] whose records carry what a learner with `state` observes, for the
+/// learners, searches and replays of one experiment to share. A learner uses only a store made
+/// for its own state features (see [`StandUpEnv::with_store`]).
+pub fn observing_store(state: &[StateDim], budget: usize) -> TransitionStore {
+    let dims = state.to_vec();
+    TransitionStore::new(budget).observing(
+        observer_name(state),
+        Box::new(move |robot: &Robot| dims.iter().map(|d| d.read(robot)).collect()),
+    )
 }
 
-/// A start id and the targets (as bits) commanded since.
-type CacheKey = (usize, Vec<[u64; 6]>);
-
-/// Decision steps already simulated, keyed by (start, targets commanded so far). The simulation
-/// is deterministic, execution depends on nothing but the state and the commanded targets, and
-/// snapshots restore bitwise, so the same targets from the same start always end in the same
-/// state: a hit restores the remembered state instead of simulating it again, and every result
-/// is bitwise what simulating would have given. Whoever shares the start ids may share a cache:
-/// the seeds of one `learn` (greedy evaluations and late, mostly greedy episodes repeat paths),
-/// actions of one vocabulary that coincide (Don't-Care), and the vocabularies of one (head,
-/// ground) learning with the same hold time, criteria and state features.
-/// Bounded by `capacity` entries; when full, new steps are simulated and not remembered.
-pub struct TransitionCache {
-    map: Mutex<HashMap<CacheKey, CachedStep>>,
-    capacity: usize,
-    /// mj_step calls that hits stood in for.
-    saved_steps: AtomicU64,
-}
-
-impl TransitionCache {
-    /// Entries kept at most by default: each holds one state snapshot (under 2 KiB).
-    pub const DEFAULT_CAPACITY: usize = 200_000;
-
-    pub fn new(capacity: usize) -> TransitionCache {
-        TransitionCache {
-            map: Mutex::default(),
-            capacity,
-            saved_steps: AtomicU64::new(0),
-        }
-    }
-
-    /// mj_step calls that hits have stood in for so far.
-    pub fn saved_steps(&self) -> u64 {
-        self.saved_steps.load(Ordering::Relaxed)
-    }
-
-    pub fn len(&self) -> usize {
-        self.map.lock().expect("cache lock").len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-}
-
-impl Default for TransitionCache {
-    fn default() -> Self {
-        TransitionCache::new(Self::DEFAULT_CAPACITY)
-    }
-}
-
-/// The current episode's place in the cache: its start's id and the targets commanded so far.
-struct CachePath<'c> {
-    cache: &'c TransitionCache,
-    start: Option<usize>,
-    commanded: Vec<[u64; 6]>,
-    /// The observation of the last step if it was a hit.
-    observation: Option<Vec<f64>>,
+fn observer_name(state: &[StateDim]) -> String {
+    serde_json::to_string(state).expect("state features serialise")
 }
 
 /// One robot running stand-up episodes.
@@ -386,8 +329,12 @@ pub struct StandUpEnv<'s, 'a, 'c, A, E> {
     ending: Option<Ending>,
     /// With `Some`, each step records what it did (benchmark).
     pub(crate) record: Option<Vec<Recorded>>,
-    cache: Option<CachePath<'c>>,
-    /// mj_step calls that cache hits stood in for.
+    store: Option<&'c TransitionStore>,
+    /// The current episode's steps through the store.
+    path: Option<Path<'c>>,
+    /// The observation after the last step, when it came from the store.
+    observation: Option<Vec<f64>>,
+    /// mj_step calls that the store's records stood in for.
     replayed_steps: u64,
 }
 
@@ -403,47 +350,41 @@ where
             steps: 0,
             ending: None,
             record: None,
-            cache: None,
+            store: None,
+            path: None,
+            observation: None,
             replayed_steps: 0,
         }
     }
 
-    /// Remembers simulated steps in `cache` and reuses them (see [`TransitionCache`]).
-    pub fn with_cache(mut self, cache: &'c TransitionCache) -> Self {
-        self.cache = Some(CachePath {
-            cache,
-            start: None,
-            commanded: Vec::new(),
-            observation: None,
-        });
+    /// Takes every decision step through `store` (see [`TransitionStore`]): steps already
+    /// simulated from the same start with the same commanded targets, by this learner or
+    /// any other user of the store, are restored instead of simulated. The store must be made
+    /// by [`observing_store`] for this task's state features.
+    pub fn with_store(mut self, store: &'c TransitionStore) -> Self {
+        assert_eq!(
+            store.observer_name(),
+            Some(observer_name(self.spec.state).as_str()),
+            "a learner's store must observe its state features (learning::observing_store)"
+        );
+        self.store = Some(store);
         self
     }
 
-    /// Starts an episode at `start`. Its steps are not cached: use [`Self::reset_at`].
+    /// Starts an episode at `start`.
     pub fn reset(&mut self, start: &RobotSnapshot) -> mujoco::Result<()> {
-        self.begin(None);
-        self.robot.restore(start)
-    }
-
-    /// Starts an episode at `start`, which the caller identifies by `id`: the same id must
-    /// always come with the same state (the cache's key).
-    pub fn reset_at(&mut self, id: usize, start: &RobotSnapshot) -> mujoco::Result<()> {
-        self.begin(Some(id));
-        self.robot.restore(start)
-    }
-
-    fn begin(&mut self, id: Option<usize>) {
         self.steps = 0;
         self.ending = None;
-        if let Some(path) = &mut self.cache {
-            path.start = id;
-            path.commanded.clear();
-            path.observation = None;
+        self.observation = None;
+        self.robot.restore(start)?;
+        if let Some(store) = self.store {
+            self.path = Some(Path::new(store, &self.robot));
         }
+        Ok(())
     }
 
-    /// mj_step calls spent on this environment's episodes, counting those a cache hit stood
-    /// in for: what simulating every step would have cost, whatever the cache held.
+    /// mj_step calls spent on this environment's episodes, counting those the store's records
+    /// stood in for: what simulating every step would have cost, whatever the store held.
     pub fn simulated_steps(&self) -> u64 {
         self.robot.steps() + self.replayed_steps
     }
@@ -462,59 +403,37 @@ where
         }
     }
 
-    /// [`Self::act`] through the cache when the episode has a start id: `None` achievement is
-    /// a MuJoCo failure (divergence or error), which ends the episode.
-    fn act_cached(&mut self, action: usize) -> mujoco::Result<Option<Achievement>> {
-        let key = match &mut self.cache {
-            Some(path) if self.record.is_none() => {
-                path.observation = None;
-                path.start.map(|start| {
-                    let targets = (self.spec.commands)(&self.robot, &self.spec.actions[action]);
-                    path.commanded.push(targets.map(f64::to_bits));
-                    (start, path.commanded.clone())
-                })
-            }
-            _ => None,
+    /// [`Self::act`] through the store when there is one: `None` achievement is a MuJoCo
+    /// failure (divergence or error), which ends the episode.
+    fn act_stored(&mut self, action: usize) -> mujoco::Result<Option<Achievement>> {
+        self.observation = None;
+        let path = match &mut self.path {
+            Some(path) if self.record.is_none() => path,
+            _ => return failure_as_none(self.act(action)),
         };
-        let Some(key) = key else {
-            return failure_as_none(self.act(action));
-        };
-        let cache = self.cache.as_ref().expect("cache path").cache;
-        {
-            let map = cache.map.lock().expect("cache lock");
-            if let Some(hit) = map.get(&key) {
-                if let Some(after) = &hit.after {
-                    self.robot.restore(after)?;
-                }
-                self.replayed_steps += hit.steps;
-                cache.saved_steps.fetch_add(hit.steps, Ordering::Relaxed);
-                let achieved = hit.achieved;
-                let observation = hit.observation.clone();
-                drop(map);
-                self.cache.as_mut().expect("cache path").observation = Some(observation);
-                return Ok(achieved);
+        let spec = self.spec;
+        let primitive = &spec.actions[action];
+        path.sync(&mut self.robot)?;
+        let targets = (spec.commands)(&self.robot, primitive).map(f64::to_bits);
+        let replayed = path.replayed;
+        let record = path.step(
+            &mut self.robot,
+            targets,
+            |r| (spec.execute)(r, primitive),
+            &spec.criteria,
+            spec.gait,
+        )?;
+        self.replayed_steps += path.replayed - replayed;
+        match record.outcome {
+            Ok(Achievement::Fallen) => {
+                // The next step starts from here, and the learner observes it now.
+                path.sync(&mut self.robot)?;
+                self.observation = record.observation.clone();
+                Ok(Some(Achievement::Fallen))
             }
+            Ok(achieved) => Ok(Some(achieved)),
+            Err(_) => Ok(None),
         }
-        let steps0 = self.robot.steps();
-        let achieved = failure_as_none(self.act(action))?;
-        let goes_on = achieved == Some(Achievement::Fallen);
-        let mut observation = Vec::new();
-        if goes_on {
-            self.observe_robot(&mut observation);
-        }
-        let mut map = cache.map.lock().expect("cache lock");
-        if map.len() < cache.capacity {
-            map.insert(
-                key,
-                CachedStep {
-                    achieved,
-                    after: goes_on.then(|| self.robot.snapshot()),
-                    observation,
-                    steps: self.robot.steps() - steps0,
-                },
-            );
-        }
-        Ok(achieved)
     }
 
     fn observe_robot(&self, out: &mut Vec<f64>) {
@@ -558,7 +477,7 @@ where
     }
 
     fn observe(&self, out: &mut Vec<f64>) {
-        match self.cache.as_ref().and_then(|p| p.observation.as_ref()) {
+        match &self.observation {
             Some(cached) => {
                 out.clear();
                 out.extend_from_slice(cached);
@@ -574,7 +493,7 @@ where
     fn step(&mut self, action: usize) -> mujoco::Result<Transition> {
         let r = self.spec.rewards;
         let start = self.record.is_some().then(|| self.robot.snapshot());
-        let result = self.act_cached(action);
+        let result = self.act_stored(action);
         if let (Some(record), Some(start)) = (&mut self.record, start) {
             record.push(Recorded { start, action });
         }

@@ -19,6 +19,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::mujoco;
+pub use crate::primitives::transitions::TransitionStore;
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::InitialState;
 use crate::robot::knockdown::trial_seed;
@@ -28,7 +29,7 @@ use crate::robot::stand::StandCriteria;
 use crate::robot::{Head, MotorTargets, Posture, Robot};
 pub use env::{
     Ending, MotorName, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim,
-    StateVar, TaskSpec, TransitionCache, default_state,
+    StateVar, TaskSpec, default_state, observing_store,
 };
 pub use qlambda::{Environment, EpisodeStats, Mode, QLambda, QLambdaParams, Transition};
 pub use rbf::{Dimension, RbfError, RbfNetwork, SparseFeatures};
@@ -241,7 +242,7 @@ fn run_seed_inner<A, E>(
     params: &LearningParams,
     r: usize,
     mut hook: Option<EpisodeHook<'_>>,
-    cache: Option<&TransitionCache>,
+    store: Option<&TransitionStore>,
 ) -> Result<(SeedRun, LearnSteps), LearningError>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
@@ -262,8 +263,8 @@ where
     let robot = Robot::new(task.model.clone(), task.servo)?;
     let steps0 = robot.steps();
     let mut env = StandUpEnv::new(robot, &spec);
-    if let Some(cache) = cache {
-        env = env.with_cache(cache);
+    if let Some(store) = store {
+        env = env.with_store(store);
     }
     if hook.is_some() {
         env.record = Some(Vec::new());
@@ -281,21 +282,6 @@ where
         episodes_to_full_success: None,
         mj_steps: 0,
     };
-    // An evaluation start that is also in the bank (same trial, same state) shares its cache id;
-    // the others take the ids after the bank's.
-    let evaluation_ids: BTreeMap<Posture, usize> = task
-        .evaluation
-        .iter()
-        .enumerate()
-        .map(|(k, (&posture, initial))| {
-            let in_bank = task
-                .bank
-                .states
-                .iter()
-                .position(|s| s.trial == initial.trial && s.state == initial.state);
-            (posture, in_bank.unwrap_or(task.bank.len() + k))
-        })
-        .collect();
     let evaluate_after = |done: usize| {
         params.eval_every > 0 && (done.is_multiple_of(params.eval_every) || done == n)
     };
@@ -306,7 +292,7 @@ where
             let before = (env.simulated_steps(), env.robot.steps());
             let mut runs = Vec::with_capacity(task.evaluation.len());
             for (&posture, initial) in task.evaluation.iter() {
-                env.reset_at(evaluation_ids[&posture], &initial.state)?;
+                env.reset(&initial.state)?;
                 let stats = q.run_episode(&mut env, Mode::Greedy, &mut explore)?;
                 runs.push(GreedyRun {
                     posture,
@@ -332,7 +318,7 @@ where
         let clock = Instant::now();
         let index = task.bank.sample_index(params.sampling, &mut starts);
         let start = &task.bank.states[index];
-        env.reset_at(index, &start.state)?;
+        env.reset(&start.state)?;
         let stats = q.run_episode(&mut env, Mode::Learn, &mut explore)?;
         if let Some(hook) = &mut hook {
             let seconds = clock.elapsed().as_secs_f64();
@@ -362,11 +348,12 @@ pub fn run_seed<A, E>(
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
-    run_seed_inner(task, params, r, None, Some(&TransitionCache::default())).map(|(run, _)| run)
+    let store = observing_store(&params.state, TransitionStore::DEFAULT_BUDGET);
+    run_seed_inner(task, params, r, None, Some(&store)).map(|(run, _)| run)
 }
 
 /// `params.seeds` independent runs and their summary. The runs share one
-/// [`TransitionCache`], which changes how much is simulated, never what comes out.
+/// [`TransitionStore`], which changes how much is simulated, never what comes out.
 pub fn learn<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
@@ -376,15 +363,17 @@ where
     A: Sync,
     E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
 {
-    learn_with(task, params, vocabulary, Some(&TransitionCache::default()))
+    let store = observing_store(&params.state, TransitionStore::DEFAULT_BUDGET);
+    learn_with(task, params, vocabulary, Some(&store))
 }
 
-/// [`learn`] with a given cache, or none (every step simulated).
+/// [`learn`] with a given store (made by [`observing_store`] for `params.state`), or none
+/// (every step simulated).
 pub fn learn_with<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
     vocabulary: &str,
-    cache: Option<&TransitionCache>,
+    cache: Option<&TransitionStore>,
 ) -> Result<LearningResult, LearningError>
 where
     A: Sync,
@@ -399,7 +388,7 @@ pub fn learn_counted<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
     vocabulary: &str,
-    cache: Option<&TransitionCache>,
+    cache: Option<&TransitionStore>,
 ) -> Result<(LearningResult, LearnSteps), LearningError>
 where
     A: Sync,
@@ -601,7 +590,7 @@ where
 }
 
 /// `runner bench learn`'s cache part: the same `learn` with and without the
-/// [`TransitionCache`], in one run.
+/// [`TransitionStore`], in one run.
 #[derive(Debug, Clone, Serialize)]
 pub struct CacheBench {
     pub seeds: usize,
@@ -636,7 +625,7 @@ where
     let t = Instant::now();
     let uncached = learn_with(task, &params, "bench", None)?;
     let uncached_s = t.elapsed().as_secs_f64();
-    let cache = TransitionCache::default();
+    let cache = observing_store(&params.state, TransitionStore::DEFAULT_BUDGET);
     let t = Instant::now();
     let cached = learn_with(task, &params, "bench", Some(&cache))?;
     let cached_s = t.elapsed().as_secs_f64();

@@ -6,6 +6,7 @@
 pub mod claims;
 pub mod knockdown_seeds;
 pub mod markdown;
+pub mod pilot;
 pub mod plots;
 pub mod stats;
 pub mod table2;

@@ -36,6 +36,12 @@ impl RecentMotion {
         self.len = (self.len + 1).min(RECENT_TICKS);
     }
 
+    /// Every recorded value and the ring's position as bits, for bitwise identity of snapshots.
+    pub fn push_bits(&self, out: &mut Vec<u64>) {
+        out.extend(self.speeds.iter().flatten().map(|v| v.to_bits()));
+        out.extend([self.next as u64, self.len as u64]);
+    }
+
     /// True when each of the last `ticks` ticks had both speeds below `below` (m/s, rad/s).
     /// False when fewer ticks were recorded, and for more than [`RECENT_TICKS`] ticks.
     pub fn still_for(&self, ticks: usize, below: [f64; 2]) -> bool {

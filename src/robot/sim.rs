@@ -37,6 +37,30 @@ pub struct RobotSnapshot {
     motion: RecentMotion,
 }
 
+impl RobotSnapshot {
+    /// Every value as bits: two snapshots restore the same state exactly when these are equal
+    /// (`==` on the floats would equate 0.0 with -0.0).
+    pub fn bits(&self) -> Vec<u64> {
+        let mut out: Vec<u64> = self
+            .physics
+            .as_slice()
+            .iter()
+            .map(|v| v.to_bits())
+            .collect();
+        for targets in [self.servos.target, self.servos.setpoint] {
+            out.extend(targets.map(f64::to_bits));
+        }
+        out.push(self.ticks);
+        self.motion.push_bits(&mut out);
+        out
+    }
+
+    /// Bytes this snapshot occupies, heap included (memory budgets).
+    pub fn bytes(&self) -> usize {
+        std::mem::size_of::<RobotSnapshot>() + self.physics.as_slice().len() * 8
+    }
+}
+
 impl Robot {
     /// A robot standing at its spawn pose, motors at mid position.
     pub fn new(model: Arc<RobotModel>, params: ServoParams) -> mujoco::Result<Robot> {

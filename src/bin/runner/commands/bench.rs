@@ -29,6 +29,30 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Simulation shared across vocabularies: the first K sampled vocabularies on one (head,
+    /// flat) through one transition store, against each alone, in one run (mj_step calls,
+    /// wall, the marginal cost of the K-th vocabulary; results compared bitwise).
+    Ensemble {
+        #[arg(long, default_value = "experiments/ensemble.yaml")]
+        experiment: PathBuf,
+        /// Vocabularies (the first K of the file's E…).
+        #[arg(long, default_value_t = 6)]
+        count: usize,
+        #[arg(long, default_value = "original")]
+        head: Head,
+        /// Learning seeds (default 2; the experiment's with --full-learning).
+        #[arg(long)]
+        seeds: Option<usize>,
+        /// Episodes per seed (default 30; the experiment's with --full-learning).
+        #[arg(long)]
+        episodes: Option<usize>,
+        /// Learn as the experiment does (10 seeds x 150 episodes in the ensemble): the
+        /// measurement behind the target, about 40 s of 2 cores per vocabulary.
+        #[arg(long, conflicts_with_all = ["seeds", "episodes"])]
+        full_learning: bool,
+        #[arg(long)]
+        json: bool,
+    },
     /// The grid's 2-thread speedup against a raw 2-thread mj_step loop's, in one run.
     Grid {
         /// The grid to run twice (1 and 2 workers).
@@ -142,6 +166,77 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                     100.0 * b.extra,
                     b.log_bytes,
                     b.identical
+                );
+            }
+        }
+        BenchCommand::Ensemble {
+            experiment,
+            count,
+            head,
+            seeds,
+            episodes,
+            full_learning,
+            json,
+        } => {
+            let (seeds, episodes) = if *full_learning {
+                (None, None)
+            } else {
+                (Some(seeds.unwrap_or(2)), Some(episodes.unwrap_or(30)))
+            };
+            let b = bench::ensemble(experiment, *count, *head, seeds, episodes)?;
+            if *json {
+                println!("{}", serde_json::to_string(&b)?);
+            } else {
+                println!(
+                    "bench ensemble: {} vocabularies of {} on {} flat ({} seeds x {} episodes, \
+                     {} jobs)",
+                    b.count, b.experiment, b.head, b.learning_seeds, b.learning_episodes, b.jobs
+                );
+                println!(
+                    "  {:<8} {:>12} {:>12} {:>7} {:>9} {:>9} {:>7}",
+                    "vocab", "shared", "alone", "ratio", "shared s", "alone s", "ratio"
+                );
+                for c in &b.vocabularies {
+                    println!(
+                        "  {:<8} {:>12} {:>12} {:>7.3} {:>9.2} {:>9.2} {:>7.3}{}",
+                        c.vocabulary,
+                        c.shared_steps,
+                        c.lone_steps,
+                        c.shared_steps as f64 / c.lone_steps as f64,
+                        c.shared_wall_s,
+                        c.lone_wall_s,
+                        c.shared_wall_s / c.lone_wall_s,
+                        if c.identical { "" } else { "  RESULTS DIFFER" }
+                    );
+                }
+                println!(
+                    "  whole run: shared / sum of lone runs {:.3} (mj_step calls), {:.3} (wall); \
+                     knockdowns {} steps once",
+                    b.step_ratio, b.wall_ratio, b.knockdown_steps
+                );
+                println!(
+                    "  marginal cost of vocabulary {} / alone: {:.3} (steps), {:.3} (wall); \
+                     last tenth {:.3} / {:.3}; target <= {} at K = 50: {}",
+                    b.count,
+                    b.marginal_step_ratio,
+                    b.marginal_wall_ratio,
+                    b.marginal_step_ratio_last_tenth,
+                    b.marginal_wall_ratio_last_tenth,
+                    b.target,
+                    if b.met { "met" } else { "not met" }
+                );
+                println!(
+                    "  store: {} hits, {} misses, {} records, peak {:.0} MiB; identical \
+                     results: {}; peak RSS {}",
+                    b.store.hits,
+                    b.store.misses,
+                    b.store.records,
+                    b.store.peak_bytes as f64 / (1 << 20) as f64,
+                    b.identical,
+                    b.peak_rss_bytes.map_or("unknown".into(), |r| format!(
+                        "{:.0} MiB",
+                        r as f64 / (1 << 20) as f64
+                    ))
                 );
             }
         }

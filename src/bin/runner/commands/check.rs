@@ -31,7 +31,7 @@ pub struct CheckArgs {
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     let exp = Experiment::load(&args.experiment)?;
-    let computer = cell_computer(&exp)?;
+    let computer = cell_computer(&exp, None)?;
     let jobs = args.jobs.map_or(exp.jobs, |j| j as usize);
     let out = default_out(&exp, &args.out);
     let shard = args.shard.unwrap_or_else(Shard::whole);

@@ -1,11 +1,14 @@
 //! `runner ensemble ...`: the ensemble of vocabularies sampled from the pre-registered grammar
-//! (docs/ensemble.md). `sample` writes a vocabularies file; the runs and the report come later.
+//! (docs/ensemble.md). `sample` writes a vocabularies file; `pilot` decides the learning seeds
+//! from the full grid; the ensemble itself runs through the ordinary runner
+//! (experiments/ensemble.yaml).
 
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 use minidog::experiment::store::atomic_write;
 use minidog::primitives::grammar;
+use minidog::report::{GridResults, pilot};
 
 use super::AnyError;
 
@@ -18,6 +21,18 @@ pub enum EnsembleCommand {
     /// The same K, seed and grammar version give the same file, and the first K of a seed are
     /// the same for any larger K.
     Sample(SampleArgs),
+    /// The seeds pilot (docs/ensemble.md, §3): whether 5 learning seeds rank V1–V6 as 10 do,
+    /// per head, from a full-grid results folder (no simulation).
+    Pilot(PilotArgs),
+}
+
+#[derive(Args)]
+pub struct PilotArgs {
+    /// A results folder with V1–V6's flat cells learned with 10 seeds.
+    #[arg(default_value = "results/full_grid")]
+    results: PathBuf,
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -43,7 +58,41 @@ pub struct SampleArgs {
 pub fn run(command: &EnsembleCommand) -> Result<(), AnyError> {
     match command {
         EnsembleCommand::Sample(args) => sample(args),
+        EnsembleCommand::Pilot(args) => pilot(args),
     }
+}
+
+fn pilot(args: &PilotArgs) -> Result<(), AnyError> {
+    let results = GridResults::load(&args.results)?;
+    let outcome =
+        pilot::seeds_pilot(&results).map_err(|e| format!("{}: {e}", args.results.display()))?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&outcome)?);
+        return Ok(());
+    }
+    println!(
+        "seeds pilot on {} (rule: docs/ensemble.md §3; 5 seeds if rho >= {} for every head)",
+        args.results.display(),
+        pilot::THRESHOLD
+    );
+    let list = |r: &[f64]| {
+        r.iter()
+            .map(|x| format!("{x}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    for h in &outcome.heads {
+        let rho = h.rho.map_or("undefined".to_owned(), |r| format!("{r:.3}"));
+        println!(
+            "  {:<8} ranks of {} over seeds 0-4: {}; over 0-9: {}; rho {rho}",
+            h.head.to_string(),
+            pilot::VOCABULARIES.join(" "),
+            list(&h.ranks_5),
+            list(&h.ranks_10)
+        );
+    }
+    println!("learning seeds for the ensemble: {}", outcome.seeds);
+    Ok(())
 }
 
 fn sample(args: &SampleArgs) -> Result<(), AnyError> {

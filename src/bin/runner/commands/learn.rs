@@ -57,7 +57,8 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
             seed: args.seed,
             ..LearningParams::default()
         };
-        let cache = learning::TransitionCache::default();
+        let cache =
+            learning::observing_store(&params.state, learning::TransitionStore::DEFAULT_BUDGET);
         let learned = learning::learn_counted(&task, &params, vocabulary.name(), Some(&cache))?;
         let learn_s = clock.elapsed().as_secs_f64() - knockdown_s;
         let knockdowns = (prepared.as_defined, prepared.simulated);

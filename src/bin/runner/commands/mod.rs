@@ -74,11 +74,19 @@ pub fn find_vocabulary<'a>(
 
 /// The seam between the runner and the analyses: which computer fills the cells.
 /// `RUNNER_FAKE_CELLS` (test-only) selects the fake computer with the given spec.
-pub fn cell_computer(exp: &Experiment) -> Result<Box<dyn CellComputer>, AnyError> {
+/// `share_mib`: the transition store's budget in MiB (default: the store's own, 1536).
+pub fn cell_computer(
+    exp: &Experiment,
+    share_mib: Option<u64>,
+) -> Result<Box<dyn CellComputer>, AnyError> {
     if let Some(spec) = std::env::var_os("RUNNER_FAKE_CELLS") {
         return Ok(Box::new(FakeCells::from_spec(&spec.to_string_lossy())?));
     }
-    Ok(Box::new(PaperCells::new(exp)?))
+    let mut cells = PaperCells::new(exp)?;
+    if let Some(mib) = share_mib {
+        cells = cells.with_store_budget(mib as usize * (1 << 20));
+    }
+    Ok(Box::new(cells))
 }
 
 pub fn default_out(exp: &Experiment, out: &Option<PathBuf>) -> PathBuf {

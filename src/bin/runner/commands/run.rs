@@ -43,6 +43,10 @@ pub struct RunArgs {
     /// paper grid keeps it). Same as `search: { sensitivity: false }` in the file.
     #[arg(long)]
     no_sensitivity: bool,
+    /// Memory for remembered decision steps shared across cells, in MiB (default 1536).
+    /// Results never depend on it; less memory simulates more (docs/performance.md).
+    #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1_048_576))]
+    share_memory: Option<u64>,
     /// Test hook: hand out ready cells in an order drawn from this seed (results must not
     /// change).
     #[arg(long, hide = true, value_name = "SEED")]
@@ -66,6 +70,9 @@ fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     }
     if args.no_sensitivity {
         cmd += " --no-sensitivity";
+    }
+    if let Some(mib) = args.share_memory {
+        cmd += &format!(" --share-memory {mib}");
     }
     cmd
 }
@@ -91,7 +98,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     if args.no_sensitivity {
         exp.search.sensitivity = false;
     }
-    let computer = cell_computer(&exp)?;
+    let computer = cell_computer(&exp, args.share_memory)?;
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let cancel = cancel.clone();

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use minidog::cell::{self, CellSettings, PhaseSteps};
-use minidog::primitives::Vocabularies;
+use minidog::primitives::{TransitionStore, Vocabularies};
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
 
@@ -61,8 +61,11 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
             &model,
             half.as_ref(),
             &prepared.states,
-            &gait,
-            &settings,
+            &cell::Simulation {
+                gait: &gait,
+                settings: &settings,
+                store: &TransitionStore::default(),
+            },
             |phase| {
                 if !quiet {
                     eprintln!("  {phase} ...");
