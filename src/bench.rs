@@ -657,13 +657,7 @@ pub fn full_grid(
     })
 }
 
-/// VmHWM of this process, where /proc has it.
-fn peak_rss_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
+use crate::experiment::paper::peak_rss_bytes;
 
 /// One target of the suite and whether this run met it.
 #[derive(Debug, Clone, Serialize)]

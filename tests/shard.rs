@@ -2,6 +2,9 @@
 //! the partition is disjoint, covers the grid, keeps each flat cell with its slope cells, is
 //! deterministic and balanced; shards run into separate folders and merged, or run concurrently
 //! into one folder, give byte for byte the files of a single-machine run (docs/cluster.md).
+//! Two stages (`--stage 1|2`): each stage's partition by shared work covers the stage once and
+//! keeps each key on its chunks' shards; stage 2 without its prerequisites stops at once with a
+//! message; stage-1 and stage-2 shards give byte for byte the single-machine run.
 
 mod common;
 
@@ -14,7 +17,7 @@ use minidog::experiment::Experiment;
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid::{self, Plan};
 use minidog::experiment::paper::PaperCells;
-use minidog::experiment::shard::{self, Shard};
+use minidog::experiment::shard::{self, Shard, Stage};
 
 /// The fake computer: a short sleep so concurrent shards overlap, and a logged gait run so logs
 /// are merged too.
@@ -526,4 +529,404 @@ fn a_folder_in_use_refuses_overlapping_runs() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("in use"), "{stderr}");
     assert!(slow.wait().unwrap().success());
+}
+
+/// Checks a two-stage partition's invariants for `count` shards: each stage's shards are
+/// disjoint, in grid order, deterministic, what `select_stage` gives, and together hold exactly
+/// the stage's cells; every shared-work key is on as many shards as [`shard::chunk_counts`]
+/// cuts it into (one when there are at least as many keys as shards). Returns per stage the
+/// costliest shard's cost over the mean.
+fn check_two_stages(plan: &Plan, count: usize) -> [f64; 2] {
+    let cost = shard::costs(plan);
+    let mut imbalance = [0.0; 2];
+    for (k, stage) in Stage::BOTH.into_iter().enumerate() {
+        let parts = shard::partition_stage(plan, stage, count);
+        assert_eq!(parts.len(), count);
+        assert_eq!(parts, shard::partition_stage(plan, stage, count));
+        let mut seen = vec![0; plan.cells.len()];
+        for (s, part) in parts.iter().enumerate() {
+            assert!(part.windows(2).all(|w| w[0] < w[1]), "grid order");
+            let shard = Shard::new(s + 1, count).unwrap();
+            assert_eq!(
+                *part,
+                shard::select_stage(plan, shard, Some(stage)).unwrap()
+            );
+            for &i in part {
+                seen[i] += 1;
+            }
+        }
+        for (i, c) in plan.cells.iter().enumerate() {
+            let expected = usize::from(stage.contains(c));
+            assert_eq!(seen[i], expected, "stage {stage}, {count} shards: {}", c.id);
+        }
+        let keys = shard::work_keys(plan, stage);
+        let key_costs: Vec<Vec<f64>> = keys
+            .iter()
+            .map(|k| k.iter().map(|&i| cost[i]).collect())
+            .collect();
+        let chunks = shard::chunk_counts(&key_costs, count);
+        for (key, &c) in keys.iter().zip(&chunks) {
+            let on: BTreeSet<usize> = key
+                .iter()
+                .map(|i| parts.iter().position(|p| p.contains(i)).unwrap())
+                .collect();
+            assert_eq!(on.len(), c, "stage {stage}, {count} shards: {key:?}");
+            if keys.len() >= count {
+                assert_eq!(c, 1);
+            }
+        }
+        let loads: Vec<f64> = parts
+            .iter()
+            .map(|p| p.iter().map(|&i| cost[i]).sum())
+            .collect();
+        let total: f64 = loads.iter().sum();
+        if total > 0.0 {
+            imbalance[k] = loads.iter().copied().fold(0.0, f64::max) / (total / count as f64);
+        }
+    }
+    imbalance
+}
+
+#[test]
+fn two_stage_partitions_cover_each_stage_once_and_keep_keys_together() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (file, cells, keys) in [
+        ("experiments/full_grid.yaml", 162, [3, 24]),
+        ("experiments/ensemble.yaml", 8262, [3, 24]),
+    ] {
+        let exp = Experiment::load(&root.join(file)).unwrap();
+        let plan = grid::plan(&exp, &PaperCells::new(&exp).unwrap()).unwrap();
+        assert_eq!(plan.cells.len(), cells);
+        shard::check_two_stages(&plan).unwrap();
+        for (stage, n) in Stage::BOTH.into_iter().zip(keys) {
+            assert_eq!(shard::work_keys(&plan, stage).len(), n, "{file}");
+        }
+        let cost = shard::costs(&plan);
+        for stage in Stage::BOTH {
+            let keys: Vec<Vec<f64>> = shard::work_keys(&plan, stage)
+                .iter()
+                .map(|k| k.iter().map(|&i| cost[i]).collect())
+                .collect();
+            eprintln!(
+                "{file}: stage {stage}: chunks per key for 64 shards: {:?}",
+                shard::chunk_counts(&keys, 64)
+            );
+        }
+        eprintln!("{file}: costliest shard / mean load, stage 1 and stage 2:");
+        for count in [1, 2, 3, 4, 6, 8, 16, 24, 32, 64, 100, 256] {
+            let [one, two] = check_two_stages(&plan, count);
+            eprintln!("  {count:>3} shards: {one:.3} {two:.3}");
+            if count == 1 {
+                assert_eq!([one, two], [1.0, 1.0]);
+            }
+        }
+    }
+    // The fake computer shares nothing: every cell is a key of its own.
+    let dir = tempfile::tempdir().unwrap();
+    let exp = Experiment::load(&write_experiment(dir.path(), EXPERIMENT)).unwrap();
+    let plan = fake_plan(&exp, "");
+    assert_eq!(shard::work_keys(&plan, Stage::One).len(), 4);
+    assert_eq!(shard::work_keys(&plan, Stage::Two).len(), 8);
+    for count in 1..=10 {
+        check_two_stages(&plan, count);
+    }
+    // Without prerequisites, stage 1 is the whole grid and stage 2 empty.
+    let plan = fake_plan(&exp, "deps=0");
+    assert_eq!(shard::partition_stage(&plan, Stage::One, 1)[0].len(), 12);
+    assert!(
+        shard::partition_stage(&plan, Stage::Two, 3)
+            .iter()
+            .all(Vec::is_empty)
+    );
+}
+
+/// Runs `cmd` to the end, failing the test if it takes longer than a minute (a hang).
+fn output_within_a_minute(mut cmd: Command) -> (i32, String, String) {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed().as_secs() > 60 {
+            child.kill().unwrap();
+            panic!("still running after 60 s: it waits for something that never comes");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into(),
+        String::from_utf8_lossy(&o.stderr).into(),
+    )
+}
+
+#[test]
+fn stage_2_without_its_prerequisites_stops_at_once_and_says_what_to_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    let flat = [
+        "V1_original_flat",
+        "V1_round_flat",
+        "V2_original_flat",
+        "V2_round_flat",
+    ];
+    for args in [
+        &["--stage", "2"][..],
+        &["--stage", "2", "--shard", "1/2"],
+        &["--stage", "2", "--shard", "3/3"],
+    ] {
+        let mut all = vec!["exp.yaml", "--quiet", "--out", "empty"];
+        all.extend(args);
+        let (code, stdout, stderr) = output_within_a_minute(runner(d, &all));
+        assert_eq!(code, 2, "{args:?}: {stdout}{stderr}");
+        assert!(
+            stderr.contains("run stage 1 first (runner exp.yaml --stage 1 --out empty"),
+            "{args:?}: {stderr}"
+        );
+        assert!(stderr.contains("missing"), "{stderr}");
+        assert!(cell_files(&d.join("empty")).is_empty(), "nothing computed");
+    }
+    // Each prerequisite a shard needs is named (shard 1/1 needs all four flat cells).
+    let (_, _, stderr) = output_within_a_minute(runner(
+        d,
+        &["exp.yaml", "--quiet", "--out", "empty", "--stage", "2"],
+    ));
+    for key in flat {
+        assert!(
+            stderr.contains(&format!("  {key}: missing")),
+            "{key}: {stderr}"
+        );
+    }
+    assert!(
+        stderr.contains("stage 2 replays the records of 4 prerequisite cells"),
+        "{stderr}"
+    );
+
+    // A failed flat cell is not a prerequisite either: stage 1 reports it (exit 1), stage 2
+    // names it with its reason.
+    let mut cmd = runner(
+        d,
+        &["exp.yaml", "--quiet", "--out", "failed", "--stage", "1"],
+    );
+    cmd.env("RUNNER_FAKE_CELLS", "fail=V2_round_flat");
+    let (code, stdout, _) = output(cmd);
+    assert_eq!(code, 1, "{stdout}");
+    assert_eq!(
+        cell_files(&d.join("failed")).len(),
+        4,
+        "stage 1: the flat cells only"
+    );
+    let (code, _, stderr) = output_within_a_minute(runner(
+        d,
+        &["exp.yaml", "--quiet", "--out", "failed", "--stage", "2"],
+    ));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("V2_round_flat: failed (injected failure)"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("V1_original_flat"),
+        "only what is absent: {stderr}"
+    );
+    assert_eq!(cell_files(&d.join("failed")).len(), 4, "nothing computed");
+    // Stage 1 again recomputes the failed cell; then stage 2 runs.
+    run_ok(
+        d,
+        &["exp.yaml", "--quiet", "--out", "failed", "--stage", "1"],
+    );
+    let stdout = run_ok(
+        d,
+        &["exp.yaml", "--quiet", "--out", "failed", "--stage", "2"],
+    );
+    assert!(stdout.contains("t, stage 2: 8 of 8 cells ok"), "{stdout}");
+
+    // Bad stages are refused by the argument parser, and --fresh would discard stage 1.
+    for (args, expect) in [
+        (
+            &["--stage", "3"][..],
+            "invalid value '3' for '--stage <1|2>'",
+        ),
+        (
+            &["--stage", "0"],
+            "valid: 1 (the cells with no prerequisite",
+        ),
+        (&["--stage", "x"], "invalid value 'x'"),
+        (
+            &["--stage", "2", "--fresh"],
+            "--fresh cannot be combined with --stage 2",
+        ),
+    ] {
+        let mut all = vec!["exp.yaml", "--quiet", "--out", "failed"];
+        all.extend(args);
+        let (code, _, stderr) = output(runner(d, &all));
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+    }
+    let (code, _, stderr) = output(runner(d, &["check", "exp.yaml", "--stage", "5"]));
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("invalid value '5' for '--stage <1|2>'"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn two_stage_shards_give_the_single_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    let single = single(d);
+    // Stage 1 as two shards one after the other, stage 2 as three at once, selected the way a
+    // Slurm array selects them, all into one folder.
+    let mut seen = BTreeSet::new();
+    for i in 1..=2 {
+        let shard = format!("{i}/2");
+        let stdout = run_ok(
+            d,
+            &[
+                "exp.yaml", "--quiet", "--shard", &shard, "--stage", "1", "--out", "two",
+            ],
+        );
+        assert!(
+            stdout.contains(&format!("t, shard {i}/2, stage 1: 2 of 2")),
+            "{stdout}"
+        );
+    }
+    let files = cell_files(&d.join("two"));
+    assert_eq!(files.len(), 4);
+    assert!(files.iter().all(|f| f.ends_with("_flat.json")), "{files:?}");
+    seen.extend(files);
+    let children: Vec<_> = (1..=3)
+        .map(|i| {
+            let mut cmd = runner(d, &["exp.yaml", "--quiet", "--stage", "2", "--out", "two"]);
+            cmd.env("SLURM_ARRAY_TASK_ID", i.to_string())
+                .env("SLURM_ARRAY_TASK_MIN", "1")
+                .env("SLURM_ARRAY_TASK_COUNT", "3")
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped());
+            cmd.spawn().unwrap()
+        })
+        .collect();
+    for (i, child) in children.into_iter().enumerate() {
+        let o = child.wait_with_output().unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{stdout}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            stdout.contains(&format!("shard {}/3, stage 2", i + 1)),
+            "{stdout}"
+        );
+    }
+    assert_same_tree(&single, &d.join("two"));
+    // Each run kept its own timings.
+    for name in [
+        "run_stage_1_shard_1_of_2.json",
+        "run_stage_1_shard_2_of_2.json",
+        "run_stage_2_shard_1_of_3.json",
+    ] {
+        assert!(d.join("two/timings").join(name).is_file(), "{name}");
+    }
+
+    // On one machine, stage 1 then stage 2 (no shard) gives the same files too; stage 1's
+    // summary lists the slope cells as missing.
+    let stdout = run_ok(
+        d,
+        &["exp.yaml", "--quiet", "--stage", "1", "--out", "staged"],
+    );
+    assert!(stdout.contains("t, stage 1: 4 of 4 cells ok"), "{stdout}");
+    let summary = std::fs::read_to_string(d.join("staged/summary.csv")).unwrap();
+    assert_eq!(summary.matches(",missing,").count(), 8, "{summary}");
+    run_ok(
+        d,
+        &["exp.yaml", "--quiet", "--stage", "2", "--out", "staged"],
+    );
+    assert_same_tree(&single, &d.join("staged"));
+    // Run again, each stage finds its cells done.
+    let stdout = run_ok(
+        d,
+        &["exp.yaml", "--quiet", "--stage", "2", "--out", "staged"],
+    );
+    assert!(
+        stdout.contains("8 kept from earlier runs, 0 computed now"),
+        "{stdout}"
+    );
+
+    // `check` lists a stage shard's cells and estimates clusters.
+    let stdout = run_ok(
+        d,
+        &[
+            "check", "exp.yaml", "--shard", "2/3", "--stage", "2", "--cores", "2,4", "--cores", "8",
+        ],
+    );
+    let parts = {
+        let exp = Experiment::load(&d.join("exp.yaml")).unwrap();
+        shard::partition_stage(&fake_plan(&exp, FAKE), Stage::Two, 3)
+    };
+    assert!(
+        stdout.contains(&format!(
+            "shard        2/3 of stage 2: {} cells",
+            parts[1].len()
+        )),
+        "{stdout}"
+    );
+    for cores in [2, 4, 8] {
+        assert!(
+            stdout.contains(&format!("cluster      {cores} cores: about")),
+            "{stdout}"
+        );
+    }
+}
+
+#[test]
+fn an_interrupted_stage_2_shard_prints_a_resume_command_with_its_stage() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    experiment(d);
+    run_ok(d, &["exp.yaml", "--quiet", "--stage", "1", "--out", "o"]);
+    let mut cmd = runner(
+        d,
+        &[
+            "exp.yaml", "--quiet", "--shard", "1/2", "--stage", "2", "--out", "o",
+        ],
+    );
+    cmd.env("RUNNER_FAKE_CELLS", "sleep_ms=300")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let child = cmd.spawn().unwrap();
+    let started = std::time::Instant::now();
+    // Names only (temporary files start with a dot): a record being written is not read.
+    let stored = || {
+        std::fs::read_dir(d.join("o/cells"))
+            .unwrap()
+            .filter(|e| {
+                let name = e.as_ref().unwrap().file_name();
+                let name = name.to_string_lossy();
+                !name.starts_with('.') && name.ends_with(".json")
+            })
+            .count()
+    };
+    while stored() < 5 {
+        assert!(started.elapsed().as_secs() < 60, "no stage-2 cell finished");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("resume with: runner exp.yaml --shard 1/2 --stage 2 --out o"),
+        "{stderr}"
+    );
 }

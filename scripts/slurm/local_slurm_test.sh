@@ -3,7 +3,11 @@
 # missing), writes a one-node cluster on 127.0.0.1 in a temporary folder, starts munged,
 # slurmctld and slurmd, submits scripts/slurm/full_grid.sbatch over experiments/smoke.yaml (one
 # array with shards into one folder, one with shards into separate folders merged by the report
-# job), waits, and compares both results byte for byte with a single-machine run. Stops the
+# job), waits, and compares both results byte for byte with a single-machine run. Then submits
+# scripts/slurm/ensemble.sbatch for a tiny ensemble (K=4 sampled vocabularies, no paper ones,
+# with the settings of experiments/ensemble_smoke.yaml: preparation, a 2-task stage-1 array, a
+# 3-task stage-2 array, the report) and compares its cells and table2 with a single-machine run
+# of experiments/ensemble_smoke.yaml (`runner compare`, every bit of every result). Stops the
 # daemons and removes the folder however it ends; removes the packages it installed unless
 # KEEP_PACKAGES=1. Needs root (or sudo without a password) for apt-get and the daemons.
 #
@@ -179,8 +183,40 @@ run_array separate 1
 say "single-machine run"
 "$runner" "$smoke" --quiet --out "$tmp/work/single" >/dev/null
 for out in shared separate; do
-  diff -r -x '.lock*' "$tmp/work/single" "$tmp/work/$out"
+  # timings/ holds what each run cost (wall seconds, steps simulated after sharing): not results.
+  diff -r -x '.lock*' -x timings "$tmp/work/single" "$tmp/work/$out"
   say "$out: identical to the single-machine run"
 done
 cat "$tmp"/work/slurm-minidog-report-*.out
+
+say "ensemble in two stages (ensemble.sbatch, K=4, stage 1: 2 shards, stage 2: 3 shards)"
+repo=$(pwd)
+ids=$(cd "$tmp/work" && TEMPLATE="$repo/experiments/ensemble_smoke.yaml" RUNNER="$runner" \
+  ENSEMBLE_COUNT=4 INCLUDE_PAPER=0 DIR="$tmp/work/ensemble_input" OUT="$tmp/work/ensemble" \
+  SHARDS1=2 SHARDS2=3 SBATCH_ARGS="--cpus-per-task=1 --time=10" \
+  "$repo/scripts/slurm/ensemble.sbatch")
+echo "$ids"
+job() { echo "$ids" | sed -n "s/^$1 job \([0-9]*\).*/\1/p"; }
+wait_job "$(job report)"
+wait_job "$(job prepare)"
+for task in 1 2; do wait_job "$(job 'stage 1')_$task"; done
+for task in 1 2 3; do wait_job "$(job 'stage 2')_$task"; done
+cat "$tmp"/work/slurm-minidog-ensemble-prepare-*.out
+grep -h "cells ok" "$tmp"/work/slurm-minidog-ensemble-stage*.out
+say "single-machine run of experiments/ensemble_smoke.yaml"
+"$runner" experiments/ensemble_smoke.yaml --quiet --out "$tmp/work/ensemble_single"
+# The Slurm run's experiment is named ensemble_smoke_4 (ensemble.sbatch suffixes K), which its
+# records, config hash and table2 carry; everything else must be the same. `runner compare`
+# compares every bit of every result, and table2 when the reference has it: give it the cells.
+single="$tmp/work/ensemble_single"
+mkdir "$tmp/work/ensemble_cells"
+cp -r "$single/experiment.json" "$single/cells" "$tmp/work/ensemble_cells/"
+"$runner" compare "$tmp/work/ensemble_cells" "$tmp/work/ensemble"
+# Byte for byte, apart from the name and the hash.
+diff <(ls "$single/cells") <(ls "$tmp/work/ensemble/cells")
+norm() { sed -e 's/^  "experiment": .*/  "experiment": X,/' -e 's/^  "config_hash": .*/  "config_hash": X,/' "$1"; }
+for f in "$single"/cells/*.json; do
+  cmp <(norm "$f") <(norm "$tmp/work/ensemble/cells/${f##*/}")
+done
+say "ensemble: $(ls "$single/cells" | wc -l) cells identical to the single-machine run (byte for byte but the name and hash)"
 say "PASS"

@@ -16,7 +16,7 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use super::progress::{Progress, WorkerHandle};
-use super::shard::{self, Shard};
+use super::shard::{self, ClusterEstimate, Shard, Stage};
 use super::store::{CellRecord, ExperimentRecord, FORMAT, Status, Store, StoreError};
 use super::{
     CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, CellStatus, LogSlot,
@@ -35,6 +35,10 @@ pub struct PlannedCell {
     pub estimate: CellEstimate,
     /// Own cost plus the costliest chain of cells waiting on this one.
     pub priority: f64,
+    /// The computer's [`CellComputer::shared_work`] key: cells with the same key share work
+    /// (the paper's: a (head, ground)'s knockdown trials), which the two-stage partition keeps
+    /// on as few shards as possible ([`shard::deal`]).
+    pub shared_work: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -209,6 +213,7 @@ pub fn plan(exp: &Experiment, computer: &dyn CellComputer) -> Result<Plan, RunEr
                 prerequisite: prerequisite[i],
                 estimate: estimates[i],
                 priority: priority[i].expect("computed above"),
+                shared_work: computer.shared_work(&id),
                 id,
             })
             .collect(),
@@ -228,6 +233,10 @@ pub struct RunOptions {
     pub cancel: Arc<AtomicBool>,
     /// The part of the grid to compute ([`Shard::whole`]: all of it); see [`shard`].
     pub shard: Shard,
+    /// A stage of a two-stage run (`--stage`): only that stage's cells, partitioned by shared
+    /// work ([`shard::partition_stage`]); stage 2 reads its cells' prerequisites from `out`.
+    /// `None`: whole groups, as [`shard::partition`] deals them.
+    pub stage: Option<Stage>,
     /// Start even if the estimate exceeds [`LONG_RUN_S`].
     pub allow_long_run: bool,
     /// Test hook: hand out ready cells in an order drawn from this seed instead of by
@@ -244,6 +253,7 @@ impl RunOptions {
             quiet: true,
             cancel: Arc::new(AtomicBool::new(false)),
             shard: Shard::whole(),
+            stage: None,
             allow_long_run: false,
             shuffle: None,
         }
@@ -264,6 +274,7 @@ pub struct RunReport {
     pub out: PathBuf,
     pub config_hash: String,
     pub shard: Shard,
+    pub stage: Option<Stage>,
     /// Cells of the shard (of the grid, when not sharded).
     pub total: usize,
     /// Complete cells found from an earlier run and kept.
@@ -422,7 +433,11 @@ pub fn run(
     let plan = plan(exp, computer)?;
     validate_models(exp)?;
     let n = plan.cells.len();
-    let selected = shard::select(&plan, opts.shard);
+    let selected =
+        shard::select_stage(&plan, opts.shard, opts.stage).map_err(|message| RunError::Plan {
+            file: exp.file.clone(),
+            message,
+        })?;
     let mut in_shard = vec![false; n];
     for &i in &selected {
         in_shard[i] = true;
@@ -446,6 +461,13 @@ pub fn run(
                 });
             }
         }
+    }
+    if opts.fresh && opts.stage == Some(Stage::Two) {
+        return Err(RunError::Setup(format!(
+            "--fresh cannot be combined with --stage 2: it would discard the flat cells stage 1 \
+             stored in {} for stage 2 to replay",
+            opts.out.display()
+        )));
     }
     let record = experiment_record(exp, &hash, computer);
     let store = if opts.shard.is_whole() {
@@ -480,6 +502,27 @@ pub fn run(
         .copied()
         .filter(|&i| records[i].is_none())
         .collect();
+    // Prerequisites outside the run's cells (stage 2: the flat cells, stored by stage 1) come
+    // from the folder. A cell never waits for one that no run of its own computes: a missing
+    // or failed one stops the run before anything is computed.
+    let mut absent: Vec<(usize, Option<CellRecord>)> = Vec::new();
+    for &i in &todo {
+        if let Some(p) = plan.cells[i].prerequisite
+            && !in_shard[p]
+            && records[p].is_none()
+            && !absent.iter().any(|(q, _)| *q == p)
+        {
+            match store.load(&plan.cells[p].id) {
+                Some(r) if r.is_final() => records[p] = Some(Arc::new(r)),
+                other => absent.push((p, other)),
+            }
+        }
+    }
+    if !absent.is_empty() {
+        return Err(RunError::Setup(missing_prerequisites(
+            exp, opts, &plan, &absent, &store,
+        )));
+    }
     let cost = |i: usize| plan.cells[i].estimate.sim_seconds.max(1e-9);
     let todo_cost: f64 = todo.iter().map(|&i| cost(i)).sum();
     let priority = |i: usize| match opts.shuffle {
@@ -753,13 +796,15 @@ pub fn run(
     });
     progress.close();
 
+    // This run's cells only (not the prerequisites read from the folder).
     let records: Vec<Option<CellRecord>> = shared
         .0
         .into_inner()
         .unwrap()
         .records
         .into_iter()
-        .map(|r| r.map(|r| (*r).clone()))
+        .zip(&in_shard)
+        .map(|(r, &mine)| r.filter(|_| mine).map(|r| (*r).clone()))
         .collect();
     // The summaries cover the whole grid: the other shards' cells as stored so far. Under the
     // lock, the last shard to finish writes them with every shard's cells. A full disk must
@@ -826,11 +871,13 @@ pub fn run(
     };
     if simulated_steps > 0 {
         // Shards sharing a folder each keep their own.
-        let name = if opts.shard.is_whole() {
-            "run".to_owned()
-        } else {
-            format!("run_shard_{}", opts.shard.to_string().replace('/', "_of_"))
-        };
+        let mut name = "run".to_owned();
+        if let Some(stage) = opts.stage {
+            name += &format!("_stage_{stage}");
+        }
+        if !opts.shard.is_whole() {
+            name += &format!("_shard_{}", opts.shard.to_string().replace('/', "_of_"));
+        }
         let mut timings = serde_json::to_value(accounting).expect("plain");
         if let Some(sharing) = computer.sharing() {
             timings["sharing"] = sharing;
@@ -845,6 +892,7 @@ pub fn run(
         out: opts.out.clone(),
         config_hash: hash,
         shard: opts.shard,
+        stage: opts.stage,
         total: selected.len(),
         reused,
         computed: done - reused,
@@ -859,6 +907,56 @@ pub fn run(
         summary_error,
         accounting,
     })
+}
+
+/// Prerequisites named in a message before the rest are counted.
+const NAMED_PREREQUISITES: usize = 20;
+
+/// Why a run (stage 2) cannot start: its cells' prerequisites, outside the run, that `store`
+/// holds no complete record of (`None`) or a failed one, and what to do.
+fn missing_prerequisites(
+    exp: &Experiment,
+    opts: &RunOptions,
+    plan: &Plan,
+    absent: &[(usize, Option<CellRecord>)],
+    store: &Store,
+) -> String {
+    let mut lines: Vec<String> = absent
+        .iter()
+        .take(NAMED_PREREQUISITES)
+        .map(|(p, rec)| {
+            let id = &plan.cells[*p].id;
+            match rec {
+                None => format!(
+                    "  {id}: missing (no complete record of this configuration at {})",
+                    store.cell_path(id).display()
+                ),
+                Some(r) => format!(
+                    "  {id}: failed ({})",
+                    r.reason.as_deref().unwrap_or("no reason given")
+                ),
+            }
+        })
+        .collect();
+    if absent.len() > NAMED_PREREQUISITES {
+        lines.push(format!("  and {} more", absent.len() - NAMED_PREREQUISITES));
+    }
+    let mut what = match opts.stage {
+        Some(stage) => format!("stage {stage}"),
+        None => "this run".to_owned(),
+    };
+    if !opts.shard.is_whole() {
+        what += &format!(", shard {},", opts.shard);
+    }
+    let out = opts.out.display();
+    format!(
+        "{what} replays the records of {} prerequisite cells that {out} does not hold \
+         complete:\n{}\nrun stage 1 first (runner {} --stage 1 --out {out}, on one machine or \
+         as shards --shard I/N of any N; it recomputes failed cells), then this run again",
+        absent.len(),
+        lines.join("\n"),
+        exp.file.display(),
+    )
 }
 
 fn finish(
@@ -914,6 +1012,13 @@ pub struct CheckReport {
     /// mj_step calls per second of `jobs` threads each running a knockdown trial, measured
     /// here: the rate the wall estimate divides by.
     pub steps_per_s: f64,
+    /// For each core count asked for (`--cores`): a cluster of that many one-core shards, its
+    /// steps per stage and in whole groups ([`ClusterEstimate`]), and the estimated wall time
+    /// of the two-stage run, s (the costliest shard of stage 1, then of stage 2, at the rate
+    /// of one of the `jobs` measured threads: `steps_per_s / jobs`).
+    pub cluster: Vec<(ClusterEstimate, f64)>,
+    /// The one-core rate `cluster` divides by (0 without `--cores` or a step model).
+    pub core_steps_per_s: f64,
 }
 
 /// Simulated seconds the speed measurement runs.
@@ -1004,6 +1109,8 @@ pub fn check(
     jobs: usize,
     out: &Path,
     shard: Shard,
+    stage: Option<Stage>,
+    cores: &[usize],
 ) -> Result<CheckReport, RunError> {
     crate::mujoco::init().map_err(|e| RunError::Setup(e.to_string()))?;
     let models = ModelCache::for_experiment(exp);
@@ -1020,7 +1127,12 @@ pub fn check(
         }
     }
     let speed = measure_speed(exp, &models)?;
-    let cells: Vec<&PlannedCell> = shard::select(&plan, shard)
+    let plan_error = |message| RunError::Plan {
+        file: exp.file.clone(),
+        message,
+    };
+    let cells: Vec<&PlannedCell> = shard::select_stage(&plan, shard, stage)
+        .map_err(plan_error)?
         .into_iter()
         .map(|i| &plan.cells[i])
         .collect();
@@ -1040,6 +1152,29 @@ pub fn check(
     } else {
         (0.0, lower_bound_s(&cells, jobs) / speed)
     };
+    if !cores.is_empty() {
+        shard::check_two_stages(&plan).map_err(plan_error)?;
+    }
+    let has_steps = plan.cells.iter().any(|c| c.estimate.steps() > 0);
+    let per_core = if cores.is_empty() || !has_steps {
+        0.0
+    } else if steps > 0 {
+        steps_per_s / jobs as f64
+    } else {
+        trial_step_rate(exp, &models, 1)?
+    };
+    let cluster = cores
+        .iter()
+        .map(|&n| {
+            let e = ClusterEstimate::new(&plan, n);
+            let wall = if has_steps {
+                e.two_stage_steps() as f64 / per_core
+            } else {
+                e.stage_sim_seconds.iter().sum::<f64>() / speed
+            };
+            (e, wall)
+        })
+        .collect();
     let sim_seconds: f64 = cells.iter().map(|c| c.estimate.sim_seconds).sum();
     let selected: Vec<CellId> = cells.iter().map(|c| c.id.clone()).collect();
     let done = Store::count_complete(out, &hash, &selected);
@@ -1057,6 +1192,8 @@ pub fn check(
         phases,
         steps,
         steps_per_s,
+        cluster,
+        core_steps_per_s: per_core,
     })
 }
 

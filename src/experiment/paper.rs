@@ -386,6 +386,14 @@ impl PaperCells {
     }
 }
 
+/// The process's peak resident memory (VmHWM), where /proc has it.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
 /// Wall seconds per phase of one cell, for its timings file.
 #[derive(Default)]
 struct Walls(Vec<(&'static str, f64)>);
@@ -509,7 +517,12 @@ impl CellComputer for PaperCells {
 
     fn sharing(&self) -> Option<serde_json::Value> {
         let stats = self.transitions.stats();
-        Some(serde_json::json!({ "transitions": stats, "budget_bytes": self.transitions.budget() }))
+        Some(serde_json::json!({
+            "transitions": stats,
+            "budget_bytes": self.transitions.budget(),
+            // The process's peak resident memory (VmHWM, Linux), to check the store's bound.
+            "peak_rss_bytes": peak_rss_bytes(),
+        }))
     }
 
     fn fingerprint(&self) -> String {

@@ -394,7 +394,8 @@ impl Store {
                 return Err(busy(
                     entry.path(),
                     format!(
-                        "shards of a {count}-way partition (this is shard {shard}; the cells                          of different partitions overlap)"
+                        "shards of a {count}-way partition (this is shard {shard}; the cells \
+                         of different partitions overlap)"
                     ),
                 ));
             }

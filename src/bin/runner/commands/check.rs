@@ -6,8 +6,9 @@ use std::process::ExitCode;
 use clap::Args;
 use minidog::experiment::Experiment;
 use minidog::experiment::grid;
-use minidog::experiment::shard::Shard;
+use minidog::experiment::shard::{MAX_SHARDS, Shard, Stage};
 
+use super::run::parse_stage;
 use super::{AnyError, cell_computer, default_out};
 
 #[derive(Args)]
@@ -23,6 +24,17 @@ pub struct CheckArgs {
     /// Count and estimate only shard I of N, and list its cells.
     #[arg(long, value_name = "I/N")]
     shard: Option<Shard>,
+    /// Count and estimate only this stage of a two-stage run (1: cells with no prerequisite,
+    /// 2: the others), partitioned by shared work with --shard (docs/cluster.md).
+    #[arg(long, value_name = "1|2", value_parser = parse_stage)]
+    stage: Option<Stage>,
+    /// Also estimate the wall time on a cluster of N cores, one one-core shard each: the
+    /// two-stage run's costliest shard of stage 1 plus that of stage 2, at the step rate of
+    /// one core measured here (and, for comparison, whole groups). Repeat it or give a comma
+    /// list: --cores 16,64,256.
+    #[arg(long, value_name = "N", value_delimiter = ',',
+          value_parser = clap::value_parser!(u64).range(1..=MAX_SHARDS as u64))]
+    cores: Vec<u64>,
     /// Print one JSON object (cells, simulated_steps, estimated_wall_s, per-phase steps, the
     /// measured step rate, ...) instead of the text.
     #[arg(long)]
@@ -35,7 +47,17 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     let jobs = args.jobs.map_or(exp.jobs, |j| j as usize);
     let out = default_out(&exp, &args.out);
     let shard = args.shard.unwrap_or_else(Shard::whole);
-    let r = grid::check(&exp, computer.as_ref(), jobs, &out, shard)?;
+    let cores: Vec<usize> = args.cores.iter().map(|&n| n as usize).collect();
+    let r = grid::check(
+        &exp,
+        computer.as_ref(),
+        jobs,
+        &out,
+        shard,
+        args.stage,
+        &cores,
+    )?;
+    let per_core = r.core_steps_per_s;
     let g = &exp.grid;
     if args.json {
         let value = serde_json::json!({
@@ -50,6 +72,18 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             "steps_per_s": r.steps_per_s,
             "estimated_wall_s": r.wall_seconds,
             "complete": r.done,
+            "shard": shard.to_string(),
+            "stage": args.stage.map(|s| s.number()),
+            "core_steps_per_s": r.core_steps_per_s,
+            "cluster": r.cluster.iter().map(|(e, wall)| serde_json::json!({
+                "cores": e.cores,
+                "estimated_wall_s": wall,
+                "stage_steps": e.stage_steps,
+                "two_stage_steps": e.two_stage_steps(),
+                "two_stage_total_steps": e.stage_total_steps,
+                "whole_group_steps": e.group_steps,
+                "whole_group_total_steps": e.group_total_steps,
+            })).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(ExitCode::SUCCESS);
@@ -68,13 +102,23 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         g.heads.len(),
         g.grounds.len()
     );
-    if !shard.is_whole() {
+    if !shard.is_whole() || args.stage.is_some() {
         let keys: Vec<String> = r.selected.iter().map(|c| c.key()).collect();
+        let what = match (shard.is_whole(), args.stage) {
+            (false, None) => format!("shard        {shard}"),
+            (false, Some(s)) => format!("shard        {shard} of stage {s}"),
+            (true, Some(s)) => format!("stage        {s}"),
+            (true, None) => unreachable!(),
+        };
         println!(
-            "  shard        {shard}: {} cells: {}",
+            "  {what}: {} cells: {}",
             keys.len(),
             if keys.is_empty() {
-                "none (fewer groups than shards)".to_owned()
+                if args.stage.is_some() {
+                    "none (fewer cells in the stage than shards)".to_owned()
+                } else {
+                    "none (fewer groups than shards)".to_owned()
+                }
             } else {
                 keys.join(", ")
             }
@@ -114,6 +158,34 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         );
     } else {
         println!("  simulations  not estimated by this build's cell computer");
+    }
+    for (e, wall) in &r.cluster {
+        let m = |n: u64| n as f64 / 1e6;
+        if per_core > 0.0 {
+            println!(
+                "  cluster      {} cores: about {} in two stages (costliest shard {:.1} M mj_step \
+                 calls in stage 1 + {:.1} M in stage 2, at {:.0} steps/s per core; {:.1} M \
+                 simulated in all); whole groups: about {} (costliest shard {:.1} M; {:.1} M in all)",
+                e.cores,
+                grid::human_duration(*wall),
+                m(e.stage_steps[0]),
+                m(e.stage_steps[1]),
+                per_core,
+                m(e.stage_total_steps),
+                grid::human_duration(e.group_steps as f64 / per_core),
+                m(e.group_steps),
+                m(e.group_total_steps),
+            );
+        } else {
+            println!(
+                "  cluster      {} cores: about {} in two stages ({:.0} s + {:.0} s simulated on \
+                 the costliest shards)",
+                e.cores,
+                grid::human_duration(*wall),
+                e.stage_sim_seconds[0],
+                e.stage_sim_seconds[1],
+            );
+        }
     }
     println!(
         "  results      {} ({} of {} cells complete for this configuration)",

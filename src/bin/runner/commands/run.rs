@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
 use minidog::experiment::grid::{self, RunOptions};
-use minidog::experiment::shard::Shard;
+use minidog::experiment::shard::{Shard, Stage};
 use minidog::experiment::{Experiment, Status};
 
 use super::{AnyError, cell_computer, default_out, write_report};
@@ -31,6 +31,13 @@ pub struct RunArgs {
     /// JOB_COMPLETION_INDEX with RUNNER_SHARD_COUNT, else the whole grid.
     #[arg(long, value_name = "I/N")]
     shard: Option<Shard>,
+    /// Run one stage of a two-stage run (docs/cluster.md, "Two stages"): 1, the cells with no
+    /// prerequisite (flat cells); 2, the cells with one (slope cells), whose prerequisites stage 1
+    /// must have stored in the results folder. With --shard (or a cluster job's variables) the
+    /// stage's cells are partitioned by shared work (a (head, ground)'s knockdowns) instead of
+    /// whole groups. Default: both at once, as one run.
+    #[arg(long, value_name = "1|2", value_parser = parse_stage)]
+    stage: Option<Stage>,
     /// Start even if the estimated time exceeds two days (such runs are refused otherwise;
     /// `runner check` prints the estimate).
     #[arg(long)]
@@ -53,11 +60,27 @@ pub struct RunArgs {
     shuffle_priorities: Option<u64>,
 }
 
+/// `--stage`: 1 or 2.
+pub fn parse_stage(text: &str) -> Result<Stage, String> {
+    text.trim()
+        .parse::<u8>()
+        .ok()
+        .and_then(Stage::from_number)
+        .ok_or_else(|| {
+            "valid: 1 (the cells with no prerequisite: flat cells) or 2 (the cells with one: \
+             slope cells, after stage 1)"
+                .to_owned()
+        })
+}
+
 /// The command that resumes this run: the same, without --fresh.
 fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     let mut cmd = format!("runner {}", path.display());
     if !shard.is_whole() {
         cmd += &format!(" --shard {shard}");
+    }
+    if let Some(stage) = args.stage {
+        cmd += &format!(" --stage {stage}");
     }
     if let Some(j) = args.jobs {
         cmd += &format!(" --jobs {j}");
@@ -120,6 +143,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         quiet: args.quiet,
         cancel,
         shard,
+        stage: args.stage,
         allow_long_run: args.allow_long_run,
         shuffle: args.shuffle_priorities,
     };
@@ -130,11 +154,13 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         .iter()
         .filter(|p| p.status == Status::Diverged)
         .count();
-    let name = if report.shard.is_whole() {
-        exp.name.clone()
-    } else {
-        format!("{}, shard {}", exp.name, report.shard)
-    };
+    let mut name = exp.name.clone();
+    if !report.shard.is_whole() {
+        name += &format!(", shard {}", report.shard);
+    }
+    if let Some(stage) = report.stage {
+        name += &format!(", stage {stage}");
+    }
     // The simulated work of this run, on the same line (scripts read one summary line).
     let work = if report.computed > 0 {
         let busy = a
@@ -206,8 +232,10 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     // A shard leaves the report to `runner merge` (the array's dependent job): shards that
     // finish at different times would otherwise race to write it.
     let mut report_failed = false;
+    // Stage 1 leaves the grid's slope cells to stage 2, which writes the report.
     if !report.interrupted
         && report.shard.is_whole()
+        && report.stage != Some(Stage::One)
         && let Err(e) = write_report(&report.out)
     {
         eprintln!("error: report: {e}");
