@@ -75,6 +75,36 @@ fn single(dir: &Path) -> PathBuf {
     dir.join("single")
 }
 
+/// Runs `args` as all `tasks` tasks of a Slurm array (numbered from 1) at once, the way the
+/// array selects its shard; returns each task's stdout, in task order, after checking it
+/// succeeded.
+fn slurm_array(dir: &Path, args: &[&str], tasks: usize) -> Vec<String> {
+    let children: Vec<_> = (1..=tasks)
+        .map(|i| {
+            let mut cmd = runner(dir, args);
+            cmd.env("SLURM_ARRAY_TASK_ID", i.to_string())
+                .env("SLURM_ARRAY_TASK_MIN", "1")
+                .env("SLURM_ARRAY_TASK_COUNT", tasks.to_string())
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped());
+            cmd.spawn().unwrap()
+        })
+        .collect();
+    children
+        .into_iter()
+        .map(|child| {
+            let o = child.wait_with_output().unwrap();
+            let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+            assert!(
+                o.status.success(),
+                "{stdout}{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            stdout
+        })
+        .collect()
+}
+
 fn cell_files(dir: &Path) -> BTreeSet<String> {
     tree(dir)
         .into_keys()
@@ -257,25 +287,8 @@ fn concurrent_shards_in_one_folder_give_the_single_run() {
     experiment(d);
     let single = single(d);
     // All three at once, selected the way a Slurm array (numbered from 1) selects them.
-    let children: Vec<_> = (1..=3)
-        .map(|i| {
-            let mut cmd = runner(d, &["exp.yaml", "--quiet", "--out", "shared"]);
-            cmd.env("SLURM_ARRAY_TASK_ID", i.to_string())
-                .env("SLURM_ARRAY_TASK_MIN", "1")
-                .env("SLURM_ARRAY_TASK_COUNT", "3")
-                .stdout(Stdio::piped())
-                .stderr(Stdio::piped());
-            cmd.spawn().unwrap()
-        })
-        .collect();
-    for (i, child) in children.into_iter().enumerate() {
-        let o = child.wait_with_output().unwrap();
-        let stdout = String::from_utf8_lossy(&o.stdout);
-        assert!(
-            o.status.success(),
-            "{stdout}{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+    let outputs = slurm_array(d, &["exp.yaml", "--quiet", "--out", "shared"], 3);
+    for (i, stdout) in outputs.iter().enumerate() {
         assert!(stdout.contains(&format!("shard {}/3", i + 1)), "{stdout}");
     }
     // No merge needed: the last shard to finish wrote the summaries of the whole grid.
@@ -801,25 +814,12 @@ fn two_stage_shards_give_the_single_run() {
     assert_eq!(files.len(), 4);
     assert!(files.iter().all(|f| f.ends_with("_flat.json")), "{files:?}");
     seen.extend(files);
-    let children: Vec<_> = (1..=3)
-        .map(|i| {
-            let mut cmd = runner(d, &["exp.yaml", "--quiet", "--stage", "2", "--out", "two"]);
-            cmd.env("SLURM_ARRAY_TASK_ID", i.to_string())
-                .env("SLURM_ARRAY_TASK_MIN", "1")
-                .env("SLURM_ARRAY_TASK_COUNT", "3")
-                .stdout(Stdio::piped())
-                .stderr(Stdio::piped());
-            cmd.spawn().unwrap()
-        })
-        .collect();
-    for (i, child) in children.into_iter().enumerate() {
-        let o = child.wait_with_output().unwrap();
-        let stdout = String::from_utf8_lossy(&o.stdout);
-        assert!(
-            o.status.success(),
-            "{stdout}{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+    let outputs = slurm_array(
+        d,
+        &["exp.yaml", "--quiet", "--stage", "2", "--out", "two"],
+        3,
+    );
+    for (i, stdout) in outputs.iter().enumerate() {
         assert!(
             stdout.contains(&format!("shard {}/3, stage 2", i + 1)),
             "{stdout}"

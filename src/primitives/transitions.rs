@@ -129,7 +129,7 @@ pub struct StartId(u32);
 
 /// The physics a start belongs to: the model's head, ground and timestep (everything else of
 /// a model is fixed per experiment).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 struct ModelKey {
     head: Head,
     ground: String,
@@ -156,7 +156,7 @@ struct Slot {
 
 #[derive(Default)]
 struct Inner {
-    starts: Vec<(ModelKey, Vec<u64>)>,
+    starts: HashMap<(ModelKey, Vec<u64>), StartId>,
     map: HashMap<Key, Slot>,
     bytes: usize,
     clock: u64,
@@ -225,18 +225,10 @@ impl TransitionStore {
     /// The id of a start: the same for the same model and bitwise the same state, whoever
     /// registers it.
     pub fn start(&self, model: &RobotModel, state: &RobotSnapshot) -> StartId {
-        let key = ModelKey::of(model);
-        let bits = state.bits();
+        let key = (ModelKey::of(model), state.bits());
         let mut inner = self.lock();
-        let found = inner
-            .starts
-            .iter()
-            .position(|(m, b)| *m == key && *b == bits);
-        let index = found.unwrap_or_else(|| {
-            inner.starts.push((key, bits));
-            inner.starts.len() - 1
-        });
-        StartId(u32::try_from(index).expect("fewer than 2^32 starts"))
+        let next = StartId(u32::try_from(inner.starts.len()).expect("fewer than 2^32 starts"));
+        *inner.starts.entry(key).or_insert(next)
     }
 
     /// The record of the step that commands `history`'s last targets after the others from
