@@ -8,29 +8,22 @@ use std::path::Path;
 
 use common::{output, runner};
 
-/// Three vocabularies that share some primitives (`000000`, `----xx`, `0000x+`) and differ in
-/// others, so their searches and learners meet the same decision steps only in part.
-const VOCABULARIES: &str = "\
-vocabularies:
-  - name: A
-    primitives:
-      - { name: stand, motors: \"000000\" }
-      - { name: tuck,  motors: \"++++xx\" }
-      - { name: reach, motors: \"----xx\" }
-      - { name: roll,  motors: \"+-+-x+\" }
-  - name: B
-    primitives:
-      - { name: reach, motors: \"----xx\" }
-      - { name: stand, motors: \"000000\" }
-      - { name: twist, motors: \"0000x+\" }
-      - { name: spread, motors: \"--++xx\" }
-  - name: C
+/// The tests' V1 and V2 (common::VOCABULARIES) and a third, C: they share some primitives
+/// (`000000`, `----xx`, `0000x+`, `+-+-x+`) and differ in others, so their searches and learners
+/// meet the same decision steps only in part.
+fn vocabularies() -> String {
+    format!(
+        "{}{}",
+        common::VOCABULARIES,
+        "  - name: C
     primitives:
       - { name: twist, motors: \"0000x+\" }
       - { name: untwist, motors: \"0000x-\" }
       - { name: home, motors: \"000000\" }
       - { name: roll,  motors: \"+-+-x+\" }
-";
+"
+    )
+}
 
 fn experiment(vocabularies: &str) -> String {
     format!(
@@ -57,7 +50,7 @@ logging: none
 fn run(dir: &Path, name: &str, text: &str, args: &[&str]) -> std::path::PathBuf {
     let folder = dir.join(name);
     std::fs::create_dir_all(&folder).unwrap();
-    std::fs::write(folder.join("vocabularies.yaml"), VOCABULARIES).unwrap();
+    std::fs::write(folder.join("vocabularies.yaml"), vocabularies()).unwrap();
     std::fs::write(folder.join("exp.yaml"), text).unwrap();
     let mut all = vec!["exp.yaml", "--out", "out", "--quiet", "--jobs", "2"];
     all.extend_from_slice(args);
@@ -84,7 +77,7 @@ fn sharing(out: &Path) -> serde_json::Value {
 #[test]
 fn a_vocabulary_alone_equals_itself_in_an_ensemble() {
     let dir = tempfile::tempdir().unwrap();
-    let alone: Vec<_> = ["A", "B", "C"]
+    let alone: Vec<_> = ["V1", "V2", "C"]
         .iter()
         .map(|v| {
             run(
@@ -103,7 +96,7 @@ fn a_vocabulary_alone_equals_itself_in_an_ensemble() {
         &experiment("all"),
         &["--share-memory", "1"],
     );
-    for (v, alone) in ["A", "B", "C"].iter().zip(&alone) {
+    for (v, alone) in ["V1", "V2", "C"].iter().zip(&alone) {
         for ground in ["flat", "left22"] {
             let key = format!("{v}_original_{ground}");
             let lone = cell(alone, &key);
