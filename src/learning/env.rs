@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::qlambda::{Environment, Transition};
 use super::rbf::Dimension;
 use crate::mujoco;
-use crate::primitives::transitions::{Path, TransitionStore};
+use crate::primitives::transitions::{Path, TransitionStore, decision_step};
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{Divergences, InitialState, Knockdowns};
 use crate::robot::knockdown::KnockdownParams;
@@ -325,7 +325,6 @@ pub struct StandUpEnv<'s, 'a, 'c, A, E> {
     pub robot: Robot,
     spec: &'s TaskSpec<'a, A, E>,
     steps: usize,
-    before_judge: RobotSnapshot,
     ending: Option<Ending>,
     /// With `Some`, each step records what it did (benchmark).
     pub(crate) record: Option<Vec<Recorded>>,
@@ -344,7 +343,6 @@ where
 {
     pub fn new(robot: Robot, spec: &'s TaskSpec<'a, A, E>) -> StandUpEnv<'s, 'a, 'c, A, E> {
         StandUpEnv {
-            before_judge: robot.snapshot(),
             robot,
             spec,
             steps: 0,
@@ -403,13 +401,25 @@ where
         }
     }
 
-    /// [`Self::act`] through the store when there is one: `None` achievement is a MuJoCo
-    /// failure (divergence or error), which ends the episode.
+    /// One decision step ([`decision_step`]), through the store when there is one: `None`
+    /// achievement is a MuJoCo failure (divergence or error), which ends the episode.
     fn act_stored(&mut self, action: usize) -> mujoco::Result<Option<Achievement>> {
         self.observation = None;
         let path = match &mut self.path {
             Some(path) if self.record.is_none() => path,
-            _ => return failure_as_none(self.act(action)),
+            _ => {
+                // Unstored (benchmark recording, or no store): the same decision step.
+                let spec = self.spec;
+                let primitive = &spec.actions[action];
+                let record = decision_step(
+                    &mut self.robot,
+                    |r| (spec.execute)(r, primitive),
+                    &spec.criteria,
+                    spec.gait,
+                    None,
+                )?;
+                return Ok(record.outcome.ok());
+            }
         };
         let spec = self.spec;
         let primitive = &spec.actions[action];
@@ -439,30 +449,6 @@ where
     fn observe_robot(&self, out: &mut Vec<f64>) {
         out.clear();
         out.extend(self.spec.state.iter().map(|d| d.read(&self.robot)));
-    }
-
-    /// Executes the action and judges; errors are MuJoCo's.
-    fn act(&mut self, action: usize) -> mujoco::Result<Achievement> {
-        (self.spec.execute)(&mut self.robot, &self.spec.actions[action])?;
-        // judge() only mutates when the posture is upright; only then is a restore needed.
-        if self.robot.posture() != Posture::Upright {
-            return Ok(Achievement::Fallen);
-        }
-        self.robot.snapshot_into(&mut self.before_judge);
-        let achieved = self.spec.criteria.judge(&mut self.robot, self.spec.gait)?;
-        if achieved == Achievement::Fallen {
-            self.robot.restore(&self.before_judge)?;
-        }
-        Ok(achieved)
-    }
-}
-
-/// MuJoCo's failures (divergence, errors) as `None`; other errors stay errors.
-fn failure_as_none(result: mujoco::Result<Achievement>) -> mujoco::Result<Option<Achievement>> {
-    match result {
-        Ok(a) => Ok(Some(a)),
-        Err(mujoco::Error::Diverged { .. } | mujoco::Error::Mujoco(_)) => Ok(None),
-        Err(e) => Err(e),
     }
 }
 
