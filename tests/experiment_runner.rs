@@ -66,6 +66,34 @@ fn results_are_identical_for_any_jobs_and_completion_order() {
 }
 
 #[test]
+fn in_blocks_a_later_block_waits_while_an_earlier_cell_is_ready_and_results_do_not_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = experiment(dir.path(), EXPERIMENT);
+    let plain = dir.path().join("plain");
+    run(&exp, &fake("sleep_ms=2"), &plain, 2);
+    for jobs in [1, 2] {
+        let cells = fake("sleep_ms=2,reverse=1");
+        let out = dir.path().join(format!("blocks{jobs}"));
+        let mut opts = RunOptions::new(&out, jobs);
+        opts.blocks = Some(1);
+        let report = grid::run(&exp, &cells, &opts).unwrap();
+        assert_eq!(report.ok, 12);
+        let started = cells.started.lock().unwrap().clone();
+        if jobs == 1 {
+            // One worker: V1's slope cells are ready once its flat cells are done, so every V1
+            // cell goes before any of V2 (without blocks, V2's flat cells, of higher priority
+            // than any slope cell, would go before V1's slopes).
+            let first_v2 = started.iter().position(|k| k.starts_with("V2_")).unwrap();
+            let last_v1 = started.iter().rposition(|k| k.starts_with("V1_")).unwrap();
+            assert!(last_v1 < first_v2, "{started:?}");
+        }
+        // With more workers a V2 cell may start while V1's slopes wait for their flat cell;
+        // the results are the same either way.
+        assert_same_tree(&plain, &out);
+    }
+}
+
+#[test]
 fn slope_cells_start_after_their_flat_cell_and_flat_cells_go_first() {
     let dir = tempfile::tempdir().unwrap();
     let exp = experiment(dir.path(), EXPERIMENT);

@@ -15,6 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+use super::compact::{self, CompactCell};
 use super::progress::{Progress, WorkerHandle};
 use super::shard::{self, ClusterEstimate, Shard, Stage};
 use super::store::{CellRecord, ExperimentRecord, FORMAT, Status, Store, StoreError};
@@ -242,6 +243,12 @@ pub struct RunOptions {
     /// Test hook: hand out ready cells in an order drawn from this seed instead of by
     /// priority, to show that results do not depend on the order.
     pub shuffle: Option<u64>,
+    /// Hand out the cells of the vocabularies in blocks of this many, in file order: no cell
+    /// of a block before every cell of the blocks before it is ready. A run stopped early then
+    /// holds the largest number of complete vocabularies (an ensemble grows by whole blocks,
+    /// docs/ensemble.md); without it the costliest cells go first, whatever their vocabulary.
+    /// Never changes a result.
+    pub blocks: Option<usize>,
 }
 
 impl RunOptions {
@@ -256,6 +263,7 @@ impl RunOptions {
             stage: None,
             allow_long_run: false,
             shuffle: None,
+            blocks: None,
         }
     }
 }
@@ -279,6 +287,9 @@ pub struct RunReport {
     pub total: usize,
     /// Complete cells found from an earlier run and kept.
     pub reused: usize,
+    /// Of `reused`, the cells known only by a compact line (`compact/<vocabulary>.jsonl`,
+    /// docs/ensemble-results.md): no full record, not recomputed.
+    pub from_compact: usize,
     /// Cells computed (or failed) in this run.
     pub computed: usize,
     pub ok: usize,
@@ -349,9 +360,10 @@ pub fn experiment_record(
     }
 }
 
-/// Priority-queue entry: higher priority first, then lower grid index.
+/// Priority-queue entry: lower block first (see [`RunOptions::blocks`]; 0 without blocks),
+/// then higher priority, then lower grid index.
 #[derive(PartialEq)]
-struct Ready(f64, usize);
+struct Ready(usize, f64, usize);
 impl Eq for Ready {}
 impl PartialOrd for Ready {
     fn partial_cmp(&self, other: &Self) -> Option<CmpOrdering> {
@@ -360,7 +372,11 @@ impl PartialOrd for Ready {
 }
 impl Ord for Ready {
     fn cmp(&self, other: &Self) -> CmpOrdering {
-        self.0.total_cmp(&other.0).then(other.1.cmp(&self.1))
+        other
+            .0
+            .cmp(&self.0)
+            .then(self.1.total_cmp(&other.1))
+            .then(other.2.cmp(&self.2))
     }
 }
 
@@ -387,16 +403,16 @@ impl Sched {
         let mut passed = Vec::new();
         let mut chosen = None;
         while let Some(entry) = self.ready.pop() {
-            if waits(self, entry.1) {
+            if waits(self, entry.2) {
                 passed.push(entry);
             } else {
-                chosen = Some(entry.1);
+                chosen = Some(entry.2);
                 break;
             }
         }
         // Popped in priority order: the first passed over is the best of them.
         let mut passed = passed.into_iter();
-        let chosen = chosen.or_else(|| passed.next().map(|e| e.1));
+        let chosen = chosen.or_else(|| passed.next().map(|e| e.2));
         self.ready.extend(passed);
         if let Some(k) = chosen.and_then(|i| keys[i].as_ref())
             && !self.warm.contains(k)
@@ -496,12 +512,68 @@ pub fn run(
                 .map(Arc::new)
         })
         .collect();
-    let reused = records.iter().filter(|r| r.is_some()).count();
-    let todo: Vec<usize> = selected
+    // A cell with no record but a compact line of this configuration with a final status
+    // counts as done (docs/ensemble-results.md); --fresh discards them as it does records.
+    let compact: BTreeMap<String, CompactCell> = if opts.fresh {
+        BTreeMap::new()
+    } else {
+        let index: HashMap<String, usize> = plan
+            .cells
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.id.key(), i))
+            .collect();
+        store
+            .load_compact(&exp.grid.vocabularies)?
+            .into_iter()
+            .filter(|(key, line)| {
+                index.get(key).is_some_and(|&i| {
+                    plan.cells[i].id == line.cell && plan.cells[i].seed == line.seed
+                })
+            })
+            .collect()
+    };
+    let has_line = |i: usize| compact.contains_key(&plan.cells[i].id.key());
+    let mut compact_only: Vec<bool> = (0..n)
+        .map(|i| in_shard[i] && records[i].is_none() && has_line(i))
+        .collect();
+    let mut todo: Vec<usize> = selected
         .iter()
         .copied()
-        .filter(|&i| records[i].is_none())
+        .filter(|&i| records[i].is_none() && !compact_only[i])
         .collect();
+    // A compact line holds no full record, and a dependent cell needs its prerequisite's: a
+    // cell known only by its line is recomputed when a cell needing it is still to compute,
+    // here or (stage 1) in a later run of the folder.
+    let mut needing: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, c) in plan.cells.iter().enumerate() {
+        if let Some(p) = c.prerequisite {
+            needing[p].push(i);
+        }
+    }
+    let pending_elsewhere = |j: usize| {
+        !in_shard[j] && !has_line(j) && store.load(&plan.cells[j].id).is_none_or(|r| !r.is_final())
+    };
+    let mut stack = todo.clone();
+    for i in 0..n {
+        if compact_only[i] && needing[i].iter().any(|&j| pending_elsewhere(j)) {
+            compact_only[i] = false;
+            todo.push(i);
+            stack.push(i);
+        }
+    }
+    while let Some(i) = stack.pop() {
+        if let Some(p) = plan.cells[i].prerequisite
+            && compact_only[p]
+        {
+            compact_only[p] = false;
+            todo.push(p);
+            stack.push(p);
+        }
+    }
+    todo.sort_unstable();
+    let from_compact = compact_only.iter().filter(|c| **c).count();
+    let reused = records.iter().filter(|r| r.is_some()).count() + from_compact;
     // Prerequisites outside the run's cells (stage 2: the flat cells, stored by stage 1) come
     // from the folder. A cell never waits for one that no run of its own computes: a missing
     // or failed one stops the run before anything is computed.
@@ -520,7 +592,7 @@ pub fn run(
     }
     if !absent.is_empty() {
         return Err(RunError::Setup(missing_prerequisites(
-            exp, opts, &plan, &absent, &store,
+            exp, opts, &plan, &absent, &store, &compact,
         )));
     }
     let cost = |i: usize| plan.cells[i].estimate.sim_seconds.max(1e-9);
@@ -529,12 +601,24 @@ pub fn run(
         Some(seed) => crate::robot::knockdown::trial_seed(seed, i as u64) as f64,
         None => plan.cells[i].priority,
     };
+    let vocabulary_index: HashMap<&str, usize> = exp
+        .grid
+        .vocabularies
+        .iter()
+        .enumerate()
+        .map(|(k, v)| (v.as_str(), k))
+        .collect();
+    let block = |i: usize| {
+        opts.blocks.map_or(0, |size| {
+            vocabulary_index[plan.cells[i].id.vocabulary.as_str()] / size.max(1)
+        })
+    };
     let mut dependents = vec![Vec::new(); n];
     let mut ready = BinaryHeap::new();
     for &i in &todo {
         match plan.cells[i].prerequisite {
             Some(p) if records[p].is_none() => dependents[p].push(i),
-            _ => ready.push(Ready(priority(i), i)),
+            _ => ready.push(Ready(block(i), priority(i), i)),
         }
     }
     let shared_work: Vec<Option<String>> = plan
@@ -588,17 +672,8 @@ pub fn run(
                 reason,
                 result,
             };
-        let mut rec = if let Some(p) = prerequisite.as_ref().filter(|p| p.status == Status::Failed)
-        {
-            record(
-                Status::Failed,
-                Some(format!(
-                    "prerequisite {} failed: {}",
-                    p.cell,
-                    p.reason.as_deref().unwrap_or("no reason given")
-                )),
-                serde_json::Value::Null,
-            )
+        let mut rec = if let Some(reason) = failed_prerequisite(prerequisite.as_deref()) {
+            record(Status::Failed, Some(reason), serde_json::Value::Null)
         } else {
             let mut metadata = metadata_base.clone();
             for (k, v) in [
@@ -637,15 +712,8 @@ pub fn run(
                         // Timings are informative: failing to write them loses no result.
                         let _ = store.write_timings(&key, t);
                     }
-                    match out.status {
-                        CellStatus::Ok => record(Status::Ok, None, out.result),
-                        CellStatus::Failed { reason } => {
-                            record(Status::Failed, Some(reason), out.result)
-                        }
-                        CellStatus::Diverged { reason } => {
-                            record(Status::Diverged, Some(reason), out.result)
-                        }
-                    }
+                    let (status, reason, result) = output_parts(out);
+                    record(status, reason, result)
                 }
                 Ok(Err(CellError::Cancelled)) => {
                     if let Some(log) = log {
@@ -661,17 +729,12 @@ pub fn run(
                     record(Status::Diverged, Some(r), serde_json::Value::Null)
                 }
                 Err(panic) => {
-                    let msg = panic
-                        .downcast_ref::<String>()
-                        .cloned()
-                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                        .unwrap_or_else(|| "unknown panic".into());
                     if let Some(log) = log {
                         log.abandon();
                     }
                     let r = record(
                         Status::Failed,
-                        Some(format!("panicked: {msg}")),
+                        Some(panic_reason(panic.as_ref())),
                         serde_json::Value::Null,
                     );
                     return finish(&store, &progress, worker, i, r, cost(i), &problems_io);
@@ -690,9 +753,7 @@ pub fn run(
             }
             rec
         };
-        if rec.reason.as_deref() == Some("") {
-            rec.reason = Some("no reason given".into());
-        }
+        normalise_reason(&mut rec);
         finish(&store, &progress, worker, i, rec, cost(i), &problems_io)
     };
 
@@ -735,7 +796,7 @@ pub fn run(
                     Outcome::Stored(rec) => {
                         s.records[i] = Some(Arc::new(rec));
                         for &j in &dependents[i] {
-                            s.ready.push(Ready(priority(j), j));
+                            s.ready.push(Ready(block(j), priority(j), j));
                         }
                     }
                     Outcome::Unstored => halted.store(true, Ordering::Relaxed),
@@ -818,7 +879,7 @@ pub fn run(
                 .map(|((r, c), &mine)| if mine { r.clone() } else { store.load(&c.id) })
                 .collect();
             store
-                .write_summary(&plan.ids(), &all)
+                .write_summary_with(&plan.ids(), &all, &compact)
                 .err()
                 .map(|e| e.to_string())
         }
@@ -826,11 +887,21 @@ pub fn run(
     };
     let unstored = problems_io.into_inner().unwrap();
     let mut problems = Vec::new();
+    let line = |i: usize| {
+        compact_only[i]
+            .then(|| compact.get(&plan.cells[i].id.key()))
+            .flatten()
+    };
     for (i, r) in records.iter().enumerate() {
         if let Some(r) = r
             && r.status != Status::Ok
         {
             problems.push((i, r.status, r.reason.clone().unwrap_or_default()));
+        }
+        if let Some(l) = line(i)
+            && l.status != Status::Ok
+        {
+            problems.push((i, l.status, l.reason.clone().unwrap_or_default()));
         }
     }
     let store_failure = unstored.first().map(|(_, reason)| reason.clone());
@@ -846,7 +917,11 @@ pub fn run(
             cell: plan.cells[i].id.clone(),
             status,
             reason,
-            file: store.cell_path(&plan.cells[i].id),
+            file: if line(i).is_some() {
+                compact::vocabulary_file(store.out(), &plan.cells[i].id.vocabulary)
+            } else {
+                store.cell_path(&plan.cells[i].id)
+            },
         })
         .collect();
     let wall_s = started.elapsed().as_secs_f64();
@@ -884,7 +959,7 @@ pub fn run(
         }
         let _ = store.write_timings(&name, &timings);
     }
-    let done = records.iter().filter(|r| r.is_some()).count();
+    let done = records.iter().filter(|r| r.is_some()).count() + from_compact;
     // Cells of this shard never finished (interrupted, or not started after a store failure);
     // a cell whose result could not be stored counts as failed, not here.
     let missing = selected.len() - done - unstored.len();
@@ -895,11 +970,16 @@ pub fn run(
         stage: opts.stage,
         total: selected.len(),
         reused,
+        from_compact,
         computed: done - reused,
         ok: records
             .iter()
             .filter(|r| r.as_ref().is_some_and(|r| r.status == Status::Ok))
-            .count(),
+            .count()
+            + (0..n)
+                .filter_map(line)
+                .filter(|l| l.status == Status::Ok)
+                .count(),
         problems,
         missing,
         interrupted: missing > 0 && opts.cancel.load(Ordering::Relaxed),
@@ -907,6 +987,87 @@ pub fn run(
         summary_error,
         accounting,
     })
+}
+
+/// The reason of a cell whose prerequisite failed: it is not computed, and fails with this.
+fn failed_prerequisite(prerequisite: Option<&CellRecord>) -> Option<String> {
+    prerequisite
+        .filter(|p| p.status == Status::Failed)
+        .map(|p| {
+            format!(
+                "prerequisite {} failed: {}",
+                p.cell,
+                p.reason.as_deref().unwrap_or("no reason given")
+            )
+        })
+}
+
+/// A computed cell's status, reason and result as its record holds them.
+fn output_parts(out: CellOutput) -> (Status, Option<String>, serde_json::Value) {
+    match out.status {
+        CellStatus::Ok => (Status::Ok, None, out.result),
+        CellStatus::Failed { reason } => (Status::Failed, Some(reason), out.result),
+        CellStatus::Diverged { reason } => (Status::Diverged, Some(reason), out.result),
+    }
+}
+
+/// The reason a record gives for a cell whose computation panicked.
+fn panic_reason(panic: &(dyn std::any::Any + Send)) -> String {
+    let msg = panic
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "unknown panic".into());
+    format!("panicked: {msg}")
+}
+
+/// A record never has an empty reason.
+fn normalise_reason(rec: &mut CellRecord) {
+    if rec.reason.as_deref() == Some("") {
+        rec.reason = Some("no reason given".into());
+    }
+}
+
+/// The record a run of the grid would store for `cell` (config hash `hash`) given
+/// `prerequisite` (as stored), computed here outside the scheduler with [`compute_cell`] (no
+/// log, no timings) and returned as it reads back from its file: what `runner ensemble verify`
+/// compares with a committed cell. The mapping is the run's own (a failed prerequisite fails
+/// the cell uncomputed; errors and panics become failed or diverged records).
+pub fn compute_record(
+    exp: &Experiment,
+    computer: &dyn CellComputer,
+    hash: &str,
+    cell: &CellId,
+    prerequisite: Option<&CellRecord>,
+) -> CellRecord {
+    let (status, reason, result) = match failed_prerequisite(prerequisite) {
+        Some(reason) => (Status::Failed, Some(reason), serde_json::Value::Null),
+        None => match catch_unwind(AssertUnwindSafe(|| {
+            compute_cell(exp, computer, cell, prerequisite, None)
+        })) {
+            Ok(Ok(out)) => output_parts(out),
+            Ok(Err(CellError::Diverged(r))) => (Status::Diverged, Some(r), serde_json::Value::Null),
+            // Never cancelled here: a cancellation would be a failure of the check.
+            Ok(Err(e)) => (Status::Failed, Some(e.to_string()), serde_json::Value::Null),
+            Err(panic) => (
+                Status::Failed,
+                Some(panic_reason(panic.as_ref())),
+                serde_json::Value::Null,
+            ),
+        },
+    };
+    let mut rec = CellRecord {
+        format: FORMAT,
+        experiment: exp.name.clone(),
+        config_hash: hash.to_owned(),
+        cell: cell.clone(),
+        seed: cell_seed(exp.seed, cell),
+        status,
+        reason,
+        result,
+    };
+    normalise_reason(&mut rec);
+    Store::as_stored(&rec)
 }
 
 /// Prerequisites named in a message before the rest are counted.
@@ -920,6 +1081,7 @@ fn missing_prerequisites(
     plan: &Plan,
     absent: &[(usize, Option<CellRecord>)],
     store: &Store,
+    compact: &BTreeMap<String, CompactCell>,
 ) -> String {
     let mut lines: Vec<String> = absent
         .iter()
@@ -927,6 +1089,12 @@ fn missing_prerequisites(
         .map(|(p, rec)| {
             let id = &plan.cells[*p].id;
             match rec {
+                None if compact.contains_key(&id.key()) => format!(
+                    "  {id}: only a compact line ({}); the cells replaying it need its full \
+                     record at {}",
+                    compact::vocabulary_file(store.out(), &id.vocabulary).display(),
+                    store.cell_path(id).display()
+                ),
                 None => format!(
                     "  {id}: missing (no complete record of this configuration at {})",
                     store.cell_path(id).display()
@@ -1294,7 +1462,7 @@ mod tests {
 
     fn sched(ready: &[(f64, usize)]) -> Sched {
         Sched {
-            ready: ready.iter().map(|&(p, i)| Ready(p, i)).collect(),
+            ready: ready.iter().map(|&(p, i)| Ready(0, p, i)).collect(),
             records: Vec::new(),
             running: 0,
             warming: HashMap::new(),

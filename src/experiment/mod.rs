@@ -8,6 +8,7 @@
 //! seed, cell identity) alone, and — for a cell with a prerequisite — the prerequisite's record
 //! exactly as stored on disk. Thread count, completion order and interruptions cannot change them.
 
+pub mod compact;
 pub mod compare;
 pub mod config;
 pub mod fake;
@@ -19,6 +20,7 @@ pub mod paper;
 mod progress;
 pub mod shard;
 pub mod store;
+pub mod verify;
 
 use std::cell::{RefCell, RefMut};
 use std::collections::BTreeMap;

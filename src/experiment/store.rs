@@ -5,12 +5,17 @@
 //! <out>/cells/<key>.json       one record per cell, written atomically
 //! <out>/logs/<key>.mcap        one log per cell (if the logging level asks for it)
 //! <out>/summary.csv, summary.json
+//! <out>/compact/<vocabulary>.jsonl   compact lines (docs/ensemble-results.md), read only
 //! ```
 //!
 //! Every file is written to a temporary name in the same folder, synced, renamed and the folder
 //! synced, so a kill at any moment leaves either the old file or the new one. A cell counts as
-//! done only if its record parses, is for this cell and carries this configuration's hash.
+//! done only if its record parses, is for this cell and carries this configuration's hash, or,
+//! with no record, if a compact line of its vocabulary's file carries this hash and a final
+//! status ([`Store::load_compact`]; a run never writes compact files, `runner ensemble compact`
+//! does).
 
+use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -20,6 +25,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use serde::{Deserialize, Serialize};
 
 use super::CellId;
+use super::compact::{self, CompactCell};
 use super::shard::Shard;
 
 /// Version of the cell record layout.
@@ -92,6 +98,9 @@ pub enum StoreError {
         lock: PathBuf,
         why: String,
     },
+    /// A compact file that cannot be read (the message names the file and line).
+    #[error("{0}; fix or remove the file (a run recomputes the cells it held)")]
+    Compact(String),
 }
 
 fn short(hash: &str) -> &str {
@@ -211,6 +220,13 @@ fn read_record(out: &Path, hash: &str, cell: &CellId) -> Option<CellRecord> {
         hash,
         cell,
     )
+}
+
+/// A record's file: pretty JSON and a newline.
+fn record_bytes(record: &CellRecord) -> Vec<u8> {
+    let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
+    bytes.push(b'\n');
+    bytes
 }
 
 /// The record in `bytes` if it is a complete record of `cell` for config `hash`.
@@ -531,7 +547,17 @@ impl Store {
         read_record(&self.out, &self.hash, cell).filter(|r| r.experiment == self.experiment)
     }
 
-    /// Read-only: how many of `cells` have a final record for config `hash` in `out`.
+    /// The compact lines of `vocabularies` that stand for cells of this configuration (see
+    /// [`read_compact`]), by cell key.
+    pub fn load_compact(
+        &self,
+        vocabularies: &[String],
+    ) -> Result<BTreeMap<String, CompactCell>, StoreError> {
+        read_compact(&self.out, &self.hash, vocabularies)
+    }
+
+    /// Read-only: how many of `cells` have a final record for config `hash` in `out`, or, with
+    /// no record, a final compact line of that hash (unreadable compact files count nothing).
     pub fn count_complete(out: &Path, hash: &str, cells: &[CellId]) -> usize {
         let stored = std::fs::read(out.join("experiment.json"))
             .ok()
@@ -539,9 +565,15 @@ impl Store {
         if stored.is_none_or(|r| r.config_hash != hash) {
             return 0;
         }
+        let mut vocabularies: Vec<String> = cells.iter().map(|c| c.vocabulary.clone()).collect();
+        vocabularies.dedup();
+        let compact = read_compact(out, hash, &vocabularies).unwrap_or_default();
         cells
             .iter()
-            .filter(|c| read_record(out, hash, c).is_some_and(|r| r.is_final()))
+            .filter(|c| {
+                read_record(out, hash, c).is_some_and(|r| r.is_final())
+                    || compact.get(&c.key()).is_some_and(|l| l.cell == **c)
+            })
             .count()
     }
 
@@ -568,13 +600,17 @@ impl Store {
     /// cells see the same input whether their prerequisite ran now or earlier.
     pub fn write_cell(&self, record: &CellRecord) -> Result<CellRecord, StoreError> {
         let path = self.cell_path(&record.cell);
-        let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
-        bytes.push(b'\n');
+        let bytes = record_bytes(record);
         atomic_write(&path, &bytes)?;
         serde_json::from_slice(&bytes).map_err(|e| StoreError::Io {
             path,
             message: format!("record does not read back: {e}"),
         })
+    }
+
+    /// A record as a later run reads it back from the file [`Store::write_cell`] writes.
+    pub fn as_stored(record: &CellRecord) -> CellRecord {
+        serde_json::from_slice(&record_bytes(record)).expect("a written record reads back")
     }
 
     /// Writes `summary.json` and `summary.csv` for the cells in grid order; `None` = not done.
@@ -584,6 +620,19 @@ impl Store {
         cells: &[CellId],
         records: &[Option<CellRecord>],
     ) -> Result<(), StoreError> {
+        self.write_summary_with(cells, records, &BTreeMap::new())
+    }
+
+    /// [`Store::write_summary`], where a cell with no record but a line in `compact` (by cell
+    /// key) is listed with what the line says: its status and reason, `file`
+    /// `compact/<vocabulary>.jsonl`, and no values. `counts.compact` (present only when some
+    /// are) says how many rows came from compact lines; they count under their status too.
+    pub fn write_summary_with(
+        &self,
+        cells: &[CellId],
+        records: &[Option<CellRecord>],
+        compact: &BTreeMap<String, CompactCell>,
+    ) -> Result<(), StoreError> {
         if self.shard.is_some() {
             // Temporary files a killed shard left here; no one else writes here under the lock.
             self.clean_root_temps()?;
@@ -591,10 +640,20 @@ impl Store {
         let rows: Vec<SummaryRow> = cells
             .iter()
             .zip(records)
-            .map(|(cell, record)| SummaryRow::new(cell, record.as_ref()))
+            .map(|(cell, record)| match record {
+                None => match compact.get(&cell.key()) {
+                    Some(line) => SummaryRow::compact(cell, line),
+                    None => SummaryRow::new(cell, None),
+                },
+                Some(r) => SummaryRow::new(cell, Some(r)),
+            })
             .collect();
         let count = |s: &str| rows.iter().filter(|r| r.status == s).count();
-        let json = serde_json::json!({
+        let from_compact = rows
+            .iter()
+            .filter(|r| r.file.starts_with("compact/"))
+            .count();
+        let mut json = serde_json::json!({
             "experiment": self.experiment,
             "config_hash": self.hash,
             "counts": {
@@ -606,6 +665,9 @@ impl Store {
             },
             "cells": rows,
         });
+        if from_compact > 0 {
+            json["counts"]["compact"] = from_compact.into();
+        }
         let mut bytes = serde_json::to_vec_pretty(&json).expect("JSON serialises");
         bytes.push(b'\n');
         atomic_write(&self.out.join("summary.json"), &bytes)?;
@@ -644,6 +706,33 @@ impl SummaryRow {
             values,
         }
     }
+
+    /// A cell known only by its compact line: status and reason, no values.
+    fn compact(cell: &CellId, line: &CompactCell) -> SummaryRow {
+        SummaryRow {
+            vocabulary: cell.vocabulary.clone(),
+            head: cell.head.name().into(),
+            ground: cell.ground.name(),
+            status: line.status.name().into(),
+            reason: line.reason.clone(),
+            file: format!("compact/{}.jsonl", cell.vocabulary),
+            values: std::collections::BTreeMap::new(),
+        }
+    }
+}
+
+/// The compact lines under `out/compact` of `vocabularies` that stand for a cell of config
+/// `hash`: of that hash, status final (ok or diverged), by cell key. A line counts for a cell
+/// as a record does, but holds no full record, which a dependent cell needs (the runner
+/// recomputes such a prerequisite, docs/ensemble-results.md).
+pub fn read_compact(
+    out: &Path,
+    hash: &str,
+    vocabularies: &[String],
+) -> Result<BTreeMap<String, CompactCell>, StoreError> {
+    let mut cells = compact::read_vocabularies(out, vocabularies).map_err(StoreError::Compact)?;
+    cells.retain(|_, c| c.is_final_for(hash));
+    Ok(cells)
 }
 
 /// Scalars (numbers, booleans, strings) of nested objects, keyed by dotted path; arrays are

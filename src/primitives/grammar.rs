@@ -329,7 +329,7 @@ pub fn vocabulary_name(index: usize) -> String {
 
 /// A uniform integer in `[0, m)` from whole `next_u64` draws: a draw `r` is kept when
 /// `r < m · ⌊(2^64 − 1)/m⌋` and gives `r mod m`; otherwise the next draw is taken.
-fn uniform(rng: &mut ChaCha8Rng, m: u64) -> u64 {
+pub fn uniform(rng: &mut ChaCha8Rng, m: u64) -> u64 {
     assert!(m > 0, "uniform over an empty range");
     let limit = (u64::MAX / m) * m;
     loop {

@@ -4,6 +4,7 @@
 //! and `stats` are pure functions of the loaded results. Interpretations: docs/report.md.
 
 pub mod claims;
+pub mod ensemble;
 pub mod knockdown_seeds;
 pub mod markdown;
 pub mod pilot;
@@ -39,7 +40,7 @@ pub enum ReportError {
     Plot { path: PathBuf, message: String },
 }
 
-fn read_error(path: &Path, message: impl std::fmt::Display) -> ReportError {
+pub(crate) fn read_error(path: &Path, message: impl std::fmt::Display) -> ReportError {
     ReportError::Read {
         path: path.to_owned(),
         message: message.to_string(),
@@ -235,7 +236,7 @@ pub fn build(
     })
 }
 
-fn write_file(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ReportError> {
+pub(crate) fn write_file(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ReportError> {
     atomic_write(&dir.join(name), bytes).map_err(|e| ReportError::Write {
         path: dir.join(name),
         source: std::io::Error::other(e.to_string()),

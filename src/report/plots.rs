@@ -13,7 +13,7 @@ use super::table2::head_letter;
 use super::{GridResults, ReportDocument, ReportError};
 use crate::robot::{Head, Posture};
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 const FONT_PATHS: [&str; 4] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
     "/usr/share/fonts/dejavu/DejaVuSans.ttf",
@@ -22,7 +22,7 @@ const FONT_PATHS: [&str; 4] = [
 ];
 
 /// Registers a font once; the error says where we looked.
-fn font() -> Result<(), String> {
+pub(crate) fn font() -> Result<(), String> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
@@ -56,7 +56,7 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 0, 0),
 ];
 
-fn colour(i: usize) -> RGBColor {
+pub(crate) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
@@ -69,7 +69,7 @@ macro_rules! t {
 }
 
 /// One plot, drawable on any backend.
-trait Plot {
+pub(crate) trait Plot {
     fn name(&self) -> String;
     fn size(&self) -> (u32, u32) {
         (900, 540)
@@ -77,7 +77,11 @@ trait Plot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
-fn write_plot(dir: &Path, plot: &impl Plot, written: &mut Vec<String>) -> Result<(), ReportError> {
+pub(crate) fn write_plot(
+    dir: &Path,
+    plot: &impl Plot,
+    written: &mut Vec<String>,
+) -> Result<(), ReportError> {
     let name = plot.name();
     let err = |path: &Path, message: String| ReportError::Plot {
         path: path.to_owned(),

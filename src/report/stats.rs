@@ -52,10 +52,13 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Option<f64> {
 /// Average ranks (1-based), ties getting the mean of the positions they span: the ranks
 /// Spearman's ρ is defined on.
 pub fn average_ranks(x: &[f64]) -> Vec<f64> {
+    // Sorted once: a value's rank is (number strictly less) + (number equal + 1) / 2.
+    let mut sorted = x.to_vec();
+    sorted.sort_by(f64::total_cmp);
     x.iter()
         .map(|v| {
-            let less = x.iter().filter(|w| *w < v).count() as f64;
-            let equal = x.iter().filter(|w| *w == v).count() as f64;
+            let less = sorted.partition_point(|w| w < v) as f64;
+            let equal = (sorted.partition_point(|w| w <= v) as f64) - less;
             less + (equal + 1.0) / 2.0
         })
         .collect()

@@ -109,7 +109,7 @@ fn main() -> ExitCode {
         (Some(Command::Report(args)), _) => done(commands::report::run(args)),
         (Some(Command::Merge(args)), _) => commands::merge::run(args),
         (Some(Command::Compare(args)), _) => commands::compare::run(args),
-        (Some(Command::Ensemble(e)), _) => done(commands::ensemble::run(e)),
+        (Some(Command::Ensemble(e)), _) => commands::ensemble::run(e),
         (None, Some(path)) => commands::run::run(path, &cli.run),
         (None, None) => Err("no command given; see `runner --help`".into()),
     };

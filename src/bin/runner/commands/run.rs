@@ -54,6 +54,11 @@ pub struct RunArgs {
     /// Results never depend on it; less memory simulates more (docs/performance.md).
     #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1_048_576))]
     share_memory: Option<u64>,
+    /// Compute the vocabularies in blocks of N, in file order: every cell of a block before any
+    /// of the next, so a run stopped early holds the most complete vocabularies (an ensemble
+    /// grows by whole blocks of 10, docs/ensemble.md). Results never depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    in_blocks: Option<u64>,
     /// Test hook: hand out ready cells in an order drawn from this seed (results must not
     /// change).
     #[arg(long, hide = true, value_name = "SEED")]
@@ -96,6 +101,9 @@ fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     }
     if let Some(mib) = args.share_memory {
         cmd += &format!(" --share-memory {mib}");
+    }
+    if let Some(n) = args.in_blocks {
+        cmd += &format!(" --in-blocks {n}");
     }
     cmd
 }
@@ -146,6 +154,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         stage: args.stage,
         allow_long_run: args.allow_long_run,
         shuffle: args.shuffle_priorities,
+        blocks: args.in_blocks.map(|n| n as usize),
     };
     let report = grid::run(&exp, computer.as_ref(), &opts)?;
     let a = report.accounting;
@@ -180,9 +189,15 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     } else {
         String::new()
     };
+    // Cells known only by their compact line (docs/ensemble-results.md) are kept too.
+    let compact = if report.from_compact > 0 {
+        format!(" ({} of them as compact lines)", report.from_compact)
+    } else {
+        String::new()
+    };
     println!(
-        "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier runs, \
-         {} computed now{work}); results in {}",
+        "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier \
+         runs{compact}, {} computed now{work}); results in {}",
         name,
         report.ok,
         report.total,

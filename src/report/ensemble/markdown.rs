@@ -1,0 +1,430 @@
+//! ensemble.md: the report in words and tables, from the document alone.
+
+use std::fmt::Write;
+
+use super::rules::{Estimate, RuleResult};
+use super::{EnsembleData, EnsembleDocument};
+
+fn num(x: Option<f64>, digits: usize) -> String {
+    x.map_or_else(|| "–".to_owned(), |v| format!("{v:.digits$}"))
+}
+
+fn interval(i: Option<[f64; 2]>, digits: usize) -> String {
+    i.map_or_else(
+        || "–".to_owned(),
+        |[lo, hi]| format!("[{lo:.digits$}, {hi:.digits$}]"),
+    )
+}
+
+fn estimate(e: &Estimate, digits: usize) -> String {
+    format!(
+        "{} {}",
+        num(e.estimate, digits),
+        interval(e.interval, digits)
+    )
+}
+
+fn percent(x: Option<f64>) -> String {
+    x.map_or_else(|| "–".to_owned(), |v| format!("{:.1}%", 100.0 * v))
+}
+
+/// Digits for a rule's numbers: episodes get one, the rest three.
+fn digits(r: &RuleResult) -> usize {
+    if r.min_effect >= 1.0 { 1 } else { 3 }
+}
+
+fn verdict(r: &RuleResult) -> String {
+    match &r.qualifier {
+        Some(q) => format!("{} ({q})", r.verdict),
+        None => r.verdict.to_owned(),
+    }
+}
+
+/// The headline sentence on Table 2 (docs/ensemble.md §4, pre-registered cut-offs).
+pub fn table2_sentence(doc: &EnsembleDocument) -> String {
+    let n = &doc.null_distribution;
+    match n.verdict {
+        "typical" => format!(
+            "**typical**: the median mean ρ of the {} vocabulary sets with the paper's Co and Flx \
+             ranks is {} (≥ 0.5): most such sets reproduce Table 2.",
+            n.sets,
+            num(n.mean_rho.median, 3)
+        ),
+        "unreachable" => format!(
+            "**unreachable**: not one of the {} {} sets with the paper's Co and Flx ranks reaches \
+             a mean ρ of 0.5 (the best: {}). With vocabularies of this grammar on this robot, \
+             Table 2's emergent columns do not follow from its Co and Flx ranks.",
+            n.sets,
+            n.method,
+            num(n.mean_rho.max, 3)
+        ),
+        "lucky" => format!(
+            "**lucky**: {} of the {} sets with the paper's Co and Flx ranks reach a mean ρ of 0.5 \
+             (1 in {}); the median set has {}. Table 2 is reachable with vocabularies of this \
+             grammar, but only by a minority of the sets its own Co and Flx allow.",
+            percent(n.share_mean_rho_ge_0_5),
+            n.sets,
+            num(n.one_in, 0),
+            num(n.mean_rho.median, 3)
+        ),
+        _ => {
+            "**undetermined**: no set of the ensemble has the paper's Co and Flx ranks.".to_owned()
+        }
+    }
+}
+
+pub fn ensemble(
+    data: &EnsembleData,
+    doc: &EnsembleDocument,
+    plots_skipped: Option<&str>,
+) -> String {
+    let mut md = String::new();
+    let n = &doc.null_distribution;
+    let p = &doc.permutation_baseline;
+    let _ = writeln!(
+        md,
+        "# The vocabulary ensemble: does Table 2 depend on the vocabularies?\n"
+    );
+    let _ = writeln!(
+        md,
+        "Experiment `{}` (config hash `{}`), written by `runner ensemble report` from the \
+         results folder alone. Analysis plan: docs/ensemble.md §4, pre-registered before the \
+         first ensemble result; interpretation and files: docs/ensemble-results.md.\n",
+        doc.experiment,
+        &doc.config_hash[..doc.config_hash.len().min(12)]
+    );
+    let _ = writeln!(
+        md,
+        "- Units (sampled vocabularies with all {} cells ok): **K = {}**.",
+        data.heads.len() * data.grounds.len(),
+        doc.units
+    );
+    let _ = writeln!(
+        md,
+        "- Read from: {}.",
+        if doc.source == "compact" {
+            "compact/ (the committed compact cell lines)"
+        } else {
+            "cells/ (full records)"
+        }
+    );
+    let others = doc.vocabularies.iter().filter(|v| !v.sampled).count();
+    let _ = writeln!(
+        md,
+        "- Hand-built vocabularies reported beside them, taking no part in the estimates: {others}."
+    );
+    let _ = writeln!(
+        md,
+        "- Vocabularies of the grid not (yet) complete, left out: {}.",
+        doc.incomplete.len()
+    );
+    if doc.amendments.is_empty() {
+        let _ = writeln!(md, "- Amendments to the pre-registration: none.\n");
+    } else {
+        let _ = writeln!(md, "- Amendments to the pre-registration:");
+        for a in &doc.amendments {
+            let _ = writeln!(md, "  - {a}");
+        }
+        md.push('\n');
+    }
+
+    let _ = writeln!(md, "## 1. Table 2 against the null distribution\n");
+    let _ = writeln!(md, "{}\n", table2_sentence(doc));
+    let _ = writeln!(md, "| | value |");
+    let _ = writeln!(md, "|---|---|");
+    let _ = writeln!(
+        md,
+        "| ordered six-sets with the paper's Co and Flx ranks | {} ({}, {} evaluated) |",
+        n.consistent_sets, n.method, n.sets
+    );
+    let _ = writeln!(
+        md,
+        "| mean ρ over the nine emergent columns: median [5%, 95%] | {} [{}, {}] |",
+        num(n.mean_rho.median, 3),
+        num(n.mean_rho.p05, 3),
+        num(n.mean_rho.p95, 3)
+    );
+    let _ = writeln!(
+        md,
+        "| maximum, and the first set attaining it (as V1–V6) | {} ({}) |",
+        num(n.mean_rho.max, 3),
+        n.best_set.join(", ")
+    );
+    let _ = writeln!(
+        md,
+        "| share of sets with mean ρ ≥ 0.5 | {} |",
+        percent(n.share_mean_rho_ge_0_5)
+    );
+    let _ = writeln!(
+        md,
+        "| equal ranks of 54 (at most 52: see docs/ensemble-results.md): median [5%, 95%], max | {} [{}, {}], {} |",
+        num(n.equal_ranks.median, 1),
+        num(n.equal_ranks.p05, 1),
+        num(n.equal_ranks.p95, 1),
+        num(n.equal_ranks.max, 0)
+    );
+    let _ = writeln!(
+        md,
+        "| our V1–V6: mean ρ, equal ranks, percentile in the null distribution | {}, {}, {} |",
+        num(n.ours_mean_rho, 3),
+        n.ours_equal_ranks
+            .map_or_else(|| "–".to_owned(), |e| e.to_string()),
+        percent(n.ours_percentile)
+    );
+    let _ = writeln!(
+        md,
+        "| permutation baseline ({} draws of random ranks): median, 95th, 99.9th percentile, share ≥ 0.5 | {}, {}, {}, {} |",
+        p.draws,
+        num(p.median, 3),
+        num(p.p95, 3),
+        num(p.p999, 3),
+        percent(p.share_mean_rho_ge_0_5)
+    );
+    let _ = writeln!(md, "\nMedian ρ per column over the sets:\n");
+    let _ = writeln!(
+        md,
+        "| {} |",
+        n.column_rho_median
+            .keys()
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(" | ")
+    );
+    let _ = writeln!(md, "|{}", "---|".repeat(n.column_rho_median.len()));
+    let _ = writeln!(
+        md,
+        "| {} |",
+        n.column_rho_median
+            .values()
+            .map(|v| num(*v, 3))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    );
+
+    let _ = writeln!(md, "\n## 2. The paper's design rules\n");
+    let _ = writeln!(
+        md,
+        "Estimate on the units as observed, percentile 95% interval over {} bootstrap \
+         replicates (vocabularies resampled; learning seeds too where marked two-stage); \
+         verdicts by the pre-registered minimum effects. The last column repeats the verdict \
+         under Bonferroni intervals (14 rules).\n",
+        super::rules::REPLICATES
+    );
+    let _ = writeln!(
+        md,
+        "| rule | claim | statistic | estimate [95%] | min. effect | verdict | Bonferroni | precondition |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    for r in &doc.rules {
+        let d = digits(r);
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} {} | {}{} | {} | {} | {} |",
+            r.id,
+            r.claim,
+            r.statistic,
+            num(r.estimate, d),
+            interval(r.interval, d),
+            if r.direction < 0 { "−" } else { "+" },
+            if r.theta0 != 0.0 {
+                format!("{} from {}", r.min_effect, r.theta0)
+            } else {
+                r.min_effect.to_string()
+            },
+            verdict(r),
+            r.bonferroni_verdict,
+            r.precondition
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nPer head, where a rule's statistic is a mean over heads:\n"
+    );
+    let _ = writeln!(md, "| rule | O | V | R |");
+    let _ = writeln!(md, "|---|---|---|---|");
+    for r in doc.rules.iter().filter(|r| !r.per_head.is_empty()) {
+        let cell = |h: &str| {
+            r.per_head
+                .get(h)
+                .map_or_else(|| "–".to_owned(), |e| estimate(e, 3))
+        };
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} |",
+            r.id,
+            cell("O"),
+            cell("V"),
+            cell("R")
+        );
+    }
+    let s = &doc.side_results;
+    let _ = writeln!(md, "\nReported without verdict:\n");
+    let marginal = |m: &std::collections::BTreeMap<String, Estimate>| {
+        ["O", "V", "R", "pooled"]
+            .iter()
+            .map(|k| {
+                format!(
+                    "{k} {}",
+                    m.get(*k).map_or("–".to_owned(), |e| estimate(e, 3))
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let _ = writeln!(
+        md,
+        "- Marginal ρ(Co, LP goodness), all strata together: {}.",
+        marginal(&s.co_learning_marginal)
+    );
+    let _ = writeln!(
+        md,
+        "- Marginal ρ(Co, Rob): {}.",
+        marginal(&s.co_robustness_marginal)
+    );
+    let _ = writeln!(
+        md,
+        "- The literal FPS claim: {} of {} form-and-position-stable sequences over the ensemble \
+         contain a Don't-Care primitive.",
+        s.fps_sequences_with_dont_care, s.fps_sequences
+    );
+    let _ = writeln!(
+        md,
+        "- Share of (vocabulary, head) pairs learning within 100 episodes: BDI > 10 ({} pairs) \
+         {}; BDI ≤ 10 ({} pairs) {}. The paper's \"guarantees\" would be 1.",
+        s.pairs_bdi_over_10,
+        estimate(&s.q_hi, 3),
+        s.pairs_bdi_at_most_10,
+        estimate(&s.q_lo, 3)
+    );
+    for (h, y) in &s.youden {
+        let _ = writeln!(
+            md,
+            "- Head {h}: the BDI threshold best separating pairs that learn within 100 episodes \
+             is {} (Youden's J {}, at the {} percentile of the head's BDI).",
+            num(y.threshold, 2),
+            num(y.j, 3),
+            percent(y.percentile)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "- Baseline of `round_within_original`, the vertical head in place of the original: {}.",
+        estimate(&s.round_within_vertical, 3)
+    );
+    let _ = writeln!(
+        md,
+        "- Reachable flat initial positions per head: {}.",
+        s.resting_positions
+            .iter()
+            .map(|(h, n)| format!("{h} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+
+    let _ = writeln!(md, "\n## 3. What predicts the emergent columns\n");
+    let _ = writeln!(
+        md,
+        "OLS of the outcome's rank share (average rank / n; higher is better for LP goodness, \
+         BDI and Rob) on size (7 primitives), Co and Flx (standardised over the units); 95% \
+         bootstrap intervals. A coefficient \"predicts\" when its interval excludes 0.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| head | outcome | n | intercept | size 7 | Co (z) | Flx (z) | R² | r(Co, Flx) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+    for f in &doc.regression {
+        let c = |t: &str| {
+            f.coefficients
+                .get(t)
+                .map_or("–".to_owned(), |e| estimate(e, 3))
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            f.head,
+            f.outcome,
+            f.n,
+            c("intercept"),
+            c("size7"),
+            c("co"),
+            c("flx"),
+            num(f.r2, 3),
+            num(f.co_flx_correlation, 3)
+        );
+    }
+
+    let _ = writeln!(md, "\n## 4. Per vocabulary\n");
+    let _ = writeln!(
+        md,
+        "LP: mean episodes to full greedy success (a never-solving seed counts episodes + 1; \
+         lower is better), median in parentheses. Rob: flat solutions still succeeding on the \
+         eight slopes. Stability classes over the three heads' flat solutions: position-stable \
+         (PS), form-stable (FS), form-and-position-stable (FPS), with the mean Flx of the steps \
+         of the FPS sequences.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| vocabulary | n | Co | Flx | stratum | BDI O/V/R | LP O/V/R | Rob O/V/R | PS | FS | FPS | FPS step Flx |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for v in &doc.vocabularies {
+        let per = |f: &dyn Fn(&super::units::HeadRow) -> String| {
+            ["O", "V", "R"]
+                .iter()
+                .map(|h| v.heads.get(*h).map_or("–".to_owned(), f))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        let _ = writeln!(
+            md,
+            "| {}{} | {} | {:.3} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            v.name,
+            if v.sampled { "" } else { " (hand-built)" },
+            v.size,
+            v.co,
+            v.flx,
+            v.stratum.as_deref().unwrap_or("–"),
+            per(&|h| format!("{:.1}", h.bdi)),
+            per(&|h| format!("{:.1} ({:.0})", h.lp_mean_episodes, h.lp_median_episodes)),
+            per(&|h| num(h.rob, 2)),
+            v.position_stable.sequences,
+            v.form_stable.sequences,
+            v.form_and_position_stable.sequences,
+            num(v.form_and_position_stable.step_flx, 3)
+        );
+    }
+    if !doc.incomplete.is_empty() {
+        let _ = writeln!(md, "\nLeft out (incomplete):\n");
+        for (name, why) in doc.incomplete.iter().take(20) {
+            let _ = writeln!(md, "- {name}: {why}");
+        }
+        if doc.incomplete.len() > 20 {
+            let _ = writeln!(md, "- … and {} more", doc.incomplete.len() - 20);
+        }
+    }
+
+    let _ = writeln!(md, "\n## Plots\n");
+    match plots_skipped {
+        Some(why) => {
+            let _ = writeln!(md, "Skipped: {why}");
+        }
+        None => {
+            for (file, what) in [
+                (
+                    "ensemble_null_rho",
+                    "mean ρ over the null distribution and the permutation baseline",
+                ),
+                ("ensemble_bdi_lp", "BDI against LP per head"),
+                ("ensemble_flx_bdi", "Flx against BDI per head"),
+                (
+                    "ensemble_rules_forest",
+                    "the rules' estimates in units of their minimum effect",
+                ),
+            ] {
+                let _ = writeln!(md, "- [{what}](plots/{file}.svg)");
+            }
+        }
+    }
+    md
+}

@@ -1,0 +1,257 @@
+//! The ensemble report ([Ensemble II]; analysis plan: docs/ensemble.md §4, pre-registered):
+//! per vocabulary its indices and emergent values, the null distribution of Table 2 agreement,
+//! the paper's design rules as estimates with bootstrap intervals and verdicts, and what
+//! predicts the emergent columns — from a results folder alone (`runner ensemble report DIR`).
+//!
+//! Input is the compact cell form (`src/experiment/compact.rs`): when the folder has a
+//! `compact/` (the committed form, `runner ensemble compact`), its files alone, so that the
+//! report is the same on a fresh clone as where the cells were computed; otherwise the full
+//! records of `cells/`, made compact. Reading and
+//! writing happen here; [`units`], [`null`], [`rules`] are pure functions of the loaded data.
+
+pub mod markdown;
+pub mod null;
+pub mod plots;
+pub mod rules;
+pub mod units;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::{ReportError, Written, read_error, write_file};
+use crate::experiment::CellId;
+use crate::experiment::compact::{self, CompactCell};
+use crate::experiment::store::{CellRecord, ExperimentRecord, Store};
+use crate::primitives::Vocabularies;
+use crate::robot::{Ground, Head};
+
+pub use units::{HeadData, Unit, VocabularyRow};
+
+/// Version of ensemble.json's layout.
+pub const ENSEMBLE_FORMAT: &str = "ensemble-report/1";
+
+/// The loaded ensemble: every vocabulary of the grid with all its cells ok, in file order.
+#[derive(Debug, Clone)]
+pub struct EnsembleData {
+    pub experiment: ExperimentRecord,
+    pub heads: Vec<Head>,
+    pub grounds: Vec<Ground>,
+    /// Complete vocabularies, sampled (units) and not (V1–V6), in file order.
+    pub vocabularies: Vec<Unit>,
+    /// Vocabularies of the grid left out: (name, why).
+    pub incomplete: Vec<(String, String)>,
+    /// Read from `compact/` alone (else from `cells/`).
+    pub from_compact: bool,
+}
+
+impl EnsembleData {
+    /// The sampled vocabularies: the units of every estimate.
+    pub fn units(&self) -> Vec<&Unit> {
+        self.vocabularies.iter().filter(|u| u.sampled).collect()
+    }
+
+    /// Reads `experiment.json` and every vocabulary's cells (compact file, else full records).
+    pub fn load(dir: &Path) -> Result<EnsembleData, ReportError> {
+        let meta = dir.join("experiment.json");
+        let bytes = std::fs::read(&meta).map_err(|e| {
+            read_error(
+                &meta,
+                format!("{e}; is this a results folder (runner <experiment.yaml> --out DIR)?"),
+            )
+        })?;
+        let experiment: ExperimentRecord =
+            serde_json::from_slice(&bytes).map_err(|e| read_error(&meta, e))?;
+        let grid = &experiment.config["grid"];
+        let names = |key: &str| -> Result<Vec<String>, ReportError> {
+            grid[key]
+                .as_array()
+                .ok_or_else(|| read_error(&meta, format!("config.grid.{key} is not a list")))?
+                .iter()
+                .map(|v| {
+                    v.as_str().map(str::to_owned).ok_or_else(|| {
+                        read_error(&meta, format!("config.grid.{key} holds a non-string"))
+                    })
+                })
+                .collect()
+        };
+        let vocabulary_names = names("vocabularies")?;
+        let heads = names("heads")?
+            .iter()
+            .map(|h| h.parse::<Head>().map_err(|e| read_error(&meta, e)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let grounds = names("grounds")?
+            .iter()
+            .map(|g| g.parse::<Ground>().map_err(|e| read_error(&meta, e)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let document = &experiment.config["vocabularies"]["document"];
+        let definitions = Vocabularies::from_yaml(&document.to_string())
+            .map_err(|e| read_error(&meta, format!("config.vocabularies: {e}")))?;
+        let hash = experiment.config_hash.clone();
+        let compact_only = compact::compact_dir(dir).is_dir();
+        let mut vocabularies = Vec::new();
+        let mut incomplete = Vec::new();
+        for name in &vocabulary_names {
+            let cells = vocabulary_cells(dir, name, &heads, &grounds, compact_only)?;
+            let definition = definitions.get(name).ok_or_else(|| {
+                read_error(
+                    &meta,
+                    format!("vocabulary {name} of the grid is not defined"),
+                )
+            })?;
+            match units::Unit::from_cells(definition, &heads, &grounds, &cells, &hash) {
+                Ok(unit) => vocabularies.push(unit),
+                Err(why) => incomplete.push((name.clone(), why)),
+            }
+        }
+        Ok(EnsembleData {
+            experiment,
+            heads,
+            grounds,
+            vocabularies,
+            incomplete,
+            from_compact: compact_only,
+        })
+    }
+}
+
+/// A vocabulary's cells by key: from its compact file (none if it has none) when
+/// `compact_only`, else from its full records.
+fn vocabulary_cells(
+    dir: &Path,
+    name: &str,
+    heads: &[Head],
+    grounds: &[Ground],
+    compact_only: bool,
+) -> Result<BTreeMap<String, CompactCell>, ReportError> {
+    if compact_only {
+        let file = compact::vocabulary_file(dir, name);
+        return compact::read_vocabularies(dir, &[name.to_owned()])
+            .map_err(|e| read_error(&file, e));
+    }
+    let mut cells = BTreeMap::new();
+    for &head in heads {
+        for ground in grounds {
+            let id = CellId::new(name.to_owned(), head, *ground);
+            let path = dir.join(Store::cell_file(&id));
+            let Ok(bytes) = std::fs::read(&path) else {
+                continue;
+            };
+            let record: CellRecord =
+                serde_json::from_slice(&bytes).map_err(|e| read_error(&path, e))?;
+            let c = CompactCell::from_record(&record).map_err(|e| read_error(&path, e))?;
+            cells.insert(id.key(), c);
+        }
+    }
+    Ok(cells)
+}
+
+/// What ensemble.json holds (docs/ensemble-results.md).
+#[derive(Debug, Clone, Serialize)]
+pub struct EnsembleDocument {
+    pub format: &'static str,
+    pub experiment: String,
+    pub config_hash: String,
+    /// Sampled vocabularies with every cell ok: the K of every estimate.
+    pub units: usize,
+    /// "compact" (the committed files) or "cells" (full records).
+    pub source: &'static str,
+    /// Vocabularies of the grid not complete: (name, why); they take no part.
+    pub incomplete: Vec<(String, String)>,
+    /// Each column's direction: "lower" or "higher" is better, as Table 2 ranks it.
+    pub better: BTreeMap<String, &'static str>,
+    pub vocabularies: Vec<VocabularyRow>,
+    pub null_distribution: null::NullDistribution,
+    pub permutation_baseline: null::PermutationBaseline,
+    pub rules: Vec<rules::RuleResult>,
+    pub side_results: rules::SideResults,
+    pub regression: Vec<rules::Fit>,
+    pub amendments: Vec<String>,
+}
+
+/// Builds the document (no I/O).
+pub fn build(data: &EnsembleData) -> EnsembleDocument {
+    let rows: Vec<VocabularyRow> = data
+        .vocabularies
+        .iter()
+        .map(|u| VocabularyRow::of(u, &data.heads))
+        .collect();
+    let units = data.units();
+    let null_distribution = null::null_distribution(data);
+    let permutation_baseline = null::permutation_baseline(null::PERMUTATION_DRAWS);
+    let bootstrap = rules::Bootstrap::new(&units, rules::REPLICATES);
+    let (rules, side_results) = rules::all_rules(&units, &bootstrap);
+    let regression = rules::regression(&units, &bootstrap);
+    EnsembleDocument {
+        format: ENSEMBLE_FORMAT,
+        experiment: data.experiment.experiment.clone(),
+        config_hash: data.experiment.config_hash.clone(),
+        units: units.len(),
+        source: if data.from_compact {
+            "compact"
+        } else {
+            "cells"
+        },
+        incomplete: data.incomplete.clone(),
+        better: units::better(),
+        vocabularies: rows,
+        null_distribution,
+        permutation_baseline,
+        rules,
+        side_results,
+        regression,
+        amendments: Vec::new(),
+    }
+}
+
+/// `runner ensemble report DIR`: writes ensemble.json, ensemble.md and plots/ensemble_* into
+/// `dir`. With `check`, writes nothing and errors unless the files there are what it would
+/// write, byte for byte (CI).
+pub fn write(dir: &Path, check: bool) -> Result<Written, ReportError> {
+    let data = EnsembleData::load(dir)?;
+    let doc = build(&data);
+    let mut json = serde_json::to_string_pretty(&doc).expect("ensemble report serialises");
+    json.push('\n');
+    let plot_dir = dir.join("plots");
+    let plot_files: Result<Vec<String>, ReportError> = if check {
+        Ok(Vec::new())
+    } else {
+        plots::write_all(&data, &doc, &plot_dir)
+    };
+    let (plot_files, plots_skipped) = match plot_files {
+        Ok(files) => (files, None),
+        Err(e) => (Vec::new(), Some(e.to_string())),
+    };
+    let md = markdown::ensemble(&data, &doc, plots_skipped.as_deref());
+    let outputs = [("ensemble.json", json), ("ensemble.md", md)];
+    if check {
+        for (name, text) in &outputs {
+            let path = dir.join(name);
+            let old = std::fs::read(&path).map_err(|e| read_error(&path, e))?;
+            if old != text.as_bytes() {
+                return Err(read_error(
+                    &path,
+                    "differs from what the committed cells give; rebuild it with \
+                     `runner ensemble report DIR` and look at the diff",
+                ));
+            }
+        }
+        return Ok(Written {
+            files: outputs.iter().map(|(n, _)| (*n).to_owned()).collect(),
+            plots_skipped: None,
+        });
+    }
+    for (name, text) in &outputs {
+        write_file(dir, name, text.as_bytes())?;
+    }
+    let mut files: Vec<String> = outputs.iter().map(|(n, _)| (*n).to_owned()).collect();
+    files.extend(plot_files.into_iter().map(|p| format!("plots/{p}")));
+    Ok(Written {
+        files,
+        plots_skipped,
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,832 @@
+//! The ensemble report's plots (docs/ensemble.md §4), each as SVG and PNG, drawn with the
+//! machinery of [`crate::report::plots`] (its font, palette and `write_plot`): the null
+//! distribution of Table 2 agreement against the permutation baseline, BDI against LP and Flx
+//! against BDI per head, and the design rules as a forest plot. Every plot is a function of
+//! ensemble.json alone, so the same document gives the same bytes.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::null::{Histogram, NullDistribution, PermutationBaseline, REPRODUCES};
+use super::rules::RuleResult;
+use super::units::VocabularyRow;
+use super::{EnsembleData, EnsembleDocument};
+use crate::report::ReportError;
+use crate::report::plots::{FONT, Plot, colour, font, write_plot};
+use crate::report::table2::head_letter;
+use crate::robot::Head;
+
+macro_rules! t {
+    ($e:expr) => {
+        $e.map_err(|e| e.to_string())?
+    };
+}
+
+/// A pixel position.
+type BackendCoord = (i32, i32);
+
+const GREY: RGBColor = RGBColor(128, 128, 128);
+const LIGHT: RGBColor = RGBColor(244, 244, 244);
+
+/// Writes the ensemble plots into `dir`; returns the file names written (relative to `dir`).
+/// Without a font it writes nothing and errors (the report then says the plots were skipped).
+pub fn write_all(
+    _data: &EnsembleData,
+    doc: &EnsembleDocument,
+    dir: &Path,
+) -> Result<Vec<String>, ReportError> {
+    write_parts(
+        &Parts {
+            rows: &doc.vocabularies,
+            null: &doc.null_distribution,
+            baseline: &doc.permutation_baseline,
+            rules: &doc.rules,
+        },
+        dir,
+    )
+}
+
+/// What the plots read of the document.
+struct Parts<'a> {
+    rows: &'a [VocabularyRow],
+    null: &'a NullDistribution,
+    baseline: &'a PermutationBaseline,
+    rules: &'a [RuleResult],
+}
+
+fn write_parts(parts: &Parts, dir: &Path) -> Result<Vec<String>, ReportError> {
+    font().map_err(|m| ReportError::Plot {
+        path: dir.to_owned(),
+        message: m,
+    })?;
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::Write {
+        path: dir.to_owned(),
+        source: e,
+    })?;
+    let mut written = Vec::new();
+    let null = NullRho {
+        null: parts.null,
+        baseline: parts.baseline,
+    };
+    write_plot(dir, &null, &mut written)?;
+    write_plot(dir, &Scatter::bdi_lp(parts.rows), &mut written)?;
+    write_plot(dir, &Scatter::flx_bdi(parts.rows), &mut written)?;
+    write_plot(dir, &Forest { rules: parts.rules }, &mut written)?;
+    Ok(written)
+}
+
+/// A histogram's counts as shares of its total; `None` when it is empty.
+fn shares(h: &Histogram) -> Option<Vec<f64>> {
+    let total: u64 = h.counts.iter().sum();
+    (total > 0).then(|| h.counts.iter().map(|&c| c as f64 / total as f64).collect())
+}
+
+/// `[lo, hi)` of bin `i`.
+fn bin(h: &Histogram, i: usize) -> (f64, f64) {
+    (h.lo + h.width * i as f64, h.lo + h.width * (i + 1) as f64)
+}
+
+/// A padded axis range over the finite values (with 0 in it when `zero`); (0, 1) without any.
+fn span(values: impl IntoIterator<Item = f64>, zero: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    if zero {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    if hi - lo < 1e-9 {
+        lo -= 0.5;
+        hi += 0.5;
+    }
+    let pad = (hi - lo) * 0.06;
+    (lo - pad, hi + pad)
+}
+
+fn legend_line(c: RGBColor) -> impl Fn(BackendCoord) -> PathElement<BackendCoord> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+}
+
+fn legend_dot(c: RGBColor) -> impl Fn(BackendCoord) -> Circle<BackendCoord, i32> {
+    move |(x, y)| Circle::new((x + 9, y), 5, c.filled())
+}
+
+/// Mean ρ over the consistent six-sets, as shares, against the permutation baseline.
+struct NullRho<'a> {
+    null: &'a NullDistribution,
+    baseline: &'a PermutationBaseline,
+}
+
+impl Plot for NullRho<'_> {
+    fn name(&self) -> String {
+        "ensemble_null_rho".into()
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        t!(root.fill(&WHITE));
+        let (n, p) = (self.null, self.baseline);
+        let null = shares(&n.histogram);
+        let perm = shares(&p.histogram);
+        let top = null
+            .iter()
+            .chain(&perm)
+            .flatten()
+            .fold(0.0, |a: f64, b| a.max(*b));
+        // Headroom: the legend sits above the bars.
+        let top = if top > 0.0 { top * 1.6 } else { 0.1 };
+        let caption = if n.consistent_sets == 0 {
+            "Table 2 agreement: no consistent six-set; the permutation baseline alone".to_owned()
+        } else if null.is_none() {
+            format!(
+                "Table 2 agreement: no ρ defined in any of the {} consistent six-sets; \
+                 the permutation baseline alone",
+                n.consistent_sets
+            )
+        } else {
+            format!(
+                "Table 2 agreement: mean ρ over {} consistent six-sets ({}) against random ranks",
+                n.sets.saturating_sub(n.undefined),
+                n.method
+            )
+        };
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption(caption, (FONT, 17))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-1.0..1.0, 0.0..top));
+        t!(chart
+            .configure_mesh()
+            .x_desc("mean Spearman ρ with the paper over Table 2's nine emergent columns")
+            .y_desc("share of sets (bins of 0.05)")
+            .label_style((FONT, 13))
+            .draw());
+        if let Some(null) = &null {
+            let c = colour(0).mix(0.45);
+            let bars = null
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| **s > 0.0)
+                .map(|(i, s)| {
+                    let (x0, x1) = bin(&n.histogram, i);
+                    Rectangle::new([(x0, 0.0), (x1, *s)], c.filled())
+                });
+            t!(chart.draw_series(bars))
+                .label(format!(
+                    "consistent six-sets playing V1–V6 ({}, {})",
+                    n.sets.saturating_sub(n.undefined),
+                    n.method
+                ))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.filled()));
+        }
+        if let Some(perm) = &perm {
+            let h = &p.histogram;
+            let mut outline = vec![(bin(h, 0).0, 0.0)];
+            for (i, s) in perm.iter().enumerate() {
+                let (x0, x1) = bin(h, i);
+                outline.push((x0, *s));
+                outline.push((x1, *s));
+            }
+            outline.push((bin(h, perm.len() - 1).1, 0.0));
+            t!(chart.draw_series(LineSeries::new(outline, BLACK.stroke_width(2))))
+                .label(format!(
+                    "permutation baseline: random ranks ({} draws)",
+                    p.draws
+                ))
+                .legend(legend_line(BLACK));
+        }
+        let vertical = |x: f64| vec![(x, 0.0), (x, top)];
+        t!(chart.draw_series(DashedLineSeries::new(
+            vertical(REPRODUCES),
+            6,
+            4,
+            GREY.stroke_width(2)
+        )))
+        .label(format!(
+            "{REPRODUCES}: \"reproduces Table 2\" (pre-registered)"
+        ))
+        .legend(legend_line(GREY));
+        if let Some(best) = n.mean_rho.max.filter(|m| m.is_finite()) {
+            let c = colour(2);
+            let names = if n.best_set.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", n.best_set.join(", "))
+            };
+            t!(chart.draw_series(LineSeries::new(vertical(best), c.stroke_width(2))))
+                .label(format!("best set, mean ρ = {best:.3}{names}"))
+                .legend(legend_line(c));
+        }
+        if let Some(ours) = n.ours_mean_rho.filter(|m| m.is_finite()) {
+            let c = colour(5);
+            t!(chart.draw_series(LineSeries::new(vertical(ours), c.stroke_width(2))))
+                .label(format!("our V1–V6, mean ρ = {ours:.3}"))
+                .legend(legend_line(c));
+        }
+        t!(chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw());
+        Ok(())
+    }
+}
+
+/// A value of a row: `values[column_head]`, finite.
+fn value(row: &VocabularyRow, column: &str, head: Head) -> Option<f64> {
+    let key = format!("{column}_{}", head_letter(head));
+    row.values
+        .get(&key)
+        .copied()
+        .flatten()
+        .filter(|v| v.is_finite())
+}
+
+type Axis = fn(&VocabularyRow, Head) -> Option<f64>;
+
+/// One panel per head: every vocabulary as a point, V1–V6 in their own colour and labelled.
+struct Scatter<'a> {
+    name: &'static str,
+    caption: &'static str,
+    x_desc: &'static str,
+    y_desc: &'static str,
+    x: Axis,
+    y: Axis,
+    rows: &'a [VocabularyRow],
+}
+
+impl<'a> Scatter<'a> {
+    fn bdi_lp(rows: &'a [VocabularyRow]) -> Scatter<'a> {
+        Scatter {
+            name: "ensemble_bdi_lp",
+            caption: "BDI against learning progress per head (flat ground)",
+            x_desc: "BDI",
+            y_desc: "LP: mean episodes to full success (lower is better)",
+            x: |r, h| value(r, "BDI", h),
+            y: |r, h| value(r, "LP", h),
+            rows,
+        }
+    }
+
+    fn flx_bdi(rows: &'a [VocabularyRow]) -> Scatter<'a> {
+        Scatter {
+            name: "ensemble_flx_bdi",
+            caption: "Flx against BDI per head (flat ground)",
+            x_desc: "Flx of the vocabulary",
+            y_desc: "BDI",
+            x: |r, _| Some(r.flx).filter(|v| v.is_finite()),
+            y: |r, h| value(r, "BDI", h),
+            rows,
+        }
+    }
+}
+
+impl Plot for Scatter<'_> {
+    fn name(&self) -> String {
+        self.name.into()
+    }
+    fn size(&self) -> (u32, u32) {
+        (1350, 500)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        t!(root.fill(&WHITE));
+        let area = t!(root.titled(self.caption, (FONT, 17)));
+        let (strip, body) = area.split_vertically(34);
+        let (sampled_colour, paper_colour) = (colour(0).mix(0.55), colour(5));
+        let sampled = self.rows.iter().filter(|r| r.sampled).count();
+        legend_strip(
+            &strip,
+            &[
+                (
+                    format!("sampled vocabularies ({sampled})"),
+                    sampled_colour.filled(),
+                    3,
+                ),
+                (
+                    "V1–V6 (the paper's vocabularies)".to_owned(),
+                    paper_colour.filled(),
+                    5,
+                ),
+            ],
+        )?;
+        for (panel, head) in body.split_evenly((1, 3)).iter().zip(Head::ALL) {
+            let points: Vec<(f64, f64, &VocabularyRow)> = self
+                .rows
+                .iter()
+                .filter_map(|r| Some(((self.x)(r, head)?, (self.y)(r, head)?, r)))
+                .collect();
+            let (x0, x1) = span(points.iter().map(|p| p.0), true);
+            let (y0, y1) = span(points.iter().map(|p| p.1), true);
+            let mut chart = t!(ChartBuilder::on(panel)
+                .caption(format!("{head} head ({})", head_letter(head)), (FONT, 15))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(55)
+                .build_cartesian_2d(x0..x1, y0..y1));
+            t!(chart
+                .configure_mesh()
+                .x_desc(self.x_desc)
+                .y_desc(self.y_desc)
+                .label_style((FONT, 12))
+                .draw());
+            if points.is_empty() {
+                t!(chart.draw_series(std::iter::once(Text::new(
+                    "no vocabulary with values for this head",
+                    ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
+                    (FONT, 13)
+                        .into_font()
+                        .color(&GREY)
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
+                ))));
+            }
+            t!(
+                chart.draw_series(points.iter().filter(|p| p.2.sampled).map(|p| Circle::new(
+                    (p.0, p.1),
+                    3,
+                    sampled_colour.filled()
+                )))
+            );
+            // V1–V6 over the sampled points.
+            t!(
+                chart.draw_series(points.iter().filter(|p| !p.2.sampled).map(|p| {
+                    EmptyElement::at((p.0, p.1))
+                        + Circle::new((0, 0), 5, paper_colour.filled())
+                        + Text::new(
+                            p.2.name.clone(),
+                            (7, -7),
+                            (FONT, 12)
+                                .into_font()
+                                .color(&paper_colour)
+                                .pos(Pos::new(HPos::Left, VPos::Bottom)),
+                        )
+                }))
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A legend in a strip of its own, centred, so that it hides no point: (label, marker style,
+/// marker radius) left to right.
+fn legend_strip<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    items: &[(String, ShapeStyle, i32)],
+) -> Result<(), String> {
+    const MARKER: i32 = 16;
+    const GAP: i32 = 36;
+    let style = (FONT, 13)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let mut widths = Vec::with_capacity(items.len());
+    for (label, _, _) in items {
+        widths.push(t!(strip.estimate_text_size(label, &style)).0 as i32);
+    }
+    let total =
+        widths.iter().map(|w| MARKER + w).sum::<i32>() + GAP * (items.len() as i32 - 1).max(0);
+    let (w, h) = strip.dim_in_pixel();
+    let (mut x, y) = ((w as i32 - total).max(0) / 2, h as i32 / 2);
+    for ((label, marker, r), tw) in items.iter().zip(widths) {
+        t!(strip.draw(&Circle::new((x + 5, y), *r, *marker)));
+        t!(strip.draw(&Text::new(label.clone(), (x + MARKER, y), style.clone())));
+        x += MARKER + tw + GAP;
+    }
+    Ok(())
+}
+
+/// The verdicts, in legend order, with their colours; any other verdict is drawn as the last.
+const VERDICTS: [(&str, RGBColor); 3] = [
+    ("supported", RGBColor(0, 158, 115)),
+    ("contradicted", RGBColor(213, 94, 0)),
+    ("inconclusive", GREY),
+];
+
+fn verdict_index(verdict: &str) -> usize {
+    VERDICTS
+        .iter()
+        .position(|(v, _)| *v == verdict)
+        .unwrap_or(VERDICTS.len() - 1)
+}
+
+/// An oriented interval, lo ≤ hi.
+type Interval = (f64, f64);
+
+/// A rule's estimate and interval oriented and in units of its minimum effect:
+/// direction · (x − θ0) / min_effect; `None` where undefined.
+fn oriented(rule: &RuleResult) -> (Option<f64>, Option<Interval>) {
+    if !(rule.min_effect.is_finite() && rule.min_effect > 0.0) {
+        return (None, None);
+    }
+    let f = |x: f64| f64::from(rule.direction) * (x - rule.theta0) / rule.min_effect;
+    let estimate = rule.estimate.map(f).filter(|e| e.is_finite());
+    let interval = rule
+        .interval
+        .map(|[lo, hi]| {
+            let (a, b) = (f(lo), f(hi));
+            (a.min(b), a.max(b))
+        })
+        .filter(|(a, b)| a.is_finite() && b.is_finite());
+    (estimate, interval)
+}
+
+/// One row per design rule: the oriented effect in units of the minimum effect.
+struct Forest<'a> {
+    rules: &'a [RuleResult],
+}
+
+/// Rows above the rules kept free for the legend.
+const LEGEND_ROWS: f64 = 3.5;
+const ROW_PX: u32 = 30;
+
+impl Plot for Forest<'_> {
+    fn name(&self) -> String {
+        "ensemble_rules_forest".into()
+    }
+    fn size(&self) -> (u32, u32) {
+        let rows = self.rules.len().max(1) as u32;
+        (
+            1000,
+            120 + ROW_PX * rows + (LEGEND_ROWS * ROW_PX as f64) as u32,
+        )
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        t!(root.fill(&WHITE));
+        let effects: Vec<_> = self.rules.iter().map(oriented).collect();
+        let n = self.rules.len() as f64;
+        let (x0, x1) = span(
+            effects
+                .iter()
+                .flat_map(|(e, i)| {
+                    e.iter()
+                        .copied()
+                        .chain(i.iter().flat_map(|(a, b)| [*a, *b]))
+                })
+                .chain([-0.5, 1.5]),
+            true,
+        );
+        let y_top = n.max(1.0) + LEGEND_ROWS;
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption(
+                "The paper's design rules: oriented effect in units of the minimum effect \
+                 (bootstrap interval)",
+                (FONT, 16),
+            )
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(230)
+            .build_cartesian_2d(x0..x1, 0.0..y_top));
+        t!(chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(0)
+            .x_desc("direction · (estimate − θ0) / minimum effect   (> 0: the paper's way; ≥ 1: large enough)")
+            .label_style((FONT, 13))
+            .draw());
+        // Row i (in the document's order, top to bottom) is centred at y = n − i − 0.5.
+        let y_of = |i: usize| n - i as f64 - 0.5;
+        t!(
+            chart.draw_series((0..self.rules.len()).filter(|i| i % 2 == 0).map(|i| {
+                let y = y_of(i);
+                Rectangle::new([(x0, y - 0.5), (x1, y + 0.5)], LIGHT.filled())
+            }))
+        );
+        t!(chart.draw_series(LineSeries::new(
+            vec![(0.0, 0.0), (0.0, n)],
+            BLACK.stroke_width(1)
+        )));
+        t!(chart.draw_series(DashedLineSeries::new(
+            vec![(1.0, 0.0), (1.0, n)],
+            6,
+            4,
+            GREY.stroke_width(2)
+        )))
+        .label("1: the minimum effect a design rule needs")
+        .legend(legend_line(GREY));
+        let label_font = |h: HPos, c: &RGBColor| {
+            (FONT, 13)
+                .into_font()
+                .color(c)
+                .pos(Pos::new(h, VPos::Center))
+        };
+        t!(
+            chart.draw_series(self.rules.iter().enumerate().map(|(i, r)| {
+                EmptyElement::at((x0, y_of(i)))
+                    + Text::new(r.id, (-8, 0), label_font(HPos::Right, &BLACK))
+            }))
+        );
+        t!(chart.draw_series(
+            effects
+                .iter()
+                .enumerate()
+                .filter(|(_, (e, _))| e.is_none())
+                .map(|(i, _)| {
+                    EmptyElement::at((x0, y_of(i)))
+                        + Text::new("no estimate", (8, 0), label_font(HPos::Left, &GREY))
+                })
+        ));
+        for (v, (verdict, c)) in VERDICTS.iter().enumerate() {
+            let c = *c;
+            let of_verdict = |i: &usize| verdict_index(self.rules[*i].verdict) == v;
+            let count = (0..self.rules.len()).filter(of_verdict).count();
+            let mine: Vec<(usize, f64, Option<Interval>)> = effects
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| of_verdict(i))
+                .filter_map(|(i, (e, iv))| Some((i, (*e)?, *iv)))
+                .collect();
+            t!(chart.draw_series(mine.iter().filter_map(|(i, _, iv)| {
+                let (lo, hi) = (*iv)?;
+                let y = y_of(*i);
+                Some(PathElement::new(vec![(lo, y), (hi, y)], c.stroke_width(2)))
+            })));
+            t!(chart.draw_series(mine.iter().map(|(i, e, _)| Circle::new(
+                (*e, y_of(*i)),
+                5,
+                c.filled()
+            ))))
+            .label(format!("{verdict} ({count})"))
+            .legend(legend_dot(c));
+        }
+        if self.rules.is_empty() {
+            t!(chart.draw_series(std::iter::once(Text::new(
+                "no rules",
+                ((x0 + x1) / 2.0, 0.5),
+                label_font(HPos::Center, &GREY),
+            ))));
+        }
+        t!(chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw());
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use super::*;
+    use crate::report::ensemble::null::{Summary, null_distribution_of, permutation_baseline};
+    use crate::report::ensemble::units::StabilityClass;
+
+    const FILES: [&str; 8] = [
+        "ensemble_null_rho.svg",
+        "ensemble_null_rho.png",
+        "ensemble_bdi_lp.svg",
+        "ensemble_bdi_lp.png",
+        "ensemble_flx_bdi.svg",
+        "ensemble_flx_bdi.png",
+        "ensemble_rules_forest.svg",
+        "ensemble_rules_forest.png",
+    ];
+
+    fn class() -> StabilityClass {
+        StabilityClass {
+            sequences: 0,
+            step_flx: None,
+            dont_care_step_share: None,
+        }
+    }
+
+    fn row(name: &str, flx: f64, bdi: [f64; 3], lp: [f64; 3]) -> VocabularyRow {
+        let mut values = BTreeMap::new();
+        for (i, l) in ["O", "V", "R"].iter().enumerate() {
+            values.insert(format!("LP_{l}"), Some(lp[i]));
+            values.insert(format!("BDI_{l}"), Some(bdi[i]));
+            values.insert(format!("Rob_{l}"), None);
+        }
+        VocabularyRow {
+            name: name.to_owned(),
+            sampled: name.starts_with('E'),
+            size: 6,
+            co: 0.5,
+            co_exact: "1/2".into(),
+            flx,
+            flx_exact: String::new(),
+            stratum: None,
+            values,
+            heads: BTreeMap::new(),
+            position_stable: class(),
+            form_stable: class(),
+            form_and_position_stable: class(),
+        }
+    }
+
+    fn rule(
+        id: &'static str,
+        estimate: Option<f64>,
+        interval: Option<[f64; 2]>,
+        verdict: &'static str,
+        direction: i8,
+    ) -> RuleResult {
+        RuleResult {
+            id,
+            claim: "",
+            statistic: "",
+            estimate,
+            interval,
+            verdict,
+            qualifier: None,
+            direction,
+            theta0: 0.0,
+            min_effect: 0.2,
+            per_head: BTreeMap::new(),
+            dropped: 0,
+            precondition: String::new(),
+            precondition_met: true,
+            bonferroni_interval: interval,
+            bonferroni_verdict: verdict,
+        }
+    }
+
+    fn null() -> NullDistribution {
+        let mut counts = vec![0; 40];
+        counts[22] = 3;
+        counts[25] = 5;
+        counts[31] = 2;
+        let summary = Summary {
+            median: Some(0.27),
+            p05: Some(0.1),
+            p95: Some(0.55),
+            max: Some(0.58),
+        };
+        NullDistribution {
+            consistent_sets: 10,
+            sets: 10,
+            method: "enumerated",
+            undefined: 0,
+            mean_rho: summary.clone(),
+            share_mean_rho_ge_0_5: Some(0.2),
+            best_set: ["E0003", "E0001", "E0007", "E0002", "E0005", "E0004"]
+                .map(String::from)
+                .to_vec(),
+            equal_ranks: summary,
+            column_rho_median: BTreeMap::new(),
+            histogram: Histogram {
+                lo: -1.0,
+                width: 0.05,
+                counts,
+            },
+            ours_mean_rho: Some(0.31),
+            ours_equal_ranks: Some(20),
+            ours_percentile: Some(0.6),
+            verdict: "lucky",
+            one_in: Some(5.0),
+        }
+    }
+
+    fn rows() -> Vec<VocabularyRow> {
+        let mut rows: Vec<VocabularyRow> = (1..=8)
+            .map(|i| {
+                let x = i as f64;
+                row(
+                    &format!("E{i:04}"),
+                    0.05 * x,
+                    [x, 2.0 * x, 0.5 * x],
+                    [300.0 - 20.0 * x, 250.0, 301.0],
+                )
+            })
+            .collect();
+        rows.push(row("V1", 0.0, [3.0, 4.0, 5.0], [120.0, 80.0, 60.0]));
+        rows.push(row("V6", 0.25, [9.0, 1.0, 0.0], [40.0, 301.0, 10.0]));
+        rows
+    }
+
+    fn rules() -> Vec<RuleResult> {
+        vec![
+            rule(
+                "flx_raises_bdi",
+                Some(0.4),
+                Some([0.25, 0.55]),
+                "supported",
+                1,
+            ),
+            rule(
+                "flx_bdi_rank",
+                Some(0.1),
+                Some([-0.2, 0.3]),
+                "inconclusive",
+                1,
+            ),
+            RuleResult {
+                min_effect: 10.0,
+                ..rule(
+                    "fewer_episodes",
+                    Some(12.0),
+                    Some([5.0, 20.0]),
+                    "contradicted",
+                    -1,
+                )
+            },
+            rule("no_estimate", None, None, "inconclusive", 1),
+        ]
+    }
+
+    /// Writes the plots into a fresh folder; `None` (with a message) without a font.
+    fn write(parts: &Parts) -> Option<(tempfile::TempDir, Vec<String>)> {
+        if let Err(e) = font() {
+            eprintln!("skipped: {e}");
+            return None;
+        }
+        let dir = tempfile::tempdir().expect("a temporary folder");
+        let files = write_parts(parts, &dir.path().join("plots")).expect("plots are written");
+        Some((dir, files))
+    }
+
+    fn read(dir: &tempfile::TempDir, name: &str) -> Vec<u8> {
+        std::fs::read(dir.path().join("plots").join(name)).expect("the file is there")
+    }
+
+    #[test]
+    fn writes_the_eight_files_deterministically() {
+        let (rows, null, baseline, rules) = (rows(), null(), permutation_baseline(500), rules());
+        let parts = Parts {
+            rows: &rows,
+            null: &null,
+            baseline: &baseline,
+            rules: &rules,
+        };
+        let Some((a, files)) = write(&parts) else {
+            return;
+        };
+        assert_eq!(files, FILES);
+        for f in FILES {
+            assert!(!read(&a, f).is_empty(), "{f} is empty");
+        }
+        let (b, _) = write(&parts).expect("a font, as before");
+        for f in FILES.iter().filter(|f| f.ends_with(".svg")) {
+            assert_eq!(read(&a, f), read(&b, f), "{f} differs between two runs");
+        }
+        let text = |f| String::from_utf8(read(&a, f)).expect("SVG is text");
+        let null_svg = text("ensemble_null_rho.svg");
+        assert!(null_svg.contains("best set, mean ρ = 0.580: E0003, E0001"));
+        assert!(null_svg.contains("our V1–V6, mean ρ = 0.310"));
+        let scatter = text("ensemble_bdi_lp.svg");
+        assert!(scatter.contains("\nV6\n") && scatter.contains("lower is better"));
+        assert!(
+            !scatter.contains("\nE0001\n"),
+            "sampled points are not labelled"
+        );
+        let forest = text("ensemble_rules_forest.svg");
+        for id in [
+            "flx_raises_bdi",
+            "no_estimate",
+            "no estimate",
+            "contradicted (1)",
+        ] {
+            assert!(forest.contains(id), "forest lacks {id}");
+        }
+    }
+
+    #[test]
+    fn empty_inputs_still_draw() {
+        let null = null_distribution_of(&[], None);
+        let baseline = permutation_baseline(200);
+        let parts = Parts {
+            rows: &[],
+            null: &null,
+            baseline: &baseline,
+            rules: &[],
+        };
+        let Some((dir, files)) = write(&parts) else {
+            return;
+        };
+        assert_eq!(files, FILES);
+        let svg = String::from_utf8(read(&dir, "ensemble_null_rho.svg")).expect("text");
+        assert!(svg.contains("no consistent six-set"));
+        assert!(svg.contains("permutation baseline"));
+    }
+
+    #[test]
+    fn effects_are_oriented_in_units_of_the_minimum_effect() {
+        let mut r = rule("r", Some(0.3), Some([0.2, 0.45]), "supported", -1);
+        r.theta0 = 0.5;
+        r.min_effect = 0.1;
+        let (e, iv) = oriented(&r);
+        let (lo, hi) = iv.expect("an interval");
+        assert!((e.expect("an estimate") - 2.0).abs() < 1e-9);
+        assert!((lo - 0.5).abs() < 1e-9 && (hi - 3.0).abs() < 1e-9);
+        r.min_effect = 0.0;
+        assert_eq!(oriented(&r), (None, None));
+        assert_eq!(
+            oriented(&rule("n", None, None, "inconclusive", 1)),
+            (None, None)
+        );
+        assert_eq!(span(std::iter::empty(), true), (0.0, 1.0));
+        assert_eq!(shares(&null_distribution_of(&[], None).histogram), None);
+    }
+}
