@@ -843,8 +843,11 @@ fn precondition(id: &str, units: &[&Unit], positions_ok: bool) -> (String, bool)
             )
         }
         "co_helps_learning" | "co_helps_robustness" => {
+            // For robustness, the vocabularies with a Rob value for every head.
+            let with_rob =
+                |i: &Item| id == "co_helps_learning" || (0..3).all(|h| i.rob(h).is_some());
             let per: Vec<usize> = (0..5)
-                .map(|s| count(&|i| i.unit.stratum == Some(s)))
+                .map(|s| count(&|i| i.unit.stratum == Some(s) && with_rob(i)))
                 .collect();
             (
                 format!("vocabularies per stratum F0-F4: {per:?} (>= 10 each)"),
