@@ -18,10 +18,11 @@ use serde::{Deserialize, Serialize};
 
 use super::CellId;
 use super::paper::PaperCellResult;
+use super::store::RecordedAxes;
 use super::store::{
     CellRecord, ExperimentRecord, Status, Store, StoreError, atomic_write, parse_record, sync_dir,
 };
-use crate::robot::{Ground, Head, Posture};
+use crate::robot::Posture;
 use crate::robustness::Tally;
 
 /// Version of the compact line layout.
@@ -315,39 +316,16 @@ impl Compaction {
 
 /// The experiment record of a results folder and its grid's cells, in grid order.
 pub fn folder_grid(dir: &Path) -> Result<(ExperimentRecord, Vec<String>, Vec<CellId>), String> {
+    let record =
+        ExperimentRecord::read(dir).map_err(|(path, why)| format!("{}: {why}", path.display()))?;
     let meta = dir.join("experiment.json");
-    let bytes = std::fs::read(&meta).map_err(|e| {
-        format!(
-            "{}: {e}; is this a results folder (runner <experiment.yaml> --out DIR)?",
-            meta.display()
-        )
-    })?;
-    let record: ExperimentRecord = serde_json::from_slice(&bytes)
-        .map_err(|e| format!("{}: not an experiment record: {e}", meta.display()))?;
-    let grid = &record.config["grid"];
-    let names = |key: &str| -> Result<Vec<String>, String> {
-        grid[key]
-            .as_array()
-            .ok_or_else(|| format!("{}: config.grid.{key} is not a list", meta.display()))?
-            .iter()
-            .map(|v| {
-                v.as_str().map(str::to_owned).ok_or_else(|| {
-                    format!("{}: config.grid.{key} holds a non-string", meta.display())
-                })
-            })
-            .collect()
-    };
-    let vocabularies = names("vocabularies")?;
-    let heads = names("heads")?
-        .iter()
-        .map(|h| h.parse::<Head>())
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| format!("{}: config.grid.heads: {e}", meta.display()))?;
-    let grounds = names("grounds")?
-        .iter()
-        .map(|g| g.parse::<Ground>())
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| format!("{}: config.grid.grounds: {e}", meta.display()))?;
+    let RecordedAxes {
+        vocabularies,
+        heads,
+        grounds,
+    } = record
+        .grid_axes()
+        .map_err(|e| format!("{}: {e}", meta.display()))?;
     let mut cells = Vec::with_capacity(vocabularies.len() * heads.len() * grounds.len());
     for v in &vocabularies {
         for &h in &heads {

@@ -4,7 +4,8 @@
 //! cells need their flat cell): it becomes ready once the prerequisite's record is stored, and
 //! receives that record as read back from disk. Ready cells go out costliest critical path first
 //! (own estimate plus the costliest chain waiting on it), ties in grid order, to a rayon pool of
-//! `jobs` workers. Since a cell's inputs never depend on what ran when, results are identical
+//! `jobs` workers; with [`RunOptions::blocks`] (`--in-blocks N`), cells of earlier blocks of N
+//! vocabularies first. Since a cell's inputs never depend on what ran when, results are identical
 //! for any worker count and completion order.
 
 use std::cmp::Ordering as CmpOrdering;

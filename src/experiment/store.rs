@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use super::CellId;
 use super::compact::{self, CompactCell};
 use super::shard::Shard;
+use crate::robot::{Ground, Head};
 
 /// Version of the cell record layout.
 pub const FORMAT: u32 = 1;
@@ -246,6 +247,59 @@ pub struct ExperimentRecord {
     pub mujoco: String,
     pub computer: String,
     pub config: serde_json::Value,
+}
+
+impl ExperimentRecord {
+    /// Reads `<dir>/experiment.json`; the error names the file (and what to check).
+    pub fn read(dir: &Path) -> Result<ExperimentRecord, (PathBuf, String)> {
+        let meta = dir.join("experiment.json");
+        let bytes = std::fs::read(&meta).map_err(|e| {
+            let why =
+                format!("{e}; is this a results folder (runner <experiment.yaml> --out DIR)?");
+            (meta.clone(), why)
+        })?;
+        serde_json::from_slice(&bytes).map_err(|e| (meta, format!("not an experiment record: {e}")))
+    }
+
+    /// The grid's axes as recorded, each in file order.
+    pub fn grid_axes(&self) -> Result<RecordedAxes, String> {
+        let grid = &self.config["grid"];
+        let names = |key: &str| -> Result<Vec<String>, String> {
+            grid[key]
+                .as_array()
+                .ok_or_else(|| format!("config.grid.{key} is not a list"))?
+                .iter()
+                .map(|v| {
+                    v.as_str()
+                        .map(str::to_owned)
+                        .ok_or_else(|| format!("config.grid.{key} holds a non-string"))
+                })
+                .collect()
+        };
+        let heads = names("heads")?
+            .iter()
+            .map(|h| h.parse::<Head>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("config.grid.heads: {e}"))?;
+        let grounds = names("grounds")?
+            .iter()
+            .map(|g| g.parse::<Ground>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("config.grid.grounds: {e}"))?;
+        Ok(RecordedAxes {
+            vocabularies: names("vocabularies")?,
+            heads,
+            grounds,
+        })
+    }
+}
+
+/// A results folder's grid axes as `experiment.json` records them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedAxes {
+    pub vocabularies: Vec<String>,
+    pub heads: Vec<Head>,
+    pub grounds: Vec<Ground>,
 }
 
 /// An opened results folder, locked for this process.

@@ -23,7 +23,7 @@ use serde::Serialize;
 use super::{ReportError, Written, read_error, write_file};
 use crate::experiment::CellId;
 use crate::experiment::compact::{self, CompactCell};
-use crate::experiment::store::{CellRecord, ExperimentRecord, Store};
+use crate::experiment::store::{CellRecord, ExperimentRecord, RecordedAxes, Store};
 use crate::primitives::Vocabularies;
 use crate::robot::{Ground, Head};
 
@@ -55,36 +55,13 @@ impl EnsembleData {
     /// Reads `experiment.json` and every vocabulary's cells (compact file, else full records).
     pub fn load(dir: &Path) -> Result<EnsembleData, ReportError> {
         let meta = dir.join("experiment.json");
-        let bytes = std::fs::read(&meta).map_err(|e| {
-            read_error(
-                &meta,
-                format!("{e}; is this a results folder (runner <experiment.yaml> --out DIR)?"),
-            )
-        })?;
-        let experiment: ExperimentRecord =
-            serde_json::from_slice(&bytes).map_err(|e| read_error(&meta, e))?;
-        let grid = &experiment.config["grid"];
-        let names = |key: &str| -> Result<Vec<String>, ReportError> {
-            grid[key]
-                .as_array()
-                .ok_or_else(|| read_error(&meta, format!("config.grid.{key} is not a list")))?
-                .iter()
-                .map(|v| {
-                    v.as_str().map(str::to_owned).ok_or_else(|| {
-                        read_error(&meta, format!("config.grid.{key} holds a non-string"))
-                    })
-                })
-                .collect()
-        };
-        let vocabulary_names = names("vocabularies")?;
-        let heads = names("heads")?
-            .iter()
-            .map(|h| h.parse::<Head>().map_err(|e| read_error(&meta, e)))
-            .collect::<Result<Vec<_>, _>>()?;
-        let grounds = names("grounds")?
-            .iter()
-            .map(|g| g.parse::<Ground>().map_err(|e| read_error(&meta, e)))
-            .collect::<Result<Vec<_>, _>>()?;
+        let experiment =
+            ExperimentRecord::read(dir).map_err(|(path, why)| read_error(&path, why))?;
+        let RecordedAxes {
+            vocabularies: vocabulary_names,
+            heads,
+            grounds,
+        } = experiment.grid_axes().map_err(|e| read_error(&meta, e))?;
         let document = &experiment.config["vocabularies"]["document"];
         let definitions = Vocabularies::from_yaml(&document.to_string())
             .map_err(|e| read_error(&meta, format!("config.vocabularies: {e}")))?;

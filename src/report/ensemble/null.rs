@@ -14,7 +14,7 @@ use super::units::Unit;
 use crate::primitives::grammar::uniform;
 use crate::primitives::indices::Ratio;
 use crate::report::stats::{quantile, ranks_by, spearman};
-use crate::report::table2::{BOOTSTRAP_SEED, COLUMNS, PAPER, head_letter};
+use crate::report::table2::{BOOTSTRAP_SEED, COLUMNS, PAPER};
 use crate::robot::Head;
 
 /// At most this many consistent sets are evaluated one by one; more are sampled.
@@ -456,9 +456,4 @@ pub fn permutation_baseline(draws: u64) -> PermutationBaseline {
             .then(|| means.iter().filter(|m| **m >= REPRODUCES).count() as f64 / n),
         histogram,
     }
-}
-
-/// Column names per head, for the markdown.
-pub fn column_of(kind: &str, head: Head) -> String {
-    format!("{kind}_{}", head_letter(head))
 }

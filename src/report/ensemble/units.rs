@@ -38,10 +38,15 @@ pub struct HeadData {
 }
 
 impl HeadData {
-    fn picked<'a>(&'a self, picks: Option<&'a [usize]>) -> impl Iterator<Item = &'a CompactRun> {
-        let all: Vec<usize> = (0..self.runs.len()).collect();
-        let picks: Vec<usize> = picks.map_or(all, <[usize]>::to_vec);
-        picks.into_iter().map(move |i| &self.runs[i])
+    /// The runs of the seeds picked (with repetition), or every run.
+    fn picked<'a>(
+        &'a self,
+        picks: Option<&'a [usize]>,
+    ) -> Box<dyn Iterator<Item = &'a CompactRun> + 'a> {
+        match picks {
+            Some(p) => Box::new(p.iter().map(|&i| &self.runs[i])),
+            None => Box::new(self.runs.iter()),
+        }
     }
 
     /// A seed's episodes to full success, `episodes + 1` when it never got there.
