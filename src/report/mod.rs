@@ -65,20 +65,32 @@ pub struct GridResults {
     pub not_ok: Vec<(String, String, String)>,
 }
 
+/// A results folder's `experiment.json`: the record, its grid axes and the vocabularies as the
+/// experiment used them.
+pub(crate) fn read_experiment(
+    dir: &Path,
+) -> Result<(ExperimentRecord, RecordedAxes, Vocabularies), ReportError> {
+    let meta = dir.join("experiment.json");
+    let experiment = ExperimentRecord::read(dir).map_err(|(path, why)| read_error(&path, why))?;
+    let axes = experiment.grid_axes().map_err(|e| read_error(&meta, e))?;
+    let document = &experiment.config["vocabularies"]["document"];
+    let definitions = Vocabularies::from_yaml(&document.to_string())
+        .map_err(|e| read_error(&meta, format!("config.vocabularies: {e}")))?;
+    Ok((experiment, axes, definitions))
+}
+
 impl GridResults {
     /// Reads `experiment.json` and every cell file of the grid it describes.
     pub fn load(dir: &Path) -> Result<GridResults, ReportError> {
-        let meta = dir.join("experiment.json");
-        let experiment =
-            ExperimentRecord::read(dir).map_err(|(path, why)| read_error(&path, why))?;
-        let RecordedAxes {
-            vocabularies,
-            heads,
-            grounds,
-        } = experiment.grid_axes().map_err(|e| read_error(&meta, e))?;
-        let document = &experiment.config["vocabularies"]["document"];
-        let definitions = Vocabularies::from_yaml(&document.to_string())
-            .map_err(|e| read_error(&meta, format!("config.vocabularies: {e}")))?;
+        let (
+            experiment,
+            RecordedAxes {
+                vocabularies,
+                heads,
+                grounds,
+            },
+            definitions,
+        ) = read_experiment(dir)?;
         let mut cells = BTreeMap::new();
         let mut not_ok = Vec::new();
         for v in &vocabularies {

@@ -105,11 +105,9 @@ pub(crate) fn write_plot(
 }
 
 /// Writes every plot into `dir`; returns the file names.
-pub fn write_all(
-    results: &GridResults,
-    doc: &ReportDocument,
-    dir: &Path,
-) -> Result<Vec<String>, ReportError> {
+/// Before writing plots into `dir`: a font (else the error the caller reports as "plots
+/// skipped") and the folder.
+pub(crate) fn prepare_dir(dir: &Path) -> Result<(), ReportError> {
     font().map_err(|m| ReportError::Plot {
         path: dir.to_owned(),
         message: m,
@@ -117,7 +115,15 @@ pub fn write_all(
     std::fs::create_dir_all(dir).map_err(|e| ReportError::Write {
         path: dir.to_owned(),
         source: e,
-    })?;
+    })
+}
+
+pub fn write_all(
+    results: &GridResults,
+    doc: &ReportDocument,
+    dir: &Path,
+) -> Result<Vec<String>, ReportError> {
+    prepare_dir(dir)?;
     let mut written = Vec::new();
     for &head in &results.heads {
         let curves = LearningCurves::new(results, head);

@@ -24,7 +24,6 @@ use super::{ReportError, Written, read_error, write_file};
 use crate::experiment::CellId;
 use crate::experiment::compact::{self, CompactCell};
 use crate::experiment::store::{CellRecord, ExperimentRecord, RecordedAxes, Store};
-use crate::primitives::Vocabularies;
 use crate::robot::{Ground, Head};
 
 pub use units::{HeadData, Unit, VocabularyRow};
@@ -55,16 +54,15 @@ impl EnsembleData {
     /// Reads `experiment.json` and every vocabulary's cells (compact file, else full records).
     pub fn load(dir: &Path) -> Result<EnsembleData, ReportError> {
         let meta = dir.join("experiment.json");
-        let experiment =
-            ExperimentRecord::read(dir).map_err(|(path, why)| read_error(&path, why))?;
-        let RecordedAxes {
-            vocabularies: vocabulary_names,
-            heads,
-            grounds,
-        } = experiment.grid_axes().map_err(|e| read_error(&meta, e))?;
-        let document = &experiment.config["vocabularies"]["document"];
-        let definitions = Vocabularies::from_yaml(&document.to_string())
-            .map_err(|e| read_error(&meta, format!("config.vocabularies: {e}")))?;
+        let (
+            experiment,
+            RecordedAxes {
+                vocabularies: vocabulary_names,
+                heads,
+                grounds,
+            },
+            definitions,
+        ) = super::read_experiment(dir)?;
         let hash = experiment.config_hash.clone();
         let compact_only = compact::compact_dir(dir).is_dir();
         let mut vocabularies = Vec::new();

@@ -15,7 +15,7 @@ use super::rules::RuleResult;
 use super::units::VocabularyRow;
 use super::{EnsembleData, EnsembleDocument};
 use crate::report::ReportError;
-use crate::report::plots::{FONT, Plot, colour, font, write_plot};
+use crate::report::plots::{FONT, Plot, colour, write_plot};
 use crate::report::table2::head_letter;
 use crate::robot::Head;
 
@@ -58,14 +58,7 @@ struct Parts<'a> {
 }
 
 fn write_parts(parts: &Parts, dir: &Path) -> Result<Vec<String>, ReportError> {
-    font().map_err(|m| ReportError::Plot {
-        path: dir.to_owned(),
-        message: m,
-    })?;
-    std::fs::create_dir_all(dir).map_err(|e| ReportError::Write {
-        path: dir.to_owned(),
-        source: e,
-    })?;
+    crate::report::plots::prepare_dir(dir)?;
     let mut written = Vec::new();
     let null = NullRho {
         null: parts.null,
@@ -738,7 +731,7 @@ mod tests {
 
     /// Writes the plots into a fresh folder; `None` (with a message) without a font.
     fn write(parts: &Parts) -> Option<(tempfile::TempDir, Vec<String>)> {
-        if let Err(e) = font() {
+        if let Err(e) = crate::report::plots::font() {
             eprintln!("skipped: {e}");
             return None;
         }

@@ -698,6 +698,20 @@ struct Derived {
     within_vertical: Option<f64>,
 }
 
+/// The mean over the drawn units of a derived value (units without one left out).
+fn mean_of(
+    s: &Sample,
+    derived: &HashMap<String, Derived>,
+    value: fn(&Derived) -> Option<f64>,
+) -> Option<f64> {
+    let v: Vec<f64> = s
+        .items
+        .iter()
+        .filter_map(|i| value(&derived[&i.unit.name]))
+        .collect();
+    mean(&v)
+}
+
 fn derive(units: &[&Unit]) -> HashMap<String, Derived> {
     units
         .iter()
@@ -778,12 +792,7 @@ fn register<'s>(
         Some(head_gap(s, is_f0)? - head_gap(s, is_high)?)
     });
     stats.add("fps_use_flx0_primitives", |s| {
-        let v: Vec<f64> = s
-            .items
-            .iter()
-            .filter_map(|i| derived[&i.unit.name].fps)
-            .collect();
-        mean(&v)
+        mean_of(s, derived, |d| d.fps)
     });
     stats.add("original_more_robust_than_vertical", |s| {
         sign_statistic(s, O, V)
@@ -792,20 +801,10 @@ fn register<'s>(
         sign_statistic(s, R, V)
     });
     stats.add("round_within_original", |s| {
-        let v: Vec<f64> = s
-            .items
-            .iter()
-            .filter_map(|i| derived[&i.unit.name].within_original)
-            .collect();
-        mean(&v)
+        mean_of(s, derived, |d| d.within_original)
     });
     stats.add("round_within_vertical", |s| {
-        let v: Vec<f64> = s
-            .items
-            .iter()
-            .filter_map(|i| derived[&i.unit.name].within_vertical)
-            .collect();
-        mean(&v)
+        mean_of(s, derived, |d| d.within_vertical)
     });
 }
 
