@@ -48,6 +48,69 @@ impl Weights {
     }
 }
 
+/// One reading of the steps the paper leaves open. [`BdiReading::HEADLINE`] is the one this
+/// code reports (docs/indices.md, "Choices"); the others are the defensible alternatives shown
+/// beside it (docs/indices.md, "Other readings"), never chosen by agreement with the paper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BdiReading {
+    pub weights: Weights,
+    pub grouping: Grouping,
+    pub lone_member: LoneMember,
+    pub equal_steps: EqualSteps,
+    /// The n of Eq. 4 and of the weights.
+    pub n: SolutionCount,
+}
+
+impl BdiReading {
+    pub const HEADLINE: BdiReading = BdiReading {
+        weights: Weights::Equal,
+        grouping: Grouping::FirstOrLast,
+        lone_member: LoneMember::SharedStep,
+        equal_steps: EqualSteps::AllAgree,
+        n: SolutionCount::Legal,
+    };
+}
+
+/// Step 2: what makes a group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Grouping {
+    /// A shared first or last primitive, at least two members (headline).
+    FirstOrLast,
+    /// A shared first or last primitive, a single member enough.
+    FirstOrLastWithSingles,
+    /// Every shared prefix and every shared suffix (of any length), at least two members.
+    EveryPrefixOrSuffix,
+}
+
+/// n_equal of a subgroup with one member.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoneMember {
+    /// 1: the step that put it in the group (headline).
+    SharedStep,
+    /// l: all its steps equal themselves.
+    AllSteps,
+    /// 0: it has no peer to agree with.
+    NoStep,
+}
+
+/// n_equal of a subgroup with several members.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EqualSteps {
+    /// The steps at which all members agree (headline).
+    AllAgree,
+    /// The mean, over pairs of members, of the steps at which the pair agrees.
+    MeanPairwise,
+}
+
+/// What "n: total amount of solutions" counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolutionCount {
+    /// Step 1's legal sequences (headline).
+    Legal,
+    /// The solutions as listed, before step 1.
+    Raw,
+}
+
 /// Why a solution set was rejected.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum BdiError {
@@ -70,6 +133,9 @@ pub enum BdiError {
 pub enum GroupKey {
     Begins(String),
     Ends(String),
+    /// [`Grouping::EveryPrefixOrSuffix`]: a shared prefix or suffix of any length.
+    Prefix(Vec<String>),
+    Suffix(Vec<String>),
 }
 
 /// Step 3: the members of a group that have one length.
@@ -79,7 +145,8 @@ pub struct Subgroup {
     /// Indices into [`Bdi::legal`].
     pub members: Vec<usize>,
     /// Steps all members agree on; for a lone member, 1 (the step that put it in the group).
-    pub n_equal: usize,
+    /// Fractional only under [`EqualSteps::MeanPairwise`].
+    pub n_equal: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -117,6 +184,17 @@ pub struct CellBdi {
 ///
 /// An empty sequence is an error: it would be every other sequence's ending and delete them all.
 pub fn bdi(solutions: &[Sequence], weights: Weights) -> Result<Bdi, BdiError> {
+    bdi_read(
+        solutions,
+        &BdiReading {
+            weights,
+            ..BdiReading::HEADLINE
+        },
+    )
+}
+
+/// [`bdi`] under any reading of the open steps.
+pub fn bdi_read(solutions: &[Sequence], reading: &BdiReading) -> Result<Bdi, BdiError> {
     if let Some(index) = solutions.iter().position(Vec::is_empty) {
         return Err(BdiError::EmptySequence {
             position: None,
@@ -124,16 +202,19 @@ pub fn bdi(solutions: &[Sequence], weights: Weights) -> Result<Bdi, BdiError> {
         });
     }
     let (legal, removed) = legal_sequences(solutions);
-    let n = legal.len();
-    let (w_nonmbr, w_mbr) = weights.at(n);
-    let groups: Vec<Group> = groups(&legal)
+    let n = match reading.n {
+        SolutionCount::Legal => legal.len(),
+        SolutionCount::Raw => solutions.len(),
+    };
+    let (w_nonmbr, w_mbr) = reading.weights.at(n);
+    let groups: Vec<Group> = groups(&legal, reading.grouping)
         .into_iter()
         .map(|(keys, members)| {
-            let subgroups = subgroups(&legal, &members);
+            let subgroups = subgroups(&legal, &members, reading);
             let nf = n as f64;
             let within: f64 = subgroups
                 .iter()
-                .map(|s| s.members.len() as f64 / nf * (1.0 - s.n_equal as f64 / s.length as f64))
+                .map(|s| s.members.len() as f64 / nf * (1.0 - s.n_equal / s.length as f64))
                 .sum();
             let d = w_nonmbr * (1.0 - members.len() as f64 / nf) + w_mbr * within;
             Group {
@@ -150,7 +231,12 @@ pub fn bdi(solutions: &[Sequence], weights: Weights) -> Result<Bdi, BdiError> {
     } else {
         groups.iter().map(|g| g.d).sum::<f64>() / groups.len() as f64
     };
-    let bdi = if n == 0 { 0.0 } else { n as f64 * mean_d };
+    let n_total = legal.len();
+    let bdi = if n_total == 0 {
+        0.0
+    } else {
+        n_total as f64 * mean_d
+    };
     Ok(Bdi {
         legal,
         removed,
@@ -207,26 +293,50 @@ fn legal_sequences(solutions: &[Sequence]) -> (Vec<Sequence>, Vec<Sequence>) {
     (legal, removed)
 }
 
+/// Step 1's survivors of `solutions`, in search order: repeats and sequences whose ending is a
+/// shorter solution of the same list dropped (for reports comparing legal lists).
+pub(crate) fn legal(solutions: &[Sequence]) -> Vec<Sequence> {
+    legal_sequences(solutions).0
+}
+
 /// Step 2: the sequences sharing a first primitive, and those sharing a last one, where at
-/// least two share it. Keys in order of first appearance; identical member sets are one group.
-fn groups(legal: &[Sequence]) -> Vec<(Vec<GroupKey>, Vec<usize>)> {
+/// least two share it (or as `grouping` reads it). Keys in order of first appearance;
+/// identical member sets are one group.
+fn groups(legal: &[Sequence], grouping: Grouping) -> Vec<(Vec<GroupKey>, Vec<usize>)> {
     let mut keyed: Vec<(GroupKey, Vec<usize>)> = Vec::new();
     for (i, s) in legal.iter().enumerate() {
-        let (Some(first), Some(last)) = (s.first(), s.last()) else {
-            continue;
+        let keys: Vec<GroupKey> = match grouping {
+            Grouping::FirstOrLast | Grouping::FirstOrLastWithSingles => {
+                let (Some(first), Some(last)) = (s.first(), s.last()) else {
+                    continue;
+                };
+                vec![
+                    GroupKey::Begins(first.clone()),
+                    GroupKey::Ends(last.clone()),
+                ]
+            }
+            Grouping::EveryPrefixOrSuffix => (1..=s.len())
+                .flat_map(|k| {
+                    [
+                        GroupKey::Prefix(s[..k].to_vec()),
+                        GroupKey::Suffix(s[s.len() - k..].to_vec()),
+                    ]
+                })
+                .collect(),
         };
-        for key in [
-            GroupKey::Begins(first.clone()),
-            GroupKey::Ends(last.clone()),
-        ] {
+        for key in keys {
             match keyed.iter_mut().find(|(k, _)| *k == key) {
                 Some((_, members)) => members.push(i),
                 None => keyed.push((key, vec![i])),
             }
         }
     }
+    let least = match grouping {
+        Grouping::FirstOrLastWithSingles => 1,
+        Grouping::FirstOrLast | Grouping::EveryPrefixOrSuffix => 2,
+    };
     let mut groups: Vec<(Vec<GroupKey>, Vec<usize>)> = Vec::new();
-    for (key, members) in keyed.into_iter().filter(|(_, m)| m.len() >= 2) {
+    for (key, members) in keyed.into_iter().filter(|(_, m)| m.len() >= least) {
         match groups.iter_mut().find(|(_, m)| *m == members) {
             Some((keys, _)) => keys.push(key),
             None => groups.push((vec![key], members)),
@@ -235,8 +345,9 @@ fn groups(legal: &[Sequence]) -> Vec<(Vec<GroupKey>, Vec<usize>)> {
     groups
 }
 
-/// Step 3, with n_equal: the positions where all members of a length agree.
-fn subgroups(legal: &[Sequence], members: &[usize]) -> Vec<Subgroup> {
+/// Step 3, with n_equal: the positions where all members of a length agree (or as `reading`
+/// reads it).
+fn subgroups(legal: &[Sequence], members: &[usize], reading: &BdiReading) -> Vec<Subgroup> {
     let mut by_length: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
     for &i in members {
         by_length.entry(legal[i].len()).or_default().push(i);
@@ -245,12 +356,32 @@ fn subgroups(legal: &[Sequence], members: &[usize]) -> Vec<Subgroup> {
         .into_iter()
         .map(|(length, members)| {
             let n_equal = if members.len() == 1 {
-                1
+                match reading.lone_member {
+                    LoneMember::SharedStep => 1.0,
+                    LoneMember::AllSteps => length as f64,
+                    LoneMember::NoStep => 0.0,
+                }
             } else {
-                let first = &legal[members[0]];
-                (0..length)
-                    .filter(|&k| members.iter().all(|&i| legal[i][k] == first[k]))
-                    .count()
+                let agree =
+                    |a: &Sequence, b: &Sequence| (0..length).filter(|&k| a[k] == b[k]).count();
+                match reading.equal_steps {
+                    EqualSteps::AllAgree => {
+                        let first = &legal[members[0]];
+                        (0..length)
+                            .filter(|&k| members.iter().all(|&i| legal[i][k] == first[k]))
+                            .count() as f64
+                    }
+                    EqualSteps::MeanPairwise => {
+                        let (mut sum, mut pairs) = (0usize, 0usize);
+                        for (x, &i) in members.iter().enumerate() {
+                            for &j in &members[x + 1..] {
+                                sum += agree(&legal[i], &legal[j]);
+                                pairs += 1;
+                            }
+                        }
+                        sum as f64 / pairs as f64
+                    }
+                }
             };
             Subgroup {
                 length,
@@ -424,17 +555,71 @@ mod tests {
             [Subgroup {
                 length: 3,
                 members: vec![0, 1],
-                n_equal: 2
+                n_equal: 2.0
             }]
         );
 
         let e = bdi(&seqs("A B / A C / A D E"), Weights::Equal).unwrap();
-        let lengths: Vec<(usize, usize, usize)> = e.groups[0]
+        let lengths: Vec<(usize, usize, f64)> = e.groups[0]
             .subgroups
             .iter()
             .map(|s| (s.length, s.members.len(), s.n_equal))
             .collect();
-        assert_eq!(lengths, [(2, 2, 1), (3, 1, 1)]);
+        assert_eq!(lengths, [(2, 2, 1.0), (3, 1, 1.0)]);
+    }
+
+    /// docs/indices.md, "Other readings", examples 9 and 10: the steps behind the numbers.
+    #[test]
+    fn readings_by_hand() {
+        let read = |grouping, lone_member, equal_steps, n| BdiReading {
+            grouping,
+            lone_member,
+            equal_steps,
+            n,
+            ..BdiReading::HEADLINE
+        };
+        use EqualSteps::*;
+        use Grouping::*;
+        use LoneMember::*;
+        use SolutionCount::*;
+        let nine = seqs("A B / A C / C A C / A D E");
+        let singles = bdi_read(
+            &nine,
+            &read(FirstOrLastWithSingles, SharedStep, AllAgree, Legal),
+        );
+        let d: Vec<f64> = singles.unwrap().groups.iter().map(|g| g.d).collect();
+        let want = [5.0 / 9.0, 5.0 / 6.0, 5.0 / 6.0, 8.0 / 9.0];
+        assert!(d.iter().zip(want).all(|(a, b)| close(*a, b)), "{d:?}");
+        let raw = bdi_read(&nine, &read(FirstOrLast, SharedStep, AllAgree, Raw)).unwrap();
+        assert!(close(raw.groups[0].d, 2.0 / 3.0) && close(raw.bdi, 2.0));
+        for (lone, n_equal) in [(SharedStep, 1.0), (AllSteps, 3.0), (NoStep, 0.0)] {
+            let b = bdi_read(&nine, &read(FirstOrLast, lone, AllAgree, Legal)).unwrap();
+            assert_eq!(b.groups[0].subgroups[1].n_equal, n_equal, "{lone:?}");
+        }
+        let ten = seqs("A B C / A B D / A E D");
+        let pairwise = bdi_read(&ten, &read(FirstOrLast, SharedStep, MeanPairwise, Legal)).unwrap();
+        assert!(close(pairwise.groups[0].subgroups[0].n_equal, 5.0 / 3.0));
+        let every = bdi_read(
+            &ten,
+            &read(EveryPrefixOrSuffix, SharedStep, AllAgree, Legal),
+        )
+        .unwrap();
+        let keys: Vec<&[GroupKey]> = every.groups.iter().map(|g| g.keys.as_slice()).collect();
+        let k = |s: &str| s.split(' ').map(str::to_owned).collect::<Vec<_>>();
+        assert_eq!(
+            keys,
+            [
+                &[GroupKey::Prefix(k("A"))][..],
+                &[GroupKey::Prefix(k("A B"))][..],
+                &[GroupKey::Suffix(k("D"))][..]
+            ]
+        );
+        assert!(close(every.bdi, 16.0 / 9.0));
+        assert_eq!(
+            bdi_read(&ten, &BdiReading::HEADLINE),
+            bdi(&ten, Weights::Equal),
+            "the headline is bdi()"
+        );
     }
 
     #[test]

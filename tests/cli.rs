@@ -83,6 +83,44 @@ fn knockdown_json_has_the_documented_shape() {
     assert_eq!(three["timings"]["as_defined"], t["as_defined"]);
 }
 
+/// A diverged trial is a row of the histogram and the others go on (the grid tolerates them
+/// too): with seed 1 the round head on the 30° uphill slope diverges in trial 5 (it rolls
+/// downhill until the contacts blow up), so 6 trials hold at least one.
+#[test]
+fn knockdown_counts_diverged_trials_and_goes_on() {
+    let args = [
+        "knockdown",
+        "--head",
+        "round",
+        "--ground",
+        "up30",
+        "--trials",
+        "6",
+        "--seed",
+        "1",
+    ];
+    let (code, stdout, stderr) = runner(&[&args[..], &["--json"]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let counts = v["counts"].as_object().unwrap();
+    let diverged = counts["Diverged"].as_u64().unwrap();
+    assert!(diverged >= 1, "{v}");
+    assert_eq!(v["diverged"].as_u64(), Some(diverged), "{v}");
+    let total: u64 = counts.values().map(|n| n.as_u64().unwrap()).sum();
+    assert_eq!(total, 6, "every trial in one row: {v}");
+    let (code, text, stderr) = runner(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("Diverged"))
+        .unwrap_or_else(|| panic!("no Diverged row: {text}"));
+    assert_eq!(
+        row.split_whitespace().nth(1),
+        Some(diverged.to_string().as_str()),
+        "{text}"
+    );
+}
+
 #[test]
 fn gait_json_has_the_documented_shape() {
     let (code, stdout, stderr) = runner(&[

@@ -289,6 +289,25 @@ fn knockdown_is_deterministic() {
     assert_ne!(first.push, other.push, "another seed drew the same push");
 }
 
+/// With the default fall reflex a toppled robot rests with every motor's target at mid, which
+/// is where a stand-up sequence starts (a first primitive's Don't-Care keeps mid, not a gait
+/// angle; docs/search.md).
+#[test]
+fn a_toppled_robot_rests_with_the_motors_at_mid() {
+    let m = model(Head::Original);
+    let (gait, params) = (GaitParams::builtin(), KnockdownParams::default());
+    let mid = MOTORS.map(|motor| m.position(motor, 0));
+    let toppled = (0..20)
+        .find_map(|trial| {
+            let mut robot = Robot::new(m.clone(), ServoParams::default()).unwrap();
+            let outcome = knock_down(&mut robot, &gait, &params, trial_seed(1, trial)).unwrap();
+            (outcome.posture != Posture::Upright).then_some((outcome, robot.targets()))
+        })
+        .expect("a trial of 20 toppled");
+    assert_eq!(toppled.0.held_targets, mid);
+    assert_eq!(toppled.1, mid);
+}
+
 /// A trial resumed from the shared run-up ends bitwise where the same trial simulated from the
 /// start ends, on flat ground and on a slope, while simulating less; so do the trials the
 /// canonical states and the start bank draw from `Knockdowns`.

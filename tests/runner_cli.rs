@@ -117,6 +117,12 @@ fn progress_goes_to_stderr_and_results_to_the_out_folder() {
         stdout.contains("12 kept from earlier runs, 0 computed now"),
         "{stdout}"
     );
+    // The one line says how to simulate after all.
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    assert!(
+        stdout.contains("to re-simulate, add --fresh") && stdout.contains("--out DIR"),
+        "{stdout}"
+    );
     // Another configuration into the same folder: refused, naming the ways out.
     write_experiment(dir.path(), &with_line(2, "seed: 9"));
     let (code, _, stderr) = output(runner(dir.path(), &["exp.yaml", "--out", "o"], Some("")));

@@ -101,12 +101,13 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     let table: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("table2.json")).unwrap()).unwrap();
     for key in [
-        "columns", "ours", "paper", "values", "spearman", "kendall", "claims",
+        "columns", "ours", "paper", "values", "spearman", "kendall", "claims", "readings",
     ] {
         assert!(!table[key].is_null(), "table2.json: {key} missing");
     }
     assert_eq!(table["columns"].as_array().unwrap().len(), 11);
-    assert_eq!(table["claims"].as_array().unwrap().len(), 13);
+    assert_eq!(table["claims"].as_array().unwrap().len(), 14);
+    assert_eq!(table["readings"]["families"].as_array().unwrap().len(), 3);
     let before = std::fs::read(one.join("table2.json")).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_runner"))
         .arg("report")

@@ -84,8 +84,10 @@ pub fn table2(doc: &ReportDocument) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{} of {} ranks equal the paper's.\n",
-        t.equal_ranks.0, t.equal_ranks.1
+        "\n{} of {} ranks equal the paper's{}.\n",
+        t.equal_ranks.0,
+        t.equal_ranks.1,
+        agreement_split(&doc.readings.agreement)
     );
     let _ = writeln!(s, "## Agreement per column\n");
     let _ = writeln!(
@@ -109,6 +111,7 @@ pub fn table2(doc: &ReportDocument) -> String {
         s,
         "\nρ and τ are undefined (–) where a column is constant on one side.\n"
     );
+    readings(&mut s, &doc.readings);
     let _ = writeln!(s, "## The values behind our ranks\n");
     let _ = writeln!(
         s,
@@ -220,8 +223,39 @@ pub fn report(
     let _ = writeln!(
         s,
         "- [Table 2, ours beside the paper's](table2.md) (machine-readable: \
-         [table2.json](table2.json)): {} of {} ranks equal the paper's.",
-        doc.table.equal_ranks.0, doc.table.equal_ranks.1
+         [table2.json](table2.json)): {} of {} ranks equal the paper's{}.",
+        doc.table.equal_ranks.0,
+        doc.table.equal_ranks.1,
+        agreement_split(&doc.readings.agreement)
+    );
+    let means: Vec<String> = doc
+        .readings
+        .families
+        .iter()
+        .map(|f| {
+            let rho: Vec<f64> = f.readings.iter().filter_map(|r| r.mean_spearman).collect();
+            let headline = f
+                .readings
+                .iter()
+                .find(|r| r.headline)
+                .and_then(|r| r.mean_spearman);
+            let lo = rho.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = rho.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            format!(
+                "{} {} (the {} readings: {} to {})",
+                f.family,
+                opt(headline, 2),
+                f.readings.len(),
+                opt(rho.first().map(|_| lo), 2),
+                opt(rho.first().map(|_| hi), 2)
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "- Mean ρ over the heads, headline reading and the range over every documented reading \
+         ([table2.md](table2.md), \"Other readings\"): {}.",
+        means.join("; ")
     );
     let _ = writeln!(
         s,
@@ -282,4 +316,81 @@ pub fn report(
         let _ = writeln!(s, "- {head} ({letter}): {}", positions.join(", "));
     }
     s
+}
+
+/// ": 12 of 12 by construction (Co, Flx), 13 of 54 emergent (chance: 9.0 expected, …)".
+fn agreement_split(a: &super::readings::Agreement) -> String {
+    let chance = a.chance.as_ref().map_or(String::new(), |c| {
+        format!(
+            "; by chance {:.1} emergent ranks are expected (95th percentile {:.0}; {} \
+             permutations of our ranks within each column, seed {} stream {}), and {:.1}% of \
+             the permutations reach {} or more",
+            c.mean,
+            c.p95,
+            c.permutations,
+            c.seed,
+            c.stream,
+            100.0 * c.share_at_least_ours,
+            a.emergent.equal
+        )
+    });
+    format!(
+        ": {} of {} by construction (Co, Flx), {} of {} emergent{chance}",
+        a.by_construction.equal, a.by_construction.compared, a.emergent.equal, a.emergent.compared
+    )
+}
+
+/// Every reading's ranks and ρ per column, the headline first and marked.
+fn readings(s: &mut String, r: &super::readings::Readings) {
+    let _ = writeln!(s, "## Other readings of the paper\n");
+    let _ = writeln!(
+        s,
+        "Where the paper leaves a choice open, each defensible reading computed from the same \
+         cells (definitions and worked examples: docs/indices.md and docs/report.md, \
+         \"Other readings\"). The headline (**bold**) is the reading fixed before any result; \
+         the others are shown beside it, not chosen from. Ranks are listed in vocabulary order \
+         ({}).\n",
+        r.families
+            .first()
+            .and_then(|f| f.readings.first())
+            .map(|x| x.ranks.keys().cloned().collect::<Vec<_>>().join(", "))
+            .unwrap_or_default()
+    );
+    for f in &r.families {
+        let _ = writeln!(s, "### {}\n", f.family);
+        let header: Vec<String> = f.columns.iter().map(|c| format!("{c} ranks | ρ")).collect();
+        let _ = writeln!(s, "| Reading | {} | mean ρ |", header.join(" | "));
+        let _ = writeln!(s, "|---|{}---|", "---|---|".repeat(f.columns.len()));
+        for reading in &f.readings {
+            let cells: Vec<String> = f
+                .columns
+                .iter()
+                .map(|c| {
+                    let ranks: Vec<String> = reading
+                        .ranks
+                        .values()
+                        .map(|row| row.get(c).map_or("–".to_owned(), |r| r.to_string()))
+                        .collect();
+                    format!(
+                        "{} | {}",
+                        ranks.join(" "),
+                        opt(reading.spearman.get(c).copied().flatten(), 3)
+                    )
+                })
+                .collect();
+            let name = if reading.headline {
+                format!("**{}** (headline)", reading.id)
+            } else {
+                reading.id.clone()
+            };
+            let _ = writeln!(
+                s,
+                "| {name}: {} | {} | {} |",
+                reading.definition,
+                cells.join(" | "),
+                opt(reading.mean_spearman, 3)
+            );
+        }
+        let _ = writeln!(s);
+    }
 }

@@ -9,6 +9,7 @@ pub mod knockdown_seeds;
 pub mod markdown;
 pub mod pilot;
 pub mod plots;
+pub mod readings;
 pub mod stats;
 pub mod table2;
 
@@ -183,6 +184,9 @@ pub struct ReportDocument {
     #[serde(flatten)]
     pub table: Table2,
     pub claims: Vec<Claim>,
+    /// Every documented reading of the emergent columns beside the headline, and the equal
+    /// ranks split into by-construction and emergent with their chance baseline.
+    pub readings: readings::Readings,
     /// Per vocabulary, its flat solutions by stability class (docs/report.md).
     pub stability: BTreeMap<String, claims::StabilityLists>,
     /// BDI ranked again under other knockdown seeds, when seed runs were given.
@@ -206,6 +210,7 @@ pub fn build(
 ) -> Result<ReportDocument, ReportError> {
     let table = table2::table2(results);
     let claims = claims::check(results, &table);
+    let readings = readings::readings(results, &table);
     let stability = claims::stability_lists(results);
     let knockdown_seeds = if seed_runs.is_empty() {
         None
@@ -222,6 +227,7 @@ pub fn build(
         full_paper_grid: results.is_full_paper_grid(),
         table,
         claims,
+        readings,
         stability,
         knockdown_seeds,
     })
@@ -234,38 +240,254 @@ pub(crate) fn write_file(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), Rep
     })
 }
 
-/// `runner report <dir>`: writes table2.json, table2.md, report.md and plots/ into `dir`.
+/// `runner report <dir>`: writes table2.json, table2.md, report.md and plots/ into `dir`, with
+/// the BDI ranks over the knockdown seed runs remembered in `dir`'s [`SEED_RUNS_FILE`], if any.
 pub fn write(dir: &Path) -> Result<Written, ReportError> {
     write_with_seed_runs(dir, &[])
 }
 
-/// [`write`], adding the BDI ranks under the knockdown seeds of the results in `seed_runs`.
+/// [`write`], adding the BDI ranks under the knockdown seeds of the results in `seed_runs`
+/// (results of experiments/knockdown_seeds.yaml under other seeds). Given runs replace the
+/// remembered ones: once the report is written they are remembered in `dir`'s
+/// [`SEED_RUNS_FILE`]. Without any, the remembered runs are used; if one of them cannot be
+/// used (missing, say), the report is written without the section and table2.md and report.md
+/// say why and how to restore it, where given runs that cannot be used are an error.
 pub fn write_with_seed_runs(dir: &Path, seed_runs: &[PathBuf]) -> Result<Written, ReportError> {
     let results = GridResults::load(dir)?;
-    let runs = seed_runs
-        .iter()
-        .map(|d| GridResults::load(d))
-        .collect::<Result<Vec<_>, _>>()?;
-    let doc = build(&results, &runs)?;
+    let (doc, runs, unused) = if seed_runs.is_empty() {
+        match remembered_seed_runs(dir) {
+            Ok(None) => (build(&results, &[])?, Vec::new(), None),
+            Ok(Some(remembered)) => {
+                let loaded = remembered
+                    .iter()
+                    .map(|r| {
+                        GridResults::load(&shown(dir, &r.path)).map_err(|e| {
+                            format!(
+                                "the seed run {} (seed {}) cannot be read: {e}",
+                                shown(dir, &r.path).display(),
+                                r.seed
+                            )
+                        })
+                    })
+                    .collect::<Result<Vec<_>, String>>();
+                match loaded.and_then(|runs| {
+                    build(&results, &runs)
+                        .map(|doc| (doc, runs))
+                        .map_err(|e| e.to_string())
+                }) {
+                    Ok((doc, runs)) => (doc, runs, None),
+                    Err(why) => (
+                        build(&results, &[])?,
+                        Vec::new(),
+                        Some(seed_runs_note(dir, &remembered, &why)),
+                    ),
+                }
+            }
+            Err(e) => (
+                build(&results, &[])?,
+                Vec::new(),
+                Some(memory_note(dir, &e)),
+            ),
+        }
+    } else {
+        let runs = seed_runs
+            .iter()
+            .map(|d| GridResults::load(d))
+            .collect::<Result<Vec<_>, _>>()?;
+        (build(&results, &runs)?, runs, None)
+    };
     let mut json = serde_json::to_string_pretty(&doc).expect("report serialises");
     json.push('\n');
     write_file(dir, "table2.json", json.as_bytes())?;
-    write_file(dir, "table2.md", markdown::table2(&doc).as_bytes())?;
+    let mut table2_md = markdown::table2(&doc);
+    if let Some(note) = &unused {
+        table2_md.push_str(note);
+    }
+    write_file(dir, "table2.md", table2_md.as_bytes())?;
     let mut files = vec!["table2.json".to_owned(), "table2.md".to_owned()];
     let plots = plots::write_all(&results, &doc, &dir.join("plots"));
     let (plot_files, plots_skipped) = match plots {
         Ok(written) => (written, None),
         Err(e) => (Vec::new(), Some(e.to_string())),
     };
-    write_file(
-        dir,
-        "report.md",
-        markdown::report(&results, &doc, &plot_files, plots_skipped.as_deref()).as_bytes(),
-    )?;
+    let mut report_md = markdown::report(&results, &doc, &plot_files, plots_skipped.as_deref());
+    if let Some(note) = &unused {
+        report_md.push_str(note);
+    }
+    write_file(dir, "report.md", report_md.as_bytes())?;
     files.push("report.md".to_owned());
     files.extend(plot_files.into_iter().map(|p| format!("plots/{p}")));
+    if !seed_runs.is_empty() {
+        remember_seed_runs(dir, &runs)?;
+        files.push(SEED_RUNS_FILE.to_owned());
+    }
     Ok(Written {
         files,
         plots_skipped,
     })
+}
+
+/// The file in a results folder that remembers the knockdown seed runs of its report (the last
+/// `runner report DIR --seed-runs …`), so that every later report of the folder (the end of a
+/// grid run, `runner merge`, `runner report DIR`) ranks BDI over them too.
+pub const SEED_RUNS_FILE: &str = "seed_runs.json";
+
+/// One remembered seed run.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RememberedSeedRun {
+    /// Its results folder, relative to the remembering folder where both share a parent
+    /// (`../knockdown_seeds_seed2`), else absolute.
+    pub path: String,
+    /// Its experiment's name and seed: what recomputes it if it goes missing.
+    pub experiment: String,
+    pub seed: u64,
+}
+
+#[derive(Debug, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SeedRunsMemory {
+    about: String,
+    seed_runs: Vec<RememberedSeedRun>,
+}
+
+/// The seed runs remembered in `dir` (none if it has no [`SEED_RUNS_FILE`]).
+pub fn remembered_seed_runs(dir: &Path) -> Result<Option<Vec<RememberedSeedRun>>, ReportError> {
+    let path = dir.join(SEED_RUNS_FILE);
+    let bytes = match std::fs::read(&path) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(read_error(&path, e)),
+    };
+    let memory: SeedRunsMemory =
+        serde_json::from_slice(&bytes).map_err(|e| read_error(&path, e))?;
+    Ok(Some(memory.seed_runs))
+}
+
+/// Writes `dir`'s [`SEED_RUNS_FILE`] (atomically): `runs`, in the order given.
+fn remember_seed_runs(dir: &Path, runs: &[GridResults]) -> Result<(), ReportError> {
+    let seed_runs = runs
+        .iter()
+        .map(|run| RememberedSeedRun {
+            path: relative_path(dir, &run.dir),
+            experiment: run.experiment.experiment.clone(),
+            seed: run.experiment.config["seed"].as_u64().unwrap_or_default(),
+        })
+        .collect();
+    let memory = SeedRunsMemory {
+        about: "the knockdown seed runs this folder's report ranks BDI over (docs/report.md, \
+                \"BDI over knockdown seeds\"), from the last `runner report DIR --seed-runs`; \
+                paths relative to this folder"
+            .into(),
+        seed_runs,
+    };
+    let mut json = serde_json::to_string_pretty(&memory).expect("seed runs serialise");
+    json.push('\n');
+    write_file(dir, SEED_RUNS_FILE, json.as_bytes())
+}
+
+/// `target` as seen from `base`: relative (`../x`, with `/`) when the two share a parent
+/// folder, else absolute; as given if either cannot be resolved.
+fn relative_path(base: &Path, target: &Path) -> String {
+    use std::path::Component;
+    let (Ok(base), Ok(target)) = (base.canonicalize(), target.canonicalize()) else {
+        return target.to_string_lossy().into_owned();
+    };
+    let (b, t): (Vec<Component>, Vec<Component>) =
+        (base.components().collect(), target.components().collect());
+    let common = b.iter().zip(&t).take_while(|(x, y)| x == y).count();
+    if !b[..common]
+        .iter()
+        .any(|c| matches!(c, Component::Normal(_)))
+    {
+        return target.to_string_lossy().into_owned();
+    }
+    let parts: Vec<String> = std::iter::repeat_n("..".to_owned(), b.len() - common)
+        .chain(
+            t[common..]
+                .iter()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+        )
+        .collect();
+    if parts.is_empty() {
+        ".".into()
+    } else {
+        parts.join("/")
+    }
+}
+
+/// `dir`/`path` with `x/..` pairs removed, as a user would type it.
+fn shown(dir: &Path, path: &str) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in dir.join(path).components() {
+        match c {
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            Component::CurDir => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The BDI-over-knockdown-seeds section's stand-in when remembered runs cannot be used: why,
+/// and the commands that restore it.
+fn seed_runs_note(dir: &Path, remembered: &[RememberedSeedRun], why: &str) -> String {
+    let command = |r: &RememberedSeedRun| {
+        let folder = shown(dir, &r.path);
+        let mut command = format!("runner experiments/{}.yaml --seed {}", r.experiment, r.seed);
+        let default = Path::new("results").join(format!("{}_seed{}", r.experiment, r.seed));
+        if folder != default {
+            command += &format!(" --out {}", folder.display());
+        }
+        command
+    };
+    let missing: Vec<String> = remembered
+        .iter()
+        .filter(|r| GridResults::load(&shown(dir, &r.path)).is_err())
+        .map(|r| format!("    {}\n", command(r)))
+        .collect();
+    let restore = if missing.is_empty() {
+        format!(
+            "The remembered runs do not fit these results; to restore this section, recompute \
+             them with this folder's configuration (`{} --fresh`, and likewise for each seed) \
+             and run `runner report {}`. ",
+            remembered.first().map(command).unwrap_or_default(),
+            dir.display()
+        )
+    } else {
+        format!(
+            "To restore this section, recompute the missing runs (a run resumes what it finds in \
+             its folder) and rebuild the report:\n\n{}    runner report {}\n\n",
+            missing.concat(),
+            dir.display()
+        )
+    };
+    let stop = if why.ends_with(['.', '?', '!']) {
+        ""
+    } else {
+        "."
+    };
+    format!(
+        "\n## BDI over knockdown seeds\n\nNot shown: {why}{stop} The seed runs are remembered in \
+         {memory}. {restore}`runner report {dir} --seed-runs DIR …` replaces the remembered \
+         runs; deleting {memory} drops the section (docs/report.md, \"BDI over knockdown \
+         seeds\").\n",
+        memory = dir.join(SEED_RUNS_FILE).display(),
+        dir = dir.display(),
+    )
+}
+
+/// The stand-in when the memory itself cannot be read.
+fn memory_note(dir: &Path, e: &ReportError) -> String {
+    format!(
+        "\n## BDI over knockdown seeds\n\nNot shown: the remembered seed runs cannot be read \
+         ({e}). To restore this section, name the runs again: `runner report {} --seed-runs \
+         DIR …` (docs/report.md, \"BDI over knockdown seeds\").\n",
+        dir.display()
+    )
 }

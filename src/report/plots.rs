@@ -1,5 +1,6 @@
-//! The report's plots (plotters), each as SVG and PNG: learning curves per head, BDI per
-//! vocabulary and head, a robustness heat map over the grounds, knockdown class histograms.
+//! The report's plots (plotters), each as SVG and PNG: learning curves and seeds at full
+//! success per head, BDI per vocabulary and head, a robustness heat map over the grounds,
+//! knockdown class histograms.
 //! Text needs a TrueType font: DejaVu Sans from the system (or `MINIDOG_FONT`); without one
 //! the report says that the plots were skipped.
 
@@ -131,6 +132,12 @@ pub fn write_all(
             write_plot(dir, &curves, &mut written)?;
         }
     }
+    for &head in &results.heads {
+        let survival = Survival::new(results, head);
+        if !survival.series.is_empty() {
+            write_plot(dir, &survival, &mut written)?;
+        }
+    }
     let bdi = bdi_bars(results, doc);
     if !bdi.is_empty() {
         write_plot(dir, &bdi, &mut written)?;
@@ -230,6 +237,95 @@ impl Plot for LearningCurves {
     }
 }
 
+/// Per vocabulary, the share of learning seeds whose greedy policy already solves every
+/// initial position after each number of training episodes (a survival curve of "not yet").
+struct Survival {
+    head: Head,
+    episodes: usize,
+    /// (vocabulary, seeds' episodes to full success, `None`: never).
+    series: Vec<(String, Vec<Option<usize>>)>,
+}
+
+impl Survival {
+    fn new(results: &GridResults, head: Head) -> Survival {
+        let mut series = Vec::new();
+        let mut episodes = 1;
+        for v in &results.vocabularies {
+            let Some(l) = results.flat_cell(v, head).and_then(|c| c.learning.as_ref()) else {
+                continue;
+            };
+            episodes = episodes.max(l.episodes);
+            series.push((v.clone(), l.episodes_to_full_success.clone()));
+        }
+        Survival {
+            head,
+            episodes,
+            series,
+        }
+    }
+
+    /// The step curve's corners: (episodes, share of seeds at full success by then).
+    fn steps(seeds: &[Option<usize>], episodes: usize) -> Vec<(f64, f64)> {
+        let n = seeds.len().max(1) as f64;
+        let mut done: Vec<usize> = seeds.iter().flatten().copied().collect();
+        done.sort_unstable();
+        let mut pts = vec![(0.0, 0.0)];
+        let mut share = 0.0;
+        for (i, e) in done.iter().enumerate() {
+            pts.push((*e as f64, share));
+            share = (i + 1) as f64 / n;
+            pts.push((*e as f64, share));
+        }
+        pts.push((episodes as f64, share));
+        pts
+    }
+}
+
+impl Plot for Survival {
+    fn name(&self) -> String {
+        format!("survival_{}", self.head)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        t!(root.fill(&WHITE));
+        let mut chart = t!(ChartBuilder::on(root)
+            .caption(
+                format!(
+                    "Learning seeds at full greedy success, {} head (share of seeds whose \
+                     greedy policy solves every initial position)",
+                    self.head
+                ),
+                (FONT, 17),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..self.episodes as f64, 0.0..1.05));
+        t!(chart
+            .configure_mesh()
+            .x_desc("training episodes")
+            .y_desc("share of seeds at 100%")
+            .label_style((FONT, 13))
+            .draw());
+        for (i, (v, seeds)) in self.series.iter().enumerate() {
+            let c = colour(i);
+            t!(chart.draw_series(LineSeries::new(
+                Survival::steps(seeds, self.episodes),
+                c.stroke_width(2)
+            )))
+            .label(v.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+        t!(chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw());
+        Ok(())
+    }
+}
+
 /// Bars in groups: one group per x label, one bar per series in each group.
 struct GroupedBars {
     name: &'static str,
@@ -295,8 +391,8 @@ fn knockdown_bars(results: &GridResults) -> GroupedBars {
         .collect();
     GroupedBars {
         name: "knockdown_classes",
-        caption: "Knockdown outcomes per head: toppled resting classes of the start bank's \
-                  knockdowns (flat)",
+        caption: "Knockdowns per head (learner's start bank, flat: toppled and settled trials \
+                  only, Upright not shown)",
         y_desc: "knockdowns",
         groups: Posture::FALLEN.iter().map(|p| p.to_string()).collect(),
         series,

@@ -1,6 +1,9 @@
 //! Canonical initial positions: for each (head, ground) and each fallen class, the first
 //! knockdown trial (in trial order from a fixed seed) that came to rest in that class. Its
-//! settled state, with the gait targets the motors hold, is where every stand-up search starts.
+//! settled state, with the targets the motors hold at rest, is where every stand-up search
+//! starts: mid for every motor with the default fall reflex (`FallReflex::Mid`, set when the
+//! fall is detected), so a Don't-Care in a first primitive keeps a motor at mid; the gait's
+//! targets at the fall only with `FallReflex::HoldGait`.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;

@@ -1,4 +1,6 @@
-//! `runner knockdown`: many knockdown trials, the resting-posture histogram.
+//! `runner knockdown`: many knockdown trials, the resting-posture histogram. A trial whose
+//! simulation diverges (seen on 30° slopes) is counted in its own row, `Diverged`, and the
+//! others go on, as in the grid.
 
 use clap::Args;
 use minidog::robot::Posture;
@@ -8,6 +10,9 @@ use minidog::robot::servo::ServoParams;
 
 use super::{AnyError, JobsArg, ModelArgs, Timings, load};
 use minidog::cell::PhaseSteps;
+
+/// The histogram's row (and `counts` key) of the trials whose simulation diverged.
+const DIVERGED: &str = "Diverged";
 
 #[derive(Args)]
 pub struct KnockdownArgs {
@@ -52,9 +57,11 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
         wall_s: vec![("knockdown", clock.elapsed().as_secs_f64())],
     };
     if args.json {
+        // A diverged trial is a row of the histogram (the rows sum to `trials`), not an error.
         let counts: serde_json::Map<String, serde_json::Value> = Posture::ALL
             .iter()
             .map(|&p| (p.name().to_owned(), hist.count(p).into()))
+            .chain([(DIVERGED.to_owned(), hist.diverged.into())])
             .collect();
         let out = serde_json::json!({
             "head": args.model.head.name(),
@@ -82,12 +89,10 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
             };
             println!("  {:<8} {:>5}{share}", p.name(), n);
         }
-        if hist.diverged > 0 {
-            println!(
-                "  {:<8} {:>5}  (simulation diverged; never came to rest)",
-                "diverged", hist.diverged
-            );
-        }
+        println!(
+            "  {DIVERGED:<8} {:>5}  (simulation diverged: never came to rest, not classified)",
+            hist.diverged
+        );
         println!("{}", timings.line());
         if hist.unsettled > 0 {
             println!(

@@ -195,9 +195,17 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     } else {
         String::new()
     };
+    // Every cell kept, nothing simulated (a fresh clone's committed results, say): how to
+    // simulate them after all.
+    let resimulate = if report.computed == 0 && report.reused > 0 && report.missing == 0 {
+        "; nothing was simulated, every cell was kept: to re-simulate, add --fresh (replaces \
+         these results) or --out DIR (a new folder)"
+    } else {
+        ""
+    };
     println!(
         "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier \
-         runs{compact}, {} computed now{work}); results in {}",
+         runs{compact}, {} computed now{work}); results in {}{resimulate}",
         name,
         report.ok,
         report.total,
