@@ -392,25 +392,29 @@ fn subgroups(legal: &[Sequence], members: &[usize], reading: &BdiReading) -> Vec
         .collect()
 }
 
+/// "A B / C A B" → [[A, B], [C, A, B]]: sequences separated by '/', steps by spaces (the
+/// notation of docs/indices.md's worked examples, for tests).
+#[cfg(test)]
+pub(crate) fn seqs(text: &str) -> Vec<Sequence> {
+    text.split('/')
+        .map(|s| {
+            s.split_whitespace()
+                .map(str::to_owned)
+                .collect::<Sequence>()
+        })
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+/// Equal up to rounding, for the worked examples' fractions.
+#[cfg(test)]
+pub(crate) fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-12
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// "A B / C A B" → [[A, B], [C, A, B]]: sequences separated by '/', steps by spaces.
-    fn seqs(text: &str) -> Vec<Sequence> {
-        text.split('/')
-            .map(|s| {
-                s.split_whitespace()
-                    .map(str::to_owned)
-                    .collect::<Sequence>()
-            })
-            .filter(|s| !s.is_empty())
-            .collect()
-    }
-
-    fn close(a: f64, b: f64) -> bool {
-        (a - b).abs() < 1e-12
-    }
 
     struct Example {
         name: &'static str,

@@ -153,6 +153,49 @@ pub fn write_all(
     Ok(written)
 }
 
+type EpisodesChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A white chart of a share (0–1) against training episodes, its mesh drawn.
+fn episodes_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    caption: String,
+    episodes: f64,
+    y_desc: &str,
+) -> Result<EpisodesChart<'a, DB>, String> {
+    t!(root.fill(&WHITE));
+    let mut chart = t!(ChartBuilder::on(root)
+        .caption(caption, (FONT, 17))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..episodes, 0.0..1.05));
+    t!(chart
+        .configure_mesh()
+        .x_desc("training episodes")
+        .y_desc(y_desc)
+        .label_style((FONT, 13))
+        .draw());
+    Ok(chart)
+}
+
+/// The series' labels in a framed box at the lower right.
+fn lower_right_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut EpisodesChart<'a, DB>,
+) -> DrawResult {
+    t!(chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font((FONT, 13))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw());
+    Ok(())
+}
+
 /// (episode, mean, min, max) of the greedy success share.
 type CurvePoint = (f64, f64, f64, f64);
 
@@ -194,26 +237,16 @@ impl Plot for LearningCurves {
         format!("learning_{}", self.head)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        t!(root.fill(&WHITE));
-        let mut chart = t!(ChartBuilder::on(root)
-            .caption(
-                format!(
-                    "Learning progress, {} head: greedy success over initial positions \
-                     (mean over seeds, band min–max)",
-                    self.head
-                ),
-                (FONT, 17),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0.0..self.episodes, 0.0..1.05));
-        t!(chart
-            .configure_mesh()
-            .x_desc("training episodes")
-            .y_desc("greedy success share")
-            .label_style((FONT, 13))
-            .draw());
+        let mut chart = episodes_chart(
+            root,
+            format!(
+                "Learning progress, {} head: greedy success over initial positions (mean over \
+                 seeds, band min–max)",
+                self.head
+            ),
+            self.episodes,
+            "greedy success share",
+        )?;
         for (i, (v, pts)) in self.series.iter().enumerate() {
             let c = colour(i);
             let mut band: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.3)).collect();
@@ -226,14 +259,7 @@ impl Plot for LearningCurves {
             .label(v.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
         }
-        t!(chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw());
-        Ok(())
+        lower_right_legend(&mut chart)
     }
 }
 
@@ -286,26 +312,16 @@ impl Plot for Survival {
         format!("survival_{}", self.head)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        t!(root.fill(&WHITE));
-        let mut chart = t!(ChartBuilder::on(root)
-            .caption(
-                format!(
-                    "Learning seeds at full greedy success, {} head (share of seeds whose \
-                     greedy policy solves every initial position)",
-                    self.head
-                ),
-                (FONT, 17),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0.0..self.episodes as f64, 0.0..1.05));
-        t!(chart
-            .configure_mesh()
-            .x_desc("training episodes")
-            .y_desc("share of seeds at 100%")
-            .label_style((FONT, 13))
-            .draw());
+        let mut chart = episodes_chart(
+            root,
+            format!(
+                "Learning seeds at full greedy success, {} head (share of seeds whose greedy \
+                 policy solves every initial position)",
+                self.head
+            ),
+            self.episodes as f64,
+            "share of seeds at 100%",
+        )?;
         for (i, (v, seeds)) in self.series.iter().enumerate() {
             let c = colour(i);
             t!(chart.draw_series(LineSeries::new(
@@ -315,14 +331,7 @@ impl Plot for Survival {
             .label(v.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
         }
-        t!(chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw());
-        Ok(())
+        lower_right_legend(&mut chart)
     }
 }
 

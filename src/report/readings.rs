@@ -748,23 +748,8 @@ fn chance(columns: &[(Vec<usize>, Vec<usize>)], ours: usize) -> Chance {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::diversity::{close, seqs};
     use crate::primitives::NamedPrimitive;
-
-    /// "A B / C A B" → [[A, B], [C, A, B]].
-    fn seqs(text: &str) -> Vec<Sequence> {
-        text.split('/')
-            .map(|s| {
-                s.split_whitespace()
-                    .map(str::to_owned)
-                    .collect::<Sequence>()
-            })
-            .filter(|s| !s.is_empty())
-            .collect()
-    }
-
-    fn close(a: f64, b: f64) -> bool {
-        (a - b).abs() < 1e-12
-    }
 
     fn one_position(text: &str) -> BTreeMap<Posture, Vec<Sequence>> {
         BTreeMap::from([(Posture::Left, seqs(text))])
