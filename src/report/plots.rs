@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 use super::table2::head_letter;
@@ -61,7 +61,7 @@ pub(crate) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-type DrawResult = Result<(), String>;
+pub(crate) type DrawResult = Result<(), String>;
 
 macro_rules! t {
     ($e:expr) => {
@@ -182,13 +182,18 @@ fn episodes_chart<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
-/// The series' labels in a framed box at the lower right.
-fn lower_right_legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut EpisodesChart<'a, DB>,
-) -> DrawResult {
+/// The series' labels in a framed box at `at`, the same style on every plot.
+pub(crate) fn framed_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    at: SeriesLabelPosition,
+) -> DrawResult
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
     t!(chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
+        .position(at)
         .label_font((FONT, 13))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
@@ -259,7 +264,7 @@ impl Plot for LearningCurves {
             .label(v.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
         }
-        lower_right_legend(&mut chart)
+        framed_legend(&mut chart, SeriesLabelPosition::LowerRight)
     }
 }
 
@@ -331,7 +336,7 @@ impl Plot for Survival {
             .label(v.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
         }
-        lower_right_legend(&mut chart)
+        framed_legend(&mut chart, SeriesLabelPosition::LowerRight)
     }
 }
 
@@ -456,13 +461,7 @@ impl Plot for GroupedBars {
                     .pos(Pos::new(HPos::Center, VPos::Top)),
             ))));
         }
-        t!(chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw());
+        framed_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }

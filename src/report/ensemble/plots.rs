@@ -15,7 +15,7 @@ use super::rules::RuleResult;
 use super::units::VocabularyRow;
 use super::{EnsembleData, EnsembleDocument};
 use crate::report::ReportError;
-use crate::report::plots::{FONT, Plot, colour, write_plot};
+use crate::report::plots::{FONT, Plot, colour, framed_legend, write_plot};
 use crate::report::table2::head_letter;
 use crate::robot::Head;
 
@@ -224,13 +224,7 @@ impl Plot for NullRho<'_> {
                 .label(format!("our V1–V6, mean ρ = {ours:.3}"))
                 .legend(legend_line(c));
         }
-        t!(chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw());
+        framed_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     }
 }
@@ -557,13 +551,7 @@ impl Plot for Forest<'_> {
                 label_font(HPos::Center, &GREY),
             ))));
         }
-        t!(chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw());
+        framed_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }
