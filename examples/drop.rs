@@ -4,6 +4,11 @@
 //!
 //! `cargo run --release --example drop <head> <drops> [leg_deg] [spine_deg] [seed]`: leg and
 //! spine angles uniform in ±leg_deg / ±spine_deg (default 0: all motors mid). V=1 prints each rest.
+//!
+//! What it teaches of the library API (no subcommand does a drop test): loading a
+//! [`RobotModel`] from the built-in or a custom MJCF folder, posing a [`Robot`] freely
+//! (`Robot::place`: position, orientation, motor angles), stepping it (`tick`), reading contacts
+//! and root speed, and classifying the rest state (`posture`, `normal_in_torso`).
 use std::collections::BTreeMap;
 use std::sync::Arc;
 

@@ -13,6 +13,10 @@
 //! hind phase, left/right phase, bend amplitude, bend offset, bend phase, twist amplitude,
 //! twist phase (degrees; front-left has phase 0).
 //! Single-threaded on purpose: the machines it runs on are shared.
+//!
+//! What it teaches of the library API (no subcommand searches gaits): building [`GaitParams`]
+//! from [`Sinusoid`]s, running them with `run_gait` on any ground, and perturbing the physics
+//! ([`PhysicsOverrides`]: friction, timestep) to test robustness.
 
 use std::sync::Arc;
 

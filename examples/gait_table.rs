@@ -3,6 +3,10 @@
 //! Without a YAML path (or with `-`) the built-in gait (experiments/gait.yaml) is used.
 //! "Sideways" is the displacement of the centre of mass from the spawn pose along the robot's
 //! initial left axis, in the ground plane (on left/right slopes, + is downhill for left).
+//!
+//! What it teaches of the library API: a [`GaitParams`] from YAML or built in, a [`RobotModel`]
+//! per (head, ground) of the paper (`Head::ALL`, `Ground::paper_set`), `run_gait` and its
+//! report. One (head, ground) at a time: `runner gait --head <head> --ground <ground>`.
 
 use std::sync::Arc;
 

@@ -1,6 +1,11 @@
 //! One CSV line per knockdown trial: the push, the resting posture and the ground normal in the
 //! torso frame it was classified from. For studying the push distribution.
 //!
+//! What it teaches of the library API: one knockdown trial at a time (`knock_down` with
+//! `trial_seed`, the seeds `runner knockdown` uses) and its outcome (push, posture, settling,
+//! ground normal), with [`KnockdownParams`] changed field by field. For the histogram itself use
+//! `runner knockdown --head <head> --trials <n> --seed <s>` (`--json` for the counts).
+//!
 //! `cargo run --release --example kdscan <head> <trials> [seed]`
 //! Environment overrides of the defaults: FORCE=lo,hi ELEV=lo,hi DUR=s MAXP=n SETTLE=s REFLEX=mid|hold_gait,
 //! GAIT=<gait.yaml>, MJCF=<folder laid out like mjcf/>.

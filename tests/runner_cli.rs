@@ -110,6 +110,12 @@ fn progress_goes_to_stderr_and_results_to_the_out_folder() {
         "{stderr}"
     );
     assert!(stderr.contains("[12/12]"), "{stderr}");
+    // Each finished cell's line carries its wall time: "[3/12] V1_original_flat: ok (0.0 s)".
+    for line in stderr.lines().filter(|l| l.starts_with('[')) {
+        let (_, time) = line.rsplit_once(": ok (").expect("an ok line");
+        let secs = time.strip_suffix(" s)").expect("ends with the time");
+        assert!(secs.parse::<f64>().is_ok_and(|s| s >= 0.0), "{line}");
+    }
     // Same command again: everything kept.
     let (code, stdout, _) = output(runner(dir.path(), &["exp.yaml", "--out", "o"], Some("")));
     assert_eq!(code, 0);
@@ -158,4 +164,78 @@ fn check_and_run_have_help() {
     ] {
         assert!(stdout.contains(flag), "{flag}: {stdout}");
     }
+}
+
+#[test]
+fn subcommand_typos_get_a_suggestion() {
+    let dir = Path::new(".");
+    let (code, stdout, stderr) = output(runner(dir, &["knockdwn"], None));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        stderr.contains("unrecognized subcommand 'knockdwn'")
+            && stderr.contains("a similar subcommand exists: 'knockdown'"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("cannot read"), "{stderr}");
+    let (code, _, stderr) = output(runner(dir, &["serch", "--vocabulary", "V1"], None));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("unrecognized subcommand 'serch'")
+            && stderr.contains("a similar subcommand exists: 'search'"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("-- --vocabulary"), "{stderr}");
+    // A word like no subcommand at all: unrecognized, and how experiment files are told apart.
+    let (code, _, stderr) = output(runner(dir, &["zzzz"], None));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("unrecognized subcommand 'zzzz'") && stderr.contains(".yaml"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn experiment_paths_still_run_as_experiments() {
+    let dir = tempfile::tempdir().unwrap();
+    // Ends in .yaml but is missing: an experiment file that cannot be read.
+    let (code, _, stderr) = output(runner(dir.path(), &["nope.yaml"], None));
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("nope.yaml") && stderr.contains("cannot read the experiment file"),
+        "{stderr}"
+    );
+    // Exists, without the extension: run as an experiment (here: invalid YAML for one).
+    std::fs::write(dir.path().join("knockdwn"), "not: [an experiment").unwrap();
+    let (code, _, stderr) = output(runner(dir.path(), &["knockdwn"], None));
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("knockdwn") && !stderr.contains("unrecognized subcommand"),
+        "{stderr}"
+    );
+    // A valid one without the extension runs.
+    write_experiment(dir.path(), EXPERIMENT);
+    std::fs::rename(dir.path().join("exp.yaml"), dir.path().join("exp")).unwrap();
+    let (code, stdout, stderr) = output(runner(
+        dir.path(),
+        &["exp", "--out", "o", "--quiet"],
+        Some(""),
+    ));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("12 of 12 cells ok"), "{stdout}");
+}
+
+#[test]
+fn bare_runner_prints_the_help() {
+    let (code, stdout, stderr) = output(runner(Path::new("."), &[], None));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
+    assert!(
+        stdout.contains("Usage: runner") && stdout.contains("Commands:"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("knockdown") && stdout.contains("--jobs"),
+        "{stdout}"
+    );
 }

@@ -1,5 +1,6 @@
 //! Progress on stderr (never stdout): on a terminal an overall bar and one line per worker;
-//! otherwise a line per finished cell and a status line every [`PLAIN_INTERVAL`].
+//! otherwise a line per finished cell, with its wall time (`[3/12] V5_original_flat: ok (12.3 s)`),
+//! and a status line every [`PLAIN_INTERVAL`].
 
 use std::io::IsTerminal;
 use std::sync::Mutex;
@@ -29,6 +30,8 @@ struct State {
     todo_cost: f64,
     /// Per worker: cell key and phase.
     workers: Vec<Option<(String, String)>>,
+    /// Per worker: when its current cell started (for the finished line's wall time).
+    started: Vec<Option<Instant>>,
     last_line: Instant,
 }
 
@@ -114,6 +117,7 @@ impl Progress {
                 done_cost: 0.0,
                 todo_cost,
                 workers: vec![None; jobs],
+                started: vec![None; jobs],
                 last_line: Instant::now(),
             }),
         };
@@ -172,7 +176,10 @@ impl Progress {
     }
 
     pub(crate) fn start_cell(&self, worker: usize, key: &str) {
-        self.state.lock().unwrap().workers[worker] = Some((key.to_owned(), String::new()));
+        let mut s = self.state.lock().unwrap();
+        s.workers[worker] = Some((key.to_owned(), String::new()));
+        s.started[worker] = Some(Instant::now());
+        drop(s);
         if let Mode::Bars { workers, .. } = &self.mode {
             workers[worker].set_message(key.to_owned());
         }
@@ -189,7 +196,9 @@ impl Progress {
         *current = phase;
     }
 
-    /// A cell finished (`reason` for failures and divergences).
+    /// A cell finished (`reason` for failures and divergences). The line gives the cell's wall
+    /// time since [`Progress::start_cell`]: `[3/12] V5_original_flat: ok (12.3 s)`, or
+    /// `[4/12] V5_round_flat: failed (0.8 s): reason`.
     pub(crate) fn finish_cell(
         &self,
         worker: usize,
@@ -201,6 +210,10 @@ impl Progress {
         let line = {
             let mut s = self.state.lock().unwrap();
             s.workers[worker] = None;
+            let wall = match s.started[worker].take() {
+                Some(t) => format!(" ({:.1} s)", t.elapsed().as_secs_f64()),
+                None => String::new(),
+            };
             s.done += 1;
             s.done_cost += cost;
             if status != "ok" {
@@ -208,8 +221,8 @@ impl Progress {
             }
             s.last_line = Instant::now();
             match reason {
-                Some(r) => format!("[{}/{}] {key}: {status}: {r}", s.done, s.total),
-                None => format!("[{}/{}] {key}: {status}", s.done, s.total),
+                Some(r) => format!("[{}/{}] {key}: {status}{wall}: {r}", s.done, s.total),
+                None => format!("[{}/{}] {key}: {status}{wall}", s.done, s.total),
             }
         };
         if let Mode::Bars { workers, .. } = &self.mode {
@@ -225,7 +238,10 @@ impl Progress {
 
     /// A worker back to idle without finishing a cell (after preparing shared work ahead).
     pub(crate) fn idle(&self, worker: usize) {
-        self.state.lock().unwrap().workers[worker] = None;
+        let mut s = self.state.lock().unwrap();
+        s.workers[worker] = None;
+        s.started[worker] = None;
+        drop(s);
         if let Mode::Bars { workers, .. } = &self.mode {
             workers[worker].set_message("idle");
         }
@@ -233,7 +249,10 @@ impl Progress {
 
     /// A cell stopped by Ctrl-C.
     pub(crate) fn abandon_cell(&self, worker: usize) {
-        self.state.lock().unwrap().workers[worker] = None;
+        let mut s = self.state.lock().unwrap();
+        s.workers[worker] = None;
+        s.started[worker] = None;
+        drop(s);
         if let Mode::Bars { workers, .. } = &self.mode {
             workers[worker].set_message("stopped");
         }

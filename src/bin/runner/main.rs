@@ -1,13 +1,20 @@
 //! `runner`: the command line. Parses arguments, hands each subcommand to its module under
 //! `commands/` (one file per subcommand, as cargo's `src/bin/cargo/commands/`), and maps the
 //! outcome to an exit code: the subcommand's own (0, 1, 130), or 2 for an error.
+//!
+//! The first word is a subcommand, or else an experiment file: a word that is neither a
+//! subcommand nor a path that exists or ends in `.yaml`/`.yml` is an unknown subcommand, reported
+//! by clap with its "similar subcommand" tip ([`unknown_subcommand`]). Without arguments the
+//! runner prints its help to stdout and exits 0.
 
 mod commands;
 
-use std::path::PathBuf;
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::error::{ContextKind, ContextValue, ErrorKind};
+use clap::{CommandFactory, Parser, Subcommand};
 
 use commands::AnyError;
 use commands::bench::BenchCommand;
@@ -26,7 +33,9 @@ use commands::search::SearchArgs;
 #[command(
     name = "runner",
     version,
-    about = "MiniDog6M experiment runner: 'Standing up with motor primitives' in MuJoCo"
+    about = "MiniDog6M experiment runner: 'Standing up with motor primitives' in MuJoCo",
+    after_help = "The first word is a subcommand, or else an experiment file (a path that \
+                  exists or ends in .yaml/.yml).\nWithout arguments, prints this help."
 )]
 #[command(args_conflicts_with_subcommands = true)]
 struct Cli {
@@ -96,7 +105,15 @@ fn main() -> ExitCode {
     } else {
         log::LevelFilter::Warn
     });
-    let cli = Cli::parse();
+    let args: Vec<OsString> = std::env::args_os().collect();
+    if args.len() == 1 {
+        print!("{}", Cli::command().render_help());
+        return ExitCode::SUCCESS;
+    }
+    if let Some(err) = unknown_subcommand(&args) {
+        err.exit();
+    }
+    let cli = Cli::parse_from(args);
     let done = |r: Result<(), AnyError>| r.map(|()| ExitCode::SUCCESS);
     let result = match (&cli.command, &cli.experiment) {
         (Some(Command::Knockdown(args)), _) => done(commands::knockdown::run(args)),
@@ -111,13 +128,145 @@ fn main() -> ExitCode {
         (Some(Command::Compare(args)), _) => commands::compare::run(args),
         (Some(Command::Ensemble(e)), _) => commands::ensemble::run(e),
         (None, Some(path)) => commands::run::run(path, &cli.run),
-        (None, None) => Err("no command given; see `runner --help`".into()),
+        (None, None) => Err("no command or experiment file given; see `runner --help`".into()),
     };
     match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
+        }
+    }
+}
+
+/// Whether a first word that names no subcommand is an experiment file: it exists as a file
+/// or ends in `.yaml`/`.yml` (a missing one then says it cannot be read).
+fn is_experiment_path(word: &Path) -> bool {
+    word.is_file()
+        || word
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"))
+}
+
+/// clap's "unrecognized subcommand" error (with its "a similar subcommand exists" tip) when the
+/// first argument is neither an option, a subcommand nor an experiment file
+/// ([`is_experiment_path`]); `None` to parse `args` as usual.
+///
+/// [`Cli`]'s optional `experiment` positional would otherwise take any unknown word, so clap
+/// never suggests a subcommand. The word is parsed again by a command with the same
+/// subcommands and no positional, whose error carries clap's own suggestion; it gets the
+/// runner's usage and a tip on experiment files.
+fn unknown_subcommand(args: &[OsString]) -> Option<clap::Error> {
+    let word = args.get(1)?;
+    let name = word.to_str();
+    if name.is_some_and(|n| n.starts_with('-')) || is_experiment_path(Path::new(word)) {
+        return None;
+    }
+    let mut cli = Cli::command();
+    cli.build();
+    if name.is_some_and(|n| cli.find_subcommand(n).is_some()) {
+        return None;
+    }
+    let mut commands = clap::Command::new("runner")
+        .styles(cli.get_styles().clone())
+        .subcommand_required(true)
+        .subcommands(
+            cli.get_subcommands()
+                .filter(|s| s.get_name() != "help")
+                .cloned(),
+        );
+    let mut err = match commands.try_get_matches_from_mut([&args[0], word]) {
+        Err(e) if e.kind() == ErrorKind::InvalidSubcommand => e,
+        _ => return None,
+    };
+    // clap lists every similar name, the most similar last ("serch": 'bench', 'search'): keep
+    // that one, as cargo does.
+    if let Some(ContextValue::Strings(similar)) = err.get(ContextKind::SuggestedSubcommand)
+        && let Some(best) = similar.last().cloned()
+    {
+        err.insert(
+            ContextKind::SuggestedSubcommand,
+            ContextValue::Strings(vec![best]),
+        );
+    }
+    err.insert(
+        ContextKind::Suggested,
+        ContextValue::StyledStrs(vec![
+            "an experiment file must exist or end in .yaml or .yml".into(),
+        ]),
+    );
+    err.insert(
+        ContextKind::Usage,
+        ContextValue::StyledStr(cli.render_usage()),
+    );
+    Some(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every argument of every (sub)command, except clap's own --help and --version, has help.
+    #[test]
+    fn every_argument_has_help() {
+        fn walk(cmd: &clap::Command, path: &str, missing: &mut Vec<String>) {
+            for arg in cmd.get_arguments() {
+                let id = arg.get_id().as_str();
+                if matches!(id, "help" | "version") || arg.is_hide_set() {
+                    continue;
+                }
+                let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+                if help.trim().is_empty() {
+                    missing.push(format!("{path} {id}"));
+                }
+            }
+            for sub in cmd.get_subcommands() {
+                let about = sub.get_about().map(|h| h.to_string()).unwrap_or_default();
+                if about.trim().is_empty() {
+                    missing.push(format!("{path} {} (the subcommand)", sub.get_name()));
+                }
+                walk(sub, &format!("{path} {}", sub.get_name()), missing);
+            }
+        }
+        let mut missing = Vec::new();
+        walk(&Cli::command(), "runner", &mut missing);
+        assert!(missing.is_empty(), "no help text: {missing:#?}");
+    }
+
+    #[test]
+    fn unknown_words_are_subcommand_typos_unless_they_look_like_experiments() {
+        let args = |a: &[&str]| -> Vec<OsString> {
+            std::iter::once("runner")
+                .chain(a.iter().copied())
+                .map(Into::into)
+                .collect()
+        };
+        let err = unknown_subcommand(&args(&["knockdwn"])).expect("a typo");
+        assert_eq!(err.kind(), ErrorKind::InvalidSubcommand);
+        let text = err.to_string();
+        assert!(
+            text.contains("'knockdwn'") && text.contains("'knockdown'"),
+            "{text}"
+        );
+        let text = unknown_subcommand(&args(&["serch", "--vocabulary", "V1"]))
+            .expect("a typo")
+            .to_string();
+        assert!(
+            text.contains("a similar subcommand exists: 'search'")
+                && !text.contains("'bench'")
+                && !text.contains("-- --vocabulary"),
+            "{text}"
+        );
+        for ok in [
+            &["knockdown"][..],
+            &["help"],
+            &["--help"],
+            &["nope.yaml"],
+            &["x.YML"],
+            &["Cargo.toml"],
+            &["--jobs", "2", "exp.yaml"],
+        ] {
+            assert!(unknown_subcommand(&args(ok)).is_none(), "{ok:?}");
         }
     }
 }

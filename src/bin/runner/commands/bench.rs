@@ -16,16 +16,19 @@ pub enum BenchCommand {
         /// steps per second per core, peak memory), e.g. experiments/full_grid.yaml.
         #[arg(long, value_name = "EXPERIMENT")]
         full_grid: Option<PathBuf>,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
     /// A grid with MCAP logging at the default level against none, in alternating rounds.
     Logging {
+        /// The grid to run with and without logging.
         #[arg(long, default_value = "experiments/bench_grid.yaml")]
         experiment: PathBuf,
         /// Rounds of each; each side keeps its fastest.
         #[arg(long, default_value_t = 2)]
         rounds: usize,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -33,11 +36,13 @@ pub enum BenchCommand {
     /// flat) through one transition store, against each alone, in one run (mj_step calls,
     /// wall, the marginal cost of the K-th vocabulary; results compared bitwise).
     Ensemble {
+        /// The ensemble experiment whose sampled vocabularies are run.
         #[arg(long, default_value = "experiments/ensemble.yaml")]
         experiment: PathBuf,
         /// Vocabularies (the first K of the file's E…).
         #[arg(long, default_value_t = 6)]
         count: usize,
+        /// Head shape (flat ground).
         #[arg(long, default_value = "original")]
         head: Head,
         /// Learning seeds (default 2; the experiment's with --full-learning).
@@ -50,6 +55,7 @@ pub enum BenchCommand {
         /// measurement behind the target, about 40 s of 2 cores per vocabulary.
         #[arg(long, conflicts_with_all = ["seeds", "episodes"])]
         full_learning: bool,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -58,15 +64,19 @@ pub enum BenchCommand {
         /// The grid to run twice (1 and 2 workers).
         #[arg(long, default_value = "experiments/bench_grid.yaml")]
         experiment: PathBuf,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
     /// Learning speed and the share of time spent outside mj_step.
     Learn {
+        /// The vocabulary that learns.
         #[arg(long, default_value = "V5")]
         vocabulary: String,
+        /// Head shape (flat ground).
         #[arg(long, default_value = "original")]
         head: Head,
+        /// Learning episodes of the speed measurement.
         #[arg(long, default_value_t = 30)]
         episodes: usize,
         /// Seeds of the cached-versus-uncached learning comparison.
@@ -75,6 +85,7 @@ pub enum BenchCommand {
         /// Episodes per seed of that comparison (evaluations every 5, as configured).
         #[arg(long, default_value_t = 100)]
         cache_episodes: usize,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -83,10 +94,13 @@ pub enum BenchCommand {
         /// A vocabulary, or "all" for each of the six and their totals.
         #[arg(long, default_value = "all")]
         vocabulary: String,
+        /// Head shape (flat ground).
         #[arg(long, default_value = "original")]
         head: Head,
+        /// Longest sequence searched (primitives per sequence).
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=5))]
         depth: u64,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -98,6 +112,7 @@ pub enum BenchCommand {
         /// Control ticks (5 steps each) per round.
         #[arg(long, default_value_t = 4000)]
         ticks: u64,
+        /// Print the measurements as one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },

@@ -95,6 +95,7 @@ pub struct PilotArgs {
     /// A results folder with V1–V6's flat cells learned with 10 seeds.
     #[arg(default_value = "results/full_grid")]
     results: PathBuf,
+    /// Print the pilot's outcome as one JSON object instead of text.
     #[arg(long)]
     json: bool,
 }
