@@ -349,14 +349,144 @@ fn summaries_list_every_cell_with_flattened_values() {
     assert_eq!(lines.len(), 13);
     assert_eq!(
         lines[0],
-        "vocabulary,head,ground,status,reason,file,a,frames,from_flat,n,nested.list.len,nested.twice_a"
+        "vocabulary,head,ground,status,reason,file,seed,a,frames,from_flat,n,nested.list.len,\
+         nested.twice_a"
     );
-    assert!(lines[1].starts_with("V1,original,flat,ok,,cells/V1_original_flat.json,0."));
+    assert_unique_header(&csv);
+    // The seed as decimal text: exact for every u64.
+    let seed = record(&out, "V1_original_flat").seed;
+    assert!(seed > 1 << 53, "{seed}");
+    let row = format!("V1,original,flat,ok,,cells/V1_original_flat.json,{seed},0.");
+    assert!(lines[1].starts_with(&row), "{}", lines[1]);
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json["counts"]["cells"], 12);
     assert_eq!(json["counts"]["failed"], 3);
     assert_eq!(json["cells"][0]["values"]["nested.list.len"], 3);
+    assert_eq!(json["cells"][0]["seed"], seed.to_string());
+    // The fake computer learns nothing: the learning tables hold their headers only.
+    for (file, header) in [
+        (
+            "learning_curves.csv",
+            "vocabulary,head,ground,seed,episode,success\n",
+        ),
+        (
+            "learning_evaluations.csv",
+            "vocabulary,head,ground,seed,episode,greedy_success_share\n",
+        ),
+    ] {
+        assert_eq!(std::fs::read_to_string(out.join(file)).unwrap(), header);
+    }
+}
+
+/// A CSV's header names each column once (pandas would rename a repeated one `name.1`).
+fn assert_unique_header(csv: &str) {
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let unique: std::collections::BTreeSet<&str> = header.iter().copied().collect();
+    assert_eq!(unique.len(), header.len(), "{header:?}");
+}
+
+/// Records shaped like the paper's: the result repeats the cell's identity and has learning
+/// runs. The summaries name each column once, seeds as text; the learning tables are long.
+#[test]
+fn summaries_name_each_column_once_and_tabulate_learning_runs() {
+    use minidog::experiment::store::{ExperimentRecord, FORMAT, Store};
+    let dir = tempfile::tempdir().unwrap();
+    let meta = ExperimentRecord {
+        format: FORMAT,
+        experiment: "x".into(),
+        config_hash: "ab".repeat(32),
+        mujoco: String::new(),
+        computer: String::new(),
+        config: serde_json::Value::Null,
+    };
+    let store = Store::open(dir.path(), &meta, false).unwrap();
+    let flat = CellId::new("V1", Head::Original, Ground::FLAT);
+    let slope = CellId::new("V1", Head::Original, "up22".parse().unwrap());
+    let missing = CellId::new("V2", Head::Original, Ground::FLAT);
+    let run = |seed_index: u64, success: &[bool], evals: &[(u64, f64)]| {
+        let evaluations: Vec<_> = evals
+            .iter()
+            .map(|&(after, share)| {
+                serde_json::json!({ "after_episodes": after, "runs": [], "success": share })
+            })
+            .collect();
+        serde_json::json!({
+            "seed_index": seed_index, "success": success, "evaluations": evaluations,
+        })
+    };
+    let record = |cell: &CellId, seed: u64, result: serde_json::Value| CellRecord {
+        format: FORMAT,
+        experiment: "x".into(),
+        config_hash: meta.config_hash.clone(),
+        cell: cell.clone(),
+        seed,
+        status: Status::Ok,
+        reason: None,
+        result,
+    };
+    let flat_result = serde_json::json!({
+        "vocabulary": "V1", "head": "original", "ground": "flat", "bdi": 1.5,
+        "learning": {
+            "vocabulary": "V1", "head": "original", "ground": "flat", "seeds": 2,
+            "runs": [
+                run(0, &[false, true, true], &[(0, 0.0), (3, 1.0)]),
+                run(1, &[true, false, true], &[(0, 0.25), (3, 1.0 / 3.0)]),
+            ],
+        },
+    });
+    // A result whose identity disagrees with its cell keeps it, renamed.
+    let slope_result =
+        serde_json::json!({ "vocabulary": "V1", "head": "round", "ground": "up22", "bdi": 2 });
+    let big = u64::MAX - 1;
+    let records = [
+        Some(record(&flat, big, flat_result)),
+        Some(record(&slope, 7, slope_result)),
+        None,
+    ];
+    store
+        .write_summary(&[flat, slope, missing], &records)
+        .unwrap();
+    let read = |file: &str| std::fs::read_to_string(dir.path().join(file)).unwrap();
+
+    let csv = read("summary.csv");
+    assert_unique_header(&csv);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[0],
+        "vocabulary,head,ground,status,reason,file,seed,bdi,learning.ground,learning.head,\
+         learning.runs.len,learning.seeds,learning.vocabulary,result.head"
+    );
+    assert_eq!(
+        lines[1],
+        format!("V1,original,flat,ok,,cells/V1_original_flat.json,{big},1.5,flat,original,2,2,V1,")
+    );
+    assert_eq!(
+        lines[2],
+        "V1,original,up22,ok,,cells/V1_original_up22.json,7,2,,,,,,round"
+    );
+    assert_eq!(
+        lines[3],
+        "V2,original,flat,missing,,cells/V2_original_flat.json,,,,,,,,"
+    );
+    let json: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
+    assert_eq!(json["cells"][0]["seed"], big.to_string());
+    assert!(json["cells"][0]["values"].get("vocabulary").is_none());
+    assert_eq!(json["cells"][1]["values"]["result.head"], "round");
+    assert!(json["cells"][2]["seed"].is_null());
+
+    assert_eq!(
+        read("learning_curves.csv"),
+        "vocabulary,head,ground,seed,episode,success\n\
+         V1,original,flat,0,1,0\nV1,original,flat,0,2,1\nV1,original,flat,0,3,1\n\
+         V1,original,flat,1,1,1\nV1,original,flat,1,2,0\nV1,original,flat,1,3,1\n"
+    );
+    assert_eq!(
+        read("learning_evaluations.csv"),
+        "vocabulary,head,ground,seed,episode,greedy_success_share\n\
+         V1,original,flat,0,0,0\nV1,original,flat,0,3,1\n\
+         V1,original,flat,1,0,0.25\nV1,original,flat,1,3,0.3333333333333333\n"
+    );
 }
 
 #[test]

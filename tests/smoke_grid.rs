@@ -32,6 +32,29 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     let (code, text) = run(&two, "2");
     assert_eq!(code, 0, "{text}");
     assert_same_tree(&one, &two);
+    // The summary names each column once; the learning tables are long: 2 flat cells, 1 seed,
+    // 5 training episodes and greedy evaluations after 0 and 5 of them.
+    let summary = std::fs::read_to_string(one.join("summary.csv")).unwrap();
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let unique: std::collections::BTreeSet<&str> = header.iter().copied().collect();
+    assert_eq!(unique.len(), header.len(), "{header:?}");
+    for (file, head, rows) in [
+        ("learning_curves.csv", "seed,episode,success", 10),
+        (
+            "learning_evaluations.csv",
+            "seed,episode,greedy_success_share",
+            4,
+        ),
+    ] {
+        let text = std::fs::read_to_string(one.join(file)).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], format!("vocabulary,head,ground,{head}"), "{file}");
+        assert_eq!(lines.len(), 1 + rows, "{file}: {text}");
+        assert!(
+            lines[1].starts_with("V1,original,flat,0,"),
+            "{file}: {text}"
+        );
+    }
     // Any worker count and any order of handing out cells: the same cells, byte for byte.
     let smoke = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/smoke.yaml");
     let exp = minidog::experiment::Experiment::load(&smoke).unwrap();

@@ -5,6 +5,7 @@
 //! <out>/cells/<key>.json       one record per cell, written atomically
 //! <out>/logs/<key>.mcap        one log per cell (if the logging level asks for it)
 //! <out>/summary.csv, summary.json
+//! <out>/learning_curves.csv, learning_evaluations.csv   per-episode learning, tidy long format
 //! <out>/compact/<vocabulary>.jsonl   compact lines (docs/ensemble-results.md), read only
 //! ```
 //!
@@ -532,7 +533,7 @@ impl Store {
         let temp = |n: &str| n.starts_with('.') && n.contains(TEMP_MARK);
         let Some(own) = own else {
             remove_if(&self.out, &|n| {
-                temp(n) || (fresh && matches!(n, "summary.csv" | "summary.json"))
+                temp(n) || (fresh && SUMMARY_FILES.contains(&n))
             })?;
             remove_if(&self.cells_dir(), &|n| {
                 temp(n) || (fresh && n.ends_with(".json"))
@@ -667,7 +668,8 @@ impl Store {
         serde_json::from_slice(&record_bytes(record)).expect("a written record reads back")
     }
 
-    /// Writes `summary.json` and `summary.csv` for the cells in grid order; `None` = not done.
+    /// Writes `summary.json` and `summary.csv` for the cells in grid order; `None` = not done;
+    /// and the records' learning runs as `learning_curves.csv` and `learning_evaluations.csv`.
     /// A shard's store must hold [`Store::lock_meta`] from reading the records to here.
     pub fn write_summary(
         &self,
@@ -725,11 +727,85 @@ impl Store {
         let mut bytes = serde_json::to_vec_pretty(&json).expect("JSON serialises");
         bytes.push(b'\n');
         atomic_write(&self.out.join("summary.json"), &bytes)?;
-        atomic_write(&self.out.join("summary.csv"), summary_csv(&rows).as_bytes())
+        atomic_write(&self.out.join("summary.csv"), summary_csv(&rows).as_bytes())?;
+        let (curves, evaluations) = learning_csvs(cells, records);
+        atomic_write(&self.out.join(LEARNING_CURVES), curves.as_bytes())?;
+        atomic_write(&self.out.join(LEARNING_EVALUATIONS), evaluations.as_bytes())
     }
 }
 
-/// One row of the summaries: identity, status and the result's scalar values by dotted path.
+/// The summaries [`Store::write_summary`] writes (`--fresh` removes them).
+pub const SUMMARY_FILES: [&str; 4] = [
+    "summary.csv",
+    "summary.json",
+    LEARNING_CURVES,
+    LEARNING_EVALUATIONS,
+];
+/// One row per (cell, learning seed, training episode): whether that ε-greedy training
+/// episode succeeded.
+pub const LEARNING_CURVES: &str = "learning_curves.csv";
+/// One row per (cell, learning seed, greedy evaluation): the greedy policy's success share.
+pub const LEARNING_EVALUATIONS: &str = "learning_evaluations.csv";
+
+/// `learning_curves.csv` and `learning_evaluations.csv`, in grid order, then by seed index and
+/// episode. From full records' `result.learning.runs` only (compact lines keep no episodes).
+/// `seed` is the learning seed's index; in the curves `episode` numbers the training episodes
+/// from 1 and `success` is 0 or 1; in the evaluations `episode` is the training episodes done
+/// before the greedy evaluation (0: before any).
+fn learning_csvs(cells: &[CellId], records: &[Option<CellRecord>]) -> (String, String) {
+    use std::fmt::Write as _;
+    let mut curves = String::from("vocabulary,head,ground,seed,episode,success\n");
+    let mut evaluations =
+        String::from("vocabulary,head,ground,seed,episode,greedy_success_share\n");
+    for (cell, record) in cells.iter().zip(records) {
+        let Some(runs) = record
+            .as_ref()
+            .and_then(|r| r.result.get("learning")?.get("runs")?.as_array())
+        else {
+            continue;
+        };
+        let id = format!(
+            "{},{},{}",
+            csv_field(&cell.vocabulary),
+            csv_field(cell.head.name()),
+            csv_field(&cell.ground.name())
+        );
+        for run in runs {
+            let Some(seed) = run.get("seed_index").and_then(serde_json::Value::as_u64) else {
+                continue;
+            };
+            let episodes = run.get("success").and_then(serde_json::Value::as_array);
+            for (i, s) in episodes.into_iter().flatten().enumerate() {
+                let s = u8::from(s.as_bool().unwrap_or(false));
+                writeln!(curves, "{id},{seed},{},{s}", i + 1).expect("a String takes it");
+            }
+            let evals = run.get("evaluations").and_then(serde_json::Value::as_array);
+            for e in evals.into_iter().flatten() {
+                let (Some(after), Some(share)) = (
+                    e.get("after_episodes").and_then(serde_json::Value::as_u64),
+                    e.get("success").and_then(serde_json::Value::as_f64),
+                ) else {
+                    continue;
+                };
+                writeln!(evaluations, "{id},{seed},{after},{}", share_text(share))
+                    .expect("a String takes it");
+            }
+        }
+    }
+    (curves, evaluations)
+}
+
+/// A share as its shortest exact decimal text, whole numbers without a fraction (`0`, `1`).
+fn share_text(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{}", x as i64)
+    } else {
+        format!("{x}")
+    }
+}
+
+/// One row of the summaries: identity, status, the cell's seed and the result's scalar values
+/// by dotted path.
 #[derive(Debug, Clone, Serialize)]
 pub struct SummaryRow {
     pub vocabulary: String,
@@ -738,8 +814,24 @@ pub struct SummaryRow {
     pub status: String,
     pub reason: Option<String>,
     pub file: String,
+    /// The cell's seed (a u64) as decimal text: JSON readers that hold numbers as doubles
+    /// (jq 1.6, JavaScript) would round seeds above 2^53. `None` for a missing cell.
+    pub seed: Option<String>,
+    /// Without the result's top-level keys that repeat a leading column with the same value
+    /// (`vocabulary`, `head`, `ground`); one that differs is kept as `result.<key>`.
     pub values: std::collections::BTreeMap<String, serde_json::Value>,
 }
+
+/// The summaries' leading columns, before the result's values.
+const LEADING_COLUMNS: [&str; 7] = [
+    "vocabulary",
+    "head",
+    "ground",
+    "status",
+    "reason",
+    "file",
+    "seed",
+];
 
 /// Nesting depth of result objects flattened into summary columns.
 const FLATTEN_DEPTH: usize = 3;
@@ -750,15 +842,40 @@ impl SummaryRow {
         if let Some(r) = record {
             flatten("", &r.result, FLATTEN_DEPTH, &mut values);
         }
-        SummaryRow {
+        let mut row = SummaryRow {
             vocabulary: cell.vocabulary.clone(),
             head: cell.head.name().into(),
             ground: cell.ground.name(),
             status: record.map_or("missing", |r| r.status.name()).into(),
             reason: record.and_then(|r| r.reason.clone()),
             file: Store::cell_file(cell),
-            values,
-        }
+            seed: record.map(|r| r.seed.to_string()),
+            values: std::collections::BTreeMap::new(),
+        };
+        row.values = values
+            .into_iter()
+            .filter_map(|(k, v)| match row.leading(&k) {
+                Some(same) if v.as_str() == Some(same) => None,
+                Some(_) => Some((format!("result.{k}"), v)),
+                None => Some((k, v)),
+            })
+            .collect();
+        row
+    }
+
+    /// The value of leading column `name` (`Some("")` for an empty one), `None` if `name` is
+    /// not a leading column.
+    fn leading(&self, name: &str) -> Option<&str> {
+        Some(match name {
+            "vocabulary" => &self.vocabulary,
+            "head" => &self.head,
+            "ground" => &self.ground,
+            "status" => &self.status,
+            "reason" => self.reason.as_deref().unwrap_or(""),
+            "file" => &self.file,
+            "seed" => self.seed.as_deref().unwrap_or(""),
+            _ => return None,
+        })
     }
 
     /// A cell known only by its compact line: status and reason, no values.
@@ -770,6 +887,7 @@ impl SummaryRow {
             status: line.status.name().into(),
             reason: line.reason.clone(),
             file: format!("compact/{}.jsonl", cell.vocabulary),
+            seed: Some(line.seed.to_string()),
             values: std::collections::BTreeMap::new(),
         }
     }
@@ -836,7 +954,7 @@ fn summary_csv(rows: &[SummaryRow]) -> String {
     let columns: std::collections::BTreeSet<&String> =
         rows.iter().flat_map(|r| r.values.keys()).collect();
     let mut out = String::new();
-    let header: Vec<String> = ["vocabulary", "head", "ground", "status", "reason", "file"]
+    let header: Vec<String> = LEADING_COLUMNS
         .into_iter()
         .map(str::to_owned)
         .chain(columns.iter().map(|c| csv_field(c)))
@@ -851,6 +969,7 @@ fn summary_csv(rows: &[SummaryRow]) -> String {
             csv_field(&r.status),
             csv_field(r.reason.as_deref().unwrap_or("")),
             csv_field(&r.file),
+            csv_field(r.seed.as_deref().unwrap_or("")),
         ];
         for c in &columns {
             fields.push(match r.values.get(*c) {
