@@ -176,10 +176,16 @@ fn episodes_chart<'a, DB: DrawingBackend>(
     t!(chart
         .configure_mesh()
         .x_desc("training episodes")
+        .x_label_formatter(&|e| episode_tick(*e))
         .y_desc(y_desc)
         .label_style((FONT, 13))
         .draw());
     Ok(chart)
+}
+
+/// An episode axis tick: episodes are counted, so "20", not "20.0".
+fn episode_tick(episodes: f64) -> String {
+    format!("{episodes:.0}")
 }
 
 /// The series' labels in a framed box at `at`, the same style on every plot.
@@ -570,5 +576,35 @@ impl Plot for RobustnessHeat {
             ))));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn episode_ticks_are_whole_numbers() {
+        assert_eq!(episode_tick(20.0), "20");
+        assert_eq!(episode_tick(0.0), "0");
+        assert_eq!(episode_tick(147.6), "148");
+    }
+
+    #[test]
+    fn survival_steps_rise_at_each_seed() {
+        // Seeds at 10 and 30 episodes, one never: 0 until 10, 1/3 until 30, then 2/3.
+        let pts = Survival::steps(&[Some(30), None, Some(10)], 50);
+        let third = 1.0 / 3.0;
+        assert_eq!(
+            pts,
+            [
+                (0.0, 0.0),
+                (10.0, 0.0),
+                (10.0, third),
+                (30.0, third),
+                (30.0, 2.0 * third),
+                (50.0, 2.0 * third)
+            ]
+        );
     }
 }
