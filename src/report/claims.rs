@@ -105,17 +105,12 @@ fn all_solutions(results: &GridResults) -> Lists {
 
 /// The flat solution lists of one vocabulary: (head, position) → sequences, reachable only.
 fn solutions(results: &GridResults, vocabulary: &str) -> BTreeMap<(Head, Posture), Vec<Sequence>> {
-    let mut out = BTreeMap::new();
-    for &head in &results.heads {
-        if let Some(c) = results.flat_cell(vocabulary, head) {
-            for (posture, p) in &c.cell.initial_positions {
-                if p.reachable {
-                    out.insert((head, *posture), p.solutions.clone());
-                }
-            }
-        }
-    }
-    out
+    results
+        .heads
+        .iter()
+        .filter_map(|&head| results.flat_solutions(vocabulary, head).map(|l| (head, l)))
+        .flat_map(|(head, lists)| lists.into_iter().map(move |(p, l)| ((head, p), l)))
+        .collect()
 }
 
 /// Of the sequences of `a`, how many are also in `b`: (inside, total).

@@ -18,13 +18,14 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::diversity::Sequence;
 use crate::experiment::CellId;
 use crate::experiment::paper::PaperCellResult;
 use crate::experiment::store::{
     CellRecord, ExperimentRecord, RecordedAxes, Status, Store, atomic_write,
 };
 use crate::primitives::Vocabularies;
-use crate::robot::{Ground, Head};
+use crate::robot::{Ground, Head, Posture};
 
 pub use claims::{Claim, Outcome};
 pub use table2::Table2;
@@ -143,6 +144,23 @@ impl GridResults {
 
     pub fn flat_cell(&self, vocabulary: &str, head: Head) -> Option<&PaperCellResult> {
         self.cell(vocabulary, head, &Ground::FLAT)
+    }
+
+    /// The flat cell's solution lists, per reachable initial position.
+    pub fn flat_solutions(
+        &self,
+        vocabulary: &str,
+        head: Head,
+    ) -> Option<BTreeMap<Posture, Vec<Sequence>>> {
+        let cell = self.flat_cell(vocabulary, head)?;
+        Some(
+            cell.cell
+                .initial_positions
+                .iter()
+                .filter(|(_, p)| p.reachable)
+                .map(|(k, p)| (*k, p.solutions.clone()))
+                .collect(),
+        )
     }
 
     /// Every ok cell of a vocabulary.

@@ -189,23 +189,6 @@ fn ranked(
     }
 }
 
-/// A flat cell's reachable positions and their solution lists.
-fn flat_solutions(
-    results: &GridResults,
-    vocabulary: &str,
-    head: Head,
-) -> Option<BTreeMap<Posture, Vec<Sequence>>> {
-    let cell = results.flat_cell(vocabulary, head)?;
-    Some(
-        cell.cell
-            .initial_positions
-            .iter()
-            .filter(|(_, p)| p.reachable)
-            .map(|(k, p)| (*k, p.solutions.clone()))
-            .collect(),
-    )
-}
-
 /// How one BDI reading turns a cell's solution lists into a number.
 #[derive(Debug, Clone, Copy)]
 enum BdiRule {
@@ -414,7 +397,7 @@ fn bdi_readings(results: &GridResults) -> Vec<(&'static str, String, Scores)> {
         .vocabularies
         .iter()
         .flat_map(|v| results.heads.iter().map(move |h| (v, *h)))
-        .filter_map(|(v, h)| flat_solutions(results, v, h).map(|l| ((v.clone(), h), l)))
+        .filter_map(|(v, h)| results.flat_solutions(v, h).map(|l| ((v.clone(), h), l)))
         .collect();
     // N per head: legal sequences per (vocabulary, reachable position).
     let average_n: BTreeMap<Head, f64> = results
@@ -633,7 +616,7 @@ fn rob_readings(results: &GridResults) -> Vec<(&'static str, String, Scores)> {
     let mut per_pair: BTreeMap<(String, Head), [Option<f64>; 6]> = BTreeMap::new();
     for v in &results.vocabularies {
         for &h in &results.heads {
-            let Some(flat) = flat_solutions(results, v, h) else {
+            let Some(flat) = results.flat_solutions(v, h) else {
                 continue;
             };
             let cells: Vec<(Ground, SlopeCell<'_>)> = slopes
@@ -979,7 +962,7 @@ mod tests {
         let start = start_levels(&results);
         for v in &results.vocabularies {
             for &h in &results.heads {
-                let lists = flat_solutions(&results, v, h).unwrap();
+                let lists = results.flat_solutions(v, h).unwrap();
                 let again = cell_bdi_under(&lists, "per_position_sum", None, start, 0.0).unwrap();
                 let stored = results.flat_cell(v, h).unwrap().cell.bdi;
                 assert!(close(again, stored), "{v} {h}: {again} ≠ {stored}");
