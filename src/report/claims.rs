@@ -750,14 +750,6 @@ fn slopes_original_round_robust(table: &Table2) -> Claim {
     )
 }
 
-/// Seeds of a (vocabulary, head) whose greedy policy solved every position within `episodes`.
-fn seeds_within(lp: &LearningValue, episodes: usize) -> usize {
-    lp.per_seed
-        .iter()
-        .filter(|(e, _)| e.is_some_and(|e| e <= episodes))
-        .count()
-}
-
 fn bdi_over_10_learns_within_100(table: &Table2) -> Claim {
     let text = "A BDI > 10 guarantees 100% success within 100 episodes, whereas vocabularies \
                 with a lower BDI often never reach 100%.";
@@ -770,7 +762,7 @@ fn bdi_over_10_learns_within_100(table: &Table2) -> Claim {
             let Some(bdi) = row.bdi.get(letter) else {
                 continue;
             };
-            let within = seeds_within(lp, WITHIN_EPISODES);
+            let within = lp.seeds_within(WITHIN_EPISODES);
             if *bdi > HIGH_BDI {
                 high += 1;
                 if within == lp.per_seed.len() {
@@ -785,7 +777,7 @@ fn bdi_over_10_learns_within_100(table: &Table2) -> Claim {
             } else {
                 low += 1;
                 horizons.insert(lp.episodes);
-                low_never += usize::from(seeds_within(lp, lp.episodes) < lp.per_seed.len());
+                low_never += usize::from(lp.seeds_within(lp.episodes) < lp.per_seed.len());
             }
         }
     }

@@ -15,6 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::GridResults;
+use super::claims::WITHIN_EPISODES;
 use super::stats::{quantile, ranks_by, spearman};
 use super::table2::{BOOTSTRAP_SEED, COLUMNS, LearningValue, Table2, head_letter};
 use crate::diversity::{
@@ -30,8 +31,6 @@ pub const CHANCE_PERMUTATIONS: usize = 100_000;
 /// Its generator: the report's seed on its own stream, so it never shares draws with the
 /// bootstrap.
 pub const CHANCE_STREAM: u64 = 3;
-/// "Within 100 episodes", the paper's threshold in Section 5.
-pub const WITHIN_EPISODES: usize = 100;
 
 /// The columns Co and Flx: equal to the paper's by construction of the vocabularies.
 pub const BY_CONSTRUCTION: [&str; 2] = ["Co", "Flx"];
@@ -467,13 +466,7 @@ pub fn median_episodes(lp: &LearningValue) -> Option<f64> {
 
 /// The share of seeds whose greedy policy solved every position within `within` episodes.
 pub fn share_within(lp: &LearningValue, within: usize) -> Option<f64> {
-    (!lp.per_seed.is_empty()).then(|| {
-        lp.per_seed
-            .iter()
-            .filter(|(e, _)| e.is_some_and(|e| e <= within))
-            .count() as f64
-            / lp.per_seed.len() as f64
-    })
+    (!lp.per_seed.is_empty()).then(|| lp.seeds_within(within) as f64 / lp.per_seed.len() as f64)
 }
 
 /// (id, definition, value and rank key of a (vocabulary, head)'s learning).

@@ -58,6 +58,14 @@ pub struct LearningValue {
 }
 
 impl LearningValue {
+    /// Seeds whose greedy policy solved every initial position within `episodes`.
+    pub fn seeds_within(&self, episodes: usize) -> usize {
+        self.per_seed
+            .iter()
+            .filter(|(e, _)| e.is_some_and(|e| e <= episodes))
+            .count()
+    }
+
     fn key(&self) -> (f64, f64) {
         (self.mean_episodes_to_full_success, -self.auc)
     }
