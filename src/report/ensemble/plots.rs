@@ -1,5 +1,5 @@
 //! The ensemble report's plots (docs/ensemble.md §4), each as SVG and PNG, drawn with the
-//! machinery of [`crate::report::plots`] (its font, palette and `write_plot`): the null
+//! machinery of [`crate::report::plots`] (its bundled font, palette and `write_plot`): the null
 //! distribution of Table 2 agreement against the permutation baseline, BDI against LP and Flx
 //! against BDI per head, and the design rules as a forest plot. Every plot is a function of
 //! ensemble.json alone, so the same document gives the same bytes.
@@ -32,7 +32,7 @@ const GREY: RGBColor = RGBColor(128, 128, 128);
 const LIGHT: RGBColor = RGBColor(244, 244, 244);
 
 /// Writes the ensemble plots into `dir`; returns the file names written (relative to `dir`).
-/// Without a font it writes nothing and errors (the report then says the plots were skipped).
+/// Text is drawn with the bundled font of [`crate::report::plots`], so only a failed write errors.
 pub fn write_all(
     _data: &EnsembleData,
     doc: &EnsembleDocument,
@@ -717,15 +717,11 @@ mod tests {
         ]
     }
 
-    /// Writes the plots into a fresh folder; `None` (with a message) without a font.
-    fn write(parts: &Parts) -> Option<(tempfile::TempDir, Vec<String>)> {
-        if let Err(e) = crate::report::plots::font() {
-            eprintln!("skipped: {e}");
-            return None;
-        }
+    /// Writes the plots into a fresh folder (the bundled font: nothing is ever skipped).
+    fn write(parts: &Parts) -> (tempfile::TempDir, Vec<String>) {
         let dir = tempfile::tempdir().expect("a temporary folder");
         let files = write_parts(parts, &dir.path().join("plots")).expect("plots are written");
-        Some((dir, files))
+        (dir, files)
     }
 
     fn read(dir: &tempfile::TempDir, name: &str) -> Vec<u8> {
@@ -741,14 +737,12 @@ mod tests {
             baseline: &baseline,
             rules: &rules,
         };
-        let Some((a, files)) = write(&parts) else {
-            return;
-        };
+        let (a, files) = write(&parts);
         assert_eq!(files, FILES);
         for f in FILES {
             assert!(!read(&a, f).is_empty(), "{f} is empty");
         }
-        let (b, _) = write(&parts).expect("a font, as before");
+        let (b, _) = write(&parts);
         for f in FILES.iter().filter(|f| f.ends_with(".svg")) {
             assert_eq!(read(&a, f), read(&b, f), "{f} differs between two runs");
         }
@@ -783,9 +777,7 @@ mod tests {
             baseline: &baseline,
             rules: &[],
         };
-        let Some((dir, files)) = write(&parts) else {
-            return;
-        };
+        let (dir, files) = write(&parts);
         assert_eq!(files, FILES);
         let svg = String::from_utf8(read(&dir, "ensemble_null_rho.svg")).expect("text");
         assert!(svg.contains("no consistent six-set"));
