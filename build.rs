@@ -193,7 +193,7 @@ fn regenerate_bindings(include_dir: &Path) {
     let bindings = bindgen::Builder::default()
         .header(header.to_string_lossy())
         .clang_arg(format!("-I{}", include_dir.display()))
-        .allowlist_function("mj_.*|mju_.*")
+        .allowlist_function("mj_.*|mju_.*|mjv_.*|mjr_.*")
         .allowlist_type("mj.*")
         .allowlist_var("mj.*")
         // mjModel/mjData store enum values as int: plain integer constants fit that.

@@ -14,6 +14,7 @@ pub mod experiment;
 pub mod learning;
 pub mod mujoco;
 pub mod primitives;
+pub mod render;
 pub mod report;
 pub mod robot;
 pub mod robustness;

@@ -423,6 +423,7 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
         seed,
         status: Status::Ok,
         reason: None,
+        log: None,
         result,
     };
     let flat_result = serde_json::json!({

@@ -6,7 +6,10 @@ use std::sync::Arc;
 
 use foxglove::Decode;
 use foxglove::schemas::{FrameTransforms, SceneUpdate};
-use minidog::experiment::log::{CellLog, FrameScalars, SEQUENCE_GAP_S, partial_path};
+use minidog::experiment::log::{
+    CellLog, FrameScalars, KEYFRAME_EVERY, LOG_EPOCH_NS, LogAttachment, PROFILE, SEQUENCE_GAP_S,
+    partial_path,
+};
 use minidog::mujoco::GeomShape;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::{MjcfSource, PhysicsOverrides};
@@ -37,7 +40,12 @@ fn log_gait(dir: &std::path::Path) -> Logged {
             .into_iter()
             .map(|(k, v)| (k.to_owned(), v.to_owned()))
             .collect();
-    let mut log = CellLog::create(&path, &metadata).unwrap();
+    let attachment = LogAttachment {
+        name: "note.txt".into(),
+        media_type: "text/plain".into(),
+        data: b"attached".to_vec(),
+    };
+    let mut log = CellLog::create(&path, &metadata, vec![attachment]).unwrap();
     let mut robot = Robot::new(model.clone(), ServoParams::default()).unwrap();
     let start = robot.snapshot();
     let gait = GaitParams::builtin();
@@ -46,7 +54,9 @@ fn log_gait(dir: &std::path::Path) -> Logged {
         // The second sequence restarts from the same state: simulated time goes back, log
         // time must not.
         robot.restore(&start).unwrap();
-        log.begin_sequence(id as u64, &format!("run {id}")).unwrap();
+        let details = serde_json::json!({ "what": "gait" });
+        log.begin_sequence(id as u64, &format!("run {id}"), details)
+            .unwrap();
         for t in 0..ticks {
             robot.set_targets(gait.targets(robot.time()));
             robot.tick().unwrap();
@@ -54,6 +64,7 @@ fn log_gait(dir: &std::path::Path) -> Logged {
                 primitive: Some(t as usize % 4),
                 episode: Some(id as u64),
                 reward: -1.0,
+                push: None,
             };
             log.frame(&robot, &scalars).unwrap();
         }
@@ -99,9 +110,11 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
         schemas,
         [
             ("foxglove.FrameTransforms", "protobuf"),
+            ("foxglove.Log", "protobuf"),
             ("foxglove.SceneUpdate", "protobuf"),
             ("minidog.RobotState", "jsonschema"),
             ("minidog.Sequence", "jsonschema"),
+            ("minidog.State", "jsonschema"),
         ]
         .map(|(a, b)| (a.to_owned(), b.to_owned()))
     );
@@ -119,6 +132,8 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
     assert_eq!(count("/robot"), frames);
     assert_eq!(count("/scene"), 2, "one scene per sequence");
     assert_eq!(count("/sequence"), 2);
+    assert_eq!(count("/state"), frames);
+    assert_eq!(count("/log"), 2, "one note per sequence start");
     assert!(
         summary
             .chunk_indexes
@@ -126,6 +141,28 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
             .all(|c| c.compression == "zstd")
     );
     assert!(!summary.chunk_indexes.is_empty());
+    assert!(
+        summary
+            .chunk_indexes
+            .iter()
+            .all(|c| c.uncompressed_size > 0 && !c.message_index_offsets.is_empty()),
+        "no empty chunk"
+    );
+    let header = mcap::read::LinearReader::new(&bytes)
+        .unwrap()
+        .find_map(|r| match r.unwrap() {
+            mcap::records::Record::Header(h) => Some(h),
+            _ => None,
+        })
+        .unwrap();
+    assert_eq!(header.profile, PROFILE);
+    // The attachment, with its media type, after the messages.
+    assert_eq!(summary.attachment_indexes.len(), 1);
+    let a = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
+    assert_eq!(
+        (a.name.as_str(), a.media_type.as_str(), &a.data[..]),
+        ("note.txt", "text/plain", &b"attached"[..])
+    );
 
     // CRCs: chunks (validated while streaming), data section, summary section.
     let options = enumset::EnumSet::only(mcap::read::Options::ValidateChunkCrcs);
@@ -152,10 +189,10 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
         "summary CRC"
     );
 
-    // Log times never decrease; sequences are apart by the gap; the first starts at 0.
-    assert_eq!(messages.len() as u64, 2 * frames + 4);
+    // Log times never decrease; sequences are apart by the gap; the first starts at the epoch.
+    assert_eq!(messages.len() as u64, 3 * frames + 2 + 2 + 2);
     assert!(messages.windows(2).all(|w| w[0].log_time <= w[1].log_time));
-    assert_eq!(messages[0].log_time, 0);
+    assert_eq!(messages[0].log_time, LOG_EPOCH_NS);
     let seq_times: Vec<u64> = messages
         .iter()
         .filter(|m| m.channel.topic == "/sequence")
@@ -263,6 +300,34 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
     let schema: serde_json::Value = serde_json::from_slice(&robot_schema.data).unwrap();
     let fields: Vec<&String> = schema["properties"].as_object().unwrap().keys().collect();
     assert_eq!(fields.len(), 1 + 12 + 4);
+    // time_s is simulator time: the second sequence restarted from the first's start.
+    let robot_times: Vec<f64> = messages
+        .iter()
+        .filter(|m| m.channel.topic == "/robot")
+        .map(|m| {
+            serde_json::from_slice::<serde_json::Value>(&m.data).unwrap()["time_s"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(robot_times[0], robot_times[TICKS[0] as usize]);
+
+    // The state channel: exact numbers, the complete state on key frames.
+    let states: Vec<serde_json::Value> = messages
+        .iter()
+        .filter(|m| m.channel.topic == "/state")
+        .map(|m| serde_json::from_slice(&m.data).unwrap())
+        .collect();
+    for (i, st) in states.iter().take(TICKS[0] as usize).enumerate() {
+        assert_eq!(st["frame"].as_u64(), Some(i as u64));
+        assert_eq!(st["qpos"].as_array().unwrap().len(), m.nq());
+        assert_eq!(st["sha256"].as_str().unwrap().len(), 64);
+        assert_eq!(
+            st.get("state").is_some(),
+            (i as u64).is_multiple_of(KEYFRAME_EVERY),
+            "frame {i}"
+        );
+    }
     for msg in messages.iter().filter(|m| m.channel.topic == "/robot") {
         let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
         let obj = v.as_object().unwrap();
@@ -308,12 +373,12 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
 fn an_abandoned_log_leaves_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("x.mcap");
-    let log = CellLog::create(&path, &BTreeMap::new()).unwrap();
+    let log = CellLog::create(&path, &BTreeMap::new(), Vec::new()).unwrap();
     assert!(partial_path(&path).exists());
     log.abandon();
     assert!(!partial_path(&path).exists() && !path.exists());
     // Dropped without finish (a panic) is the same.
-    drop(CellLog::create(&path, &BTreeMap::new()).unwrap());
+    drop(CellLog::create(&path, &BTreeMap::new(), Vec::new()).unwrap());
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 }
 
@@ -330,7 +395,8 @@ fn frames_outside_a_sequence_are_refused() {
         .unwrap(),
     );
     let robot = Robot::new(model, ServoParams::default()).unwrap();
-    let mut log = CellLog::create(&dir.path().join("y.mcap"), &BTreeMap::new()).unwrap();
+    let mut log =
+        CellLog::create(&dir.path().join("y.mcap"), &BTreeMap::new(), Vec::new()).unwrap();
     let err = log
         .frame(&robot, &FrameScalars::default())
         .unwrap_err()

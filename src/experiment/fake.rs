@@ -112,7 +112,8 @@ impl CellComputer for FakeCells {
                 let start = robot.snapshot();
                 for (id, label) in [(0, "gait"), (1, "gait again")] {
                     robot.restore(&start)?;
-                    log.begin_sequence(id, label)?;
+                    // Not a replayable recipe: the fake's gait loop is its own.
+                    log.begin_sequence(id, label, serde_json::json!({}))?;
                     for t in 0..self.log_ticks {
                         ctx.check_cancelled()?;
                         robot.set_targets(exp.gait.targets(robot.time()));
@@ -123,6 +124,7 @@ impl CellComputer for FakeCells {
                                 primitive: Some((t % 3) as usize),
                                 episode: None,
                                 reward: t as f64,
+                                push: None,
                             },
                         )?;
                         frames += 1;

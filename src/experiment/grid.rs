@@ -658,6 +658,7 @@ pub fn run(
     .map(|(k, v)| (k.to_owned(), v))
     .collect();
 
+    let experiment_json = Arc::new(record.file_bytes());
     let run_cell = |i: usize, worker: usize, prerequisite: Option<Arc<CellRecord>>| -> Outcome {
         let cell = &plan.cells[i];
         let key = cell.id.key();
@@ -672,6 +673,7 @@ pub fn run(
                 status,
                 reason,
                 result,
+                log: None,
             };
         let mut rec = if let Some(reason) = failed_prerequisite(prerequisite.as_deref()) {
             record(Status::Failed, Some(reason), serde_json::Value::Null)
@@ -702,11 +704,14 @@ pub fn run(
                     dir: store.logs_dir(),
                     key: key.clone(),
                     metadata,
+                    experiment_json: experiment_json.clone(),
+                    why_none: Default::default(),
                     log: Default::default(),
                 },
             };
             let result = catch_unwind(AssertUnwindSafe(|| computer.compute(&cell.id, &mut ctx)));
             let log = ctx.log.log.take();
+            let why_no_log = ctx.log.why_none.take();
             let mut rec = match result {
                 Ok(Ok(out)) => {
                     if let Some(t) = &out.timings {
@@ -743,14 +748,24 @@ pub fn run(
             };
             // The log is complete before the record exists: a stored record never points at an
             // unfinished log.
-            if let Some(log) = log
-                && let Err(e) = log.finish()
-            {
-                rec = record(
-                    Status::Failed,
-                    Some(format!("MCAP log could not be finished: {e}")),
-                    serde_json::Value::Null,
-                );
+            match log {
+                Some(log) => {
+                    if let Err(e) = log.finish() {
+                        rec = record(
+                            Status::Failed,
+                            Some(format!("MCAP log could not be finished: {e}")),
+                            serde_json::Value::Null,
+                        );
+                    }
+                }
+                None if exp.logging != crate::experiment::LogLevel::None
+                    && rec.status == Status::Ok =>
+                {
+                    rec.log = Some(why_no_log.unwrap_or_else(|| {
+                        "no log: the cell produced nothing to log at this logging level".into()
+                    }));
+                }
+                None => {}
             }
             rec
         };
@@ -1066,6 +1081,7 @@ pub fn compute_record(
         status,
         reason,
         result,
+        log: None,
     };
     normalise_reason(&mut rec);
     Store::as_stored(&rec)
@@ -1441,7 +1457,19 @@ pub fn compute_cell(
             },
             dir: log_dir.map(Path::to_path_buf).unwrap_or_default(),
             key: cell.key(),
-            metadata: [("cell".to_owned(), cell.key())].into_iter().collect(),
+            metadata: [
+                ("cell", cell.key()),
+                ("vocabulary", cell.vocabulary.clone()),
+                ("head", cell.head.name().to_owned()),
+                ("ground", cell.ground.name()),
+            ]
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v))
+            .collect(),
+            experiment_json: Arc::new(
+                experiment_record(exp, &config_hash(exp, &models, computer), computer).file_bytes(),
+            ),
+            why_none: Default::default(),
             log: Default::default(),
         },
     };

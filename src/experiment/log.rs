@@ -1,19 +1,32 @@
-//! MCAP logs for Foxglove: one file per cell, zstd chunks.
+//! MCAP logs for Foxglove: one file per cell, zstd chunks, self-contained and replayable.
 //!
-//! Channels:
+//! Channels (docs/logs.md describes every field):
 //! - `/scene` (`foxglove.SceneUpdate`): every robot geom as a primitive attached to its body's
-//!   frame, and the ground as a thin tilted box in `world`; sent at the start of each sequence.
+//!   frame, and the ground as a thin tilted box in `world`, sized to the cell's trajectories;
+//!   sent at the start of each sequence. While the head is pushed, a `push` arrow entity shows
+//!   the force (1 cm per N) at the head, deleted when the push ends.
 //! - `/tf` (`foxglove.FrameTransforms`): every body's pose in `world`, once per frame.
-//! - `/robot` (JSON, flat numeric fields for the Plot panel): motor angles and targets, active
-//!   primitive, sequence and episode ids, reward.
-//! - `/sequence` (JSON): id and label at the start of each sequence.
+//! - `/robot` (JSON, flat numeric fields for the Plot panel): simulator time, motor angles and
+//!   targets, active primitive, sequence and episode ids, reward.
+//! - `/state` (JSON): per frame qpos, qvel, act, the servo targets and setpoints (exact) and the
+//!   sha256 of the complete state; every [`KEYFRAME_EVERY`] frames the complete state a robot
+//!   restores from bitwise ([`crate::robot::sim::SnapshotRecord`]).
+//! - `/sequence` (JSON): at the start of each sequence its id, label and what it executed from
+//!   which start state ([`super::replay::SequenceHeader`]), so `runner replay` can re-simulate it.
+//! - `/log` (`foxglove.Log`): what happens, for Foxglove's Log panel (sequence starts, each
+//!   primitive, pushes, the fall, the rest).
 //!
-//! Log time is simulated time. Sequences are laid one after another with [`SEQUENCE_GAP_S`]
-//! between them, whatever simulation time each started from. The file is written under a
-//! `.partial` name and renamed only by [`CellLog::finish`], so an interrupted log never looks
-//! complete.
+//! Attachments: the compiled model as MJB (exact, what replay loads), the variant's MJCF as
+//! MuJoCo saves it, and the experiment's canonical `experiment.json`.
+//!
+//! Log time is a playback timeline from [`LOG_EPOCH_NS`] (2000-01-01T00:00:00Z): sequences are
+//! laid one after another with [`SEQUENCE_GAP_S`] between them; within a sequence log time
+//! advances exactly with simulator time, which every frame also carries (`time_s`). The file is
+//! written under a `.partial` name and renamed only by [`CellLog::finish`], so an interrupted
+//! log never looks complete.
 
 use std::collections::BTreeMap;
+use std::f64::consts::PI;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -21,8 +34,9 @@ use std::sync::Arc;
 
 use foxglove::Encode;
 use foxglove::schemas::{
-    Color, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, Pose, Quaternion,
-    SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3,
+    ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, Log,
+    Pose, Quaternion, SceneEntity, SceneEntityDeletion, SceneUpdate, SpherePrimitive, Timestamp,
+    Vector3,
 };
 use mcap::records::{MessageHeader, Metadata};
 use nalgebra::UnitQuaternion;
@@ -32,6 +46,37 @@ use crate::robot::{MOTORS, Robot, RobotModel};
 
 /// Simulated seconds left empty between two sequences in the log.
 pub const SEQUENCE_GAP_S: f64 = 1.0;
+
+/// Where the log's timeline starts: 2000-01-01T00:00:00Z, in ns since the Unix epoch.
+pub const LOG_EPOCH_NS: u64 = 946_684_800_000_000_000;
+
+/// The MCAP header's profile: these channels and schemas, as docs/logs.md describes them.
+pub const PROFILE: &str = "minidog";
+
+/// Every this many frames of a sequence (its first included), `/state` carries the complete
+/// state ([`crate::robot::sim::SnapshotRecord`]: warm start, applied forces and motion history
+/// besides qpos, qvel, act and the servos), from which the robot restores bitwise; every frame
+/// carries the sha256 of that complete state. Every frame in full would triple the log.
+pub const KEYFRAME_EVERY: u64 = 10;
+
+/// Length of the push arrow per newton of force, m.
+pub const ARROW_M_PER_N: f64 = 0.01;
+
+/// Attachment names and media types.
+pub const MJB_ATTACHMENT: &str = "model.mjb";
+pub const MJB_MEDIA_TYPE: &str = "application/vnd.mujoco.mjb";
+pub const MJCF_ATTACHMENT: &str = "model.xml";
+pub const MJCF_MEDIA_TYPE: &str = "application/xml";
+pub const EXPERIMENT_ATTACHMENT: &str = "experiment.json";
+pub const EXPERIMENT_MEDIA_TYPE: &str = "application/json";
+
+/// A file carried inside the log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogAttachment {
+    pub name: String,
+    pub media_type: String,
+    pub data: Vec<u8>,
+}
 
 /// Frame of the world and of the ground entity.
 pub const WORLD_FRAME: &str = "world";
@@ -59,6 +104,15 @@ pub struct FrameScalars {
     /// Learning episode, if any.
     pub episode: Option<u64>,
     pub reward: f64,
+    /// Force pushing the head during this frame (world frame, N), drawn as an arrow.
+    pub push: Option<[f64; 3]>,
+}
+
+/// Levels of `/log` messages (foxglove.Log's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoteLevel {
+    Info,
+    Warning,
 }
 
 /// Message counts of a finished log.
@@ -73,7 +127,9 @@ struct Channels {
     scene: u16,
     transforms: u16,
     robot: u16,
+    state: u16,
     sequence: u16,
+    log: u16,
 }
 
 /// One cell's MCAP log being written.
@@ -88,10 +144,19 @@ pub struct CellLog {
     body_names: Vec<String>,
     /// Open sequence: id, log time of its first frame, simulation time of its first frame.
     current: Option<(u64, u64, Option<f64>)>,
+    /// Frames of the open sequence so far.
+    frame_in_sequence: u64,
+    /// The push arrow is in the scene.
+    arrow_shown: bool,
     next_start_ns: u64,
     last_ns: Option<u64>,
     counts: LogCounts,
     scratch: Vec<u8>,
+    /// Half the side of the ground plate, m.
+    ground_half_m: f64,
+    /// Written when the log is finished (outside the chunks, after the messages).
+    metadata: BTreeMap<String, String>,
+    attachments: Vec<LogAttachment>,
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> LogError + '_ {
@@ -128,8 +193,43 @@ fn robot_schema() -> String {
 fn sequence_schema() -> String {
     serde_json::json!({
         "title": "minidog.Sequence",
+        "description": "A sequence's id and label, what it executed (recipe) and its start \
+                        state (exact), for runner replay. See docs/logs.md.",
         "type": "object",
-        "properties": { "id": { "type": "integer" }, "label": { "type": "string" } },
+        "properties": {
+            "id": { "type": "integer" },
+            "label": { "type": "string" },
+            "recipe": { "type": "object" },
+            "servo": { "type": "object" },
+            "start": { "type": "object" },
+            "start_sha256": { "type": "string" },
+        },
+    })
+    .to_string()
+}
+
+fn state_schema() -> String {
+    let numbers = serde_json::json!({ "type": "array", "items": { "type": "number" } });
+    serde_json::json!({
+        "title": "minidog.State",
+        "description": "The robot's state after a control tick, exact: qpos, qvel, act, servo \
+                        targets and setpoints, and the sha256 of the complete state; every \
+                        tenth frame also `state`, the complete state a robot restores from \
+                        bitwise (integration state of mj_getState(mjSTATE_INTEGRATION), servo \
+                        state, tick count, motion history). See docs/logs.md.",
+        "type": "object",
+        "properties": {
+            "sequence": { "type": "integer" },
+            "frame": { "type": "integer" },
+            "time_s": { "type": "number" },
+            "qpos": numbers.clone(),
+            "qvel": numbers.clone(),
+            "act": numbers.clone(),
+            "servo_target": numbers.clone(),
+            "servo_setpoint": numbers,
+            "sha256": { "type": "string" },
+            "state": { "type": "object" },
+        },
     })
     .to_string()
 }
@@ -182,15 +282,18 @@ pub fn body_frame(model: &RobotModel, body: usize) -> String {
     }
 }
 
-/// Side of the square box that stands for the ground plane, m.
+/// Least side of the square box that stands for the ground plane, m; a cell whose robot goes
+/// further gets a larger plate ([`CellLog::cover`]).
 pub const GROUND_SIZE_M: f64 = 6.0;
+/// Ground left beyond the furthest point a trajectory reaches, m.
+pub const GROUND_MARGIN_M: f64 = 1.0;
 /// Thickness of that box, m (its top face is the plane).
 pub const GROUND_THICKNESS_M: f64 = 0.01;
 
 /// The scene of a model: one entity per body with geoms (primitives in the body's frame) and
 /// the ground as a tilted thin box in `world`. Capsules become a cylinder and two spheres,
 /// ellipsoids scaled spheres; planes other than the ground are left out.
-pub fn scene_update(model: &RobotModel, ns: u64) -> SceneUpdate {
+pub fn scene_update(model: &RobotModel, ns: u64, ground_size_m: f64) -> SceneUpdate {
     let m = &model.model;
     let mut entities: BTreeMap<usize, SceneEntity> = BTreeMap::new();
     for g in 0..m.ngeom() {
@@ -264,7 +367,7 @@ pub fn scene_update(model: &RobotModel, ns: u64) -> SceneUpdate {
                 [centre.x, centre.y, centre.z],
                 [tilt.w, tilt.i, tilt.j, tilt.k],
             ),
-            size: Some(vec3([GROUND_SIZE_M, GROUND_SIZE_M, GROUND_THICKNESS_M])),
+            size: Some(vec3([ground_size_m, ground_size_m, GROUND_THICKNESS_M])),
             color: color(ground_rgba),
         }],
         ..Default::default()
@@ -280,7 +383,11 @@ pub fn scene_update(model: &RobotModel, ns: u64) -> SceneUpdate {
 impl CellLog {
     /// Starts the log for `path` (written to `path` + `.partial` until finished), with a
     /// metadata record named `cell` holding `metadata`.
-    pub fn create(path: &Path, metadata: &BTreeMap<String, String>) -> Result<CellLog, LogError> {
+    pub fn create(
+        path: &Path,
+        metadata: &BTreeMap<String, String>,
+        attachments: Vec<LogAttachment>,
+    ) -> Result<CellLog, LogError> {
         let partial = partial_path(path);
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).map_err(io(dir))?;
@@ -290,7 +397,7 @@ impl CellLog {
         let options = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_threads(0)
-            .profile("");
+            .profile(PROFILE);
         let mut writer = options.create(BufWriter::new(file))?;
         let schema = |w: &mut mcap::Writer<_>, s: foxglove::Schema| {
             w.add_schema(&s.name, &s.encoding, &s.data)
@@ -310,17 +417,18 @@ impl CellLog {
             "jsonschema",
             sequence_schema().as_bytes(),
         )?;
+        let state_schema =
+            writer.add_schema("minidog.State", "jsonschema", state_schema().as_bytes())?;
+        let log_schema = schema(&mut writer, Log::get_schema().expect("well-known"))?;
         let none = BTreeMap::new();
         let channels = Channels {
             scene: writer.add_channel(scene_schema, "/scene", "protobuf", &none)?,
             transforms: writer.add_channel(tf_schema, "/tf", "protobuf", &none)?,
             robot: writer.add_channel(robot_schema, "/robot", "json", &none)?,
+            state: writer.add_channel(state_schema, "/state", "json", &none)?,
             sequence: writer.add_channel(seq_schema, "/sequence", "json", &none)?,
+            log: writer.add_channel(log_schema, "/log", "protobuf", &none)?,
         };
-        writer.write_metadata(&Metadata {
-            name: "cell".into(),
-            metadata: metadata.clone(),
-        })?;
         Ok(CellLog {
             writer: Some(writer),
             partial,
@@ -330,11 +438,49 @@ impl CellLog {
             scene_model: None,
             body_names: Vec::new(),
             current: None,
-            next_start_ns: 0,
+            frame_in_sequence: 0,
+            arrow_shown: false,
+            next_start_ns: LOG_EPOCH_NS,
             last_ns: None,
             counts: LogCounts::default(),
             scratch: Vec::new(),
+            ground_half_m: GROUND_SIZE_M / 2.0,
+            metadata: metadata.clone(),
+            attachments,
         })
+    }
+
+    /// Makes the ground plate reach at least `margin` beyond the point `xy` (world, m) in
+    /// both axes, for scenes sent from now on.
+    pub fn cover(&mut self, xy: [f64; 2]) {
+        let reach = xy[0].abs().max(xy[1].abs()) + GROUND_MARGIN_M;
+        if reach.is_finite() {
+            self.ground_half_m = self.ground_half_m.max(reach);
+        }
+    }
+
+    /// Writes a `/log` message at the latest log time of the open sequence (its start before
+    /// its first frame).
+    pub fn note(&mut self, level: NoteLevel, message: &str) -> Result<(), LogError> {
+        let ns = match self.current {
+            Some((_, start, _)) => self.last_ns.map_or(start, |l| l.max(start)),
+            None => self.last_ns.unwrap_or(self.next_start_ns),
+        };
+        let log = Log {
+            timestamp: Some(timestamp(ns)),
+            level: match level {
+                NoteLevel::Info => foxglove::schemas::log::Level::Info,
+                NoteLevel::Warning => foxglove::schemas::log::Level::Warning,
+            } as i32,
+            message: message.to_owned(),
+            name: "minidog".into(),
+            file: String::new(),
+            line: 0,
+        };
+        self.scratch.clear();
+        log.encode(&mut self.scratch)
+            .map_err(|e| LogError::Encode(e.to_string()))?;
+        self.write(self.channels.log, ns)
     }
 
     fn write(&mut self, channel: u16, ns: u64) -> Result<(), LogError> {
@@ -355,17 +501,31 @@ impl CellLog {
         Ok(())
     }
 
-    /// Starts a sequence (a stand-up attempt, an episode); ends an open one first.
-    pub fn begin_sequence(&mut self, id: u64, label: &str) -> Result<(), LogError> {
+    /// Starts a sequence (a knockdown, a stand-up attempt, an episode); ends an open one first.
+    /// `details` (a JSON object: what was executed from which state) joins `id` and `label` in
+    /// the `/sequence` message; a `/log` message announces it.
+    pub fn begin_sequence(
+        &mut self,
+        id: u64,
+        label: &str,
+        details: serde_json::Value,
+    ) -> Result<(), LogError> {
         self.end_sequence();
         let start = self.next_start_ns;
         self.current = Some((id, start, None));
+        self.frame_in_sequence = 0;
         self.counts.sequences += 1;
         // The scene is repeated per sequence so seeking anywhere in Foxglove finds one.
         self.scene_model = None;
-        self.scratch = serde_json::to_vec(&serde_json::json!({ "id": id, "label": label }))
-            .expect("JSON serialises");
-        self.write(self.channels.sequence, start)
+        let mut message = serde_json::Map::new();
+        message.insert("id".into(), id.into());
+        message.insert("label".into(), label.into());
+        if let serde_json::Value::Object(fields) = details {
+            message.extend(fields);
+        }
+        self.scratch = serde_json::to_vec(&message).expect("JSON serialises");
+        self.write(self.channels.sequence, start)?;
+        self.note(NoteLevel::Info, &format!("sequence {id}: {label}"))
     }
 
     /// Logs the robot's state: every body's pose and the plotted numbers. Log time advances
@@ -391,7 +551,7 @@ impl CellLog {
             self.body_names = (0..model.model.nbody())
                 .map(|b| body_frame(model, b))
                 .collect();
-            let scene = scene_update(model, ns);
+            let scene = scene_update(model, ns, 2.0 * self.ground_half_m);
             self.scratch.clear();
             scene
                 .encode(&mut self.scratch)
@@ -418,8 +578,10 @@ impl CellLog {
             .map_err(|e| LogError::Encode(e.to_string()))?;
         self.write(self.channels.transforms, ns)?;
 
+        self.push_arrow(robot, scalars.push, ns)?;
+
         let mut fields = serde_json::Map::new();
-        fields.insert("time_s".into(), (ns as f64 * 1e-9).into());
+        fields.insert("time_s".into(), t.into());
         let (angles, targets) = (robot.motor_angles(), robot.targets());
         for m in MOTORS {
             let i = m.index();
@@ -436,13 +598,99 @@ impl CellLog {
         fields.insert("reward".into(), scalars.reward.into());
         self.scratch = serde_json::to_vec(&fields).expect("JSON serialises");
         self.write(self.channels.robot, ns)?;
+
+        let snapshot = robot.snapshot();
+        let frame = self.frame_in_sequence;
+        let state = StateMessage {
+            sequence: id,
+            frame,
+            time_s: t,
+            qpos: data.qpos(),
+            qvel: data.qvel(),
+            act: data.act(),
+            servo_target: targets,
+            servo_setpoint: robot.setpoints(),
+            sha256: snapshot.digest(),
+            state: frame
+                .is_multiple_of(KEYFRAME_EVERY)
+                .then(|| snapshot.record()),
+        };
+        self.scratch = serde_json::to_vec(&state).expect("JSON serialises");
+        self.write(self.channels.state, ns)?;
+        self.frame_in_sequence += 1;
         self.counts.frames += 1;
         Ok(())
+    }
+
+    /// Shows the push arrow at the head while `push` is some, removes it when it ends.
+    fn push_arrow(
+        &mut self,
+        robot: &Robot,
+        push: Option<[f64; 3]>,
+        ns: u64,
+    ) -> Result<(), LogError> {
+        let update = match push {
+            Some(force) => {
+                let f = nalgebra::Vector3::from(force);
+                let length = f.norm() * ARROW_M_PER_N;
+                if length <= 0.0 {
+                    return Ok(());
+                }
+                // Arrows point along +x of their pose: rotate +x onto the force; the head sits
+                // at the tip, where the force acts.
+                let rotation = UnitQuaternion::rotation_between(&nalgebra::Vector3::x(), &f)
+                    .unwrap_or_else(|| {
+                        UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), PI)
+                    });
+                let head = nalgebra::Vector3::from(robot.data().xipos()[robot.model().body_head]);
+                let tail = head - f.normalize() * length;
+                self.arrow_shown = true;
+                SceneUpdate {
+                    deletions: Vec::new(),
+                    entities: vec![SceneEntity {
+                        timestamp: Some(timestamp(ns)),
+                        frame_id: WORLD_FRAME.into(),
+                        id: "push".into(),
+                        frame_locked: false,
+                        arrows: vec![ArrowPrimitive {
+                            pose: pose(
+                                [tail.x, tail.y, tail.z],
+                                [rotation.w, rotation.i, rotation.j, rotation.k],
+                            ),
+                            shaft_length: 0.8 * length,
+                            shaft_diameter: 0.01,
+                            head_length: 0.2 * length,
+                            head_diameter: 0.03,
+                            color: color([0.9, 0.1, 0.1, 1.0]),
+                        }],
+                        ..Default::default()
+                    }],
+                }
+            }
+            None if self.arrow_shown => {
+                self.arrow_shown = false;
+                SceneUpdate {
+                    deletions: vec![SceneEntityDeletion {
+                        timestamp: Some(timestamp(ns)),
+                        r#type: foxglove::schemas::scene_entity_deletion::Type::MatchingId as i32,
+                        id: "push".into(),
+                    }],
+                    entities: Vec::new(),
+                }
+            }
+            None => return Ok(()),
+        };
+        self.scratch.clear();
+        update
+            .encode(&mut self.scratch)
+            .map_err(|e| LogError::Encode(e.to_string()))?;
+        self.write(self.channels.scene, ns)
     }
 
     /// Ends the open sequence, if any; the next starts [`SEQUENCE_GAP_S`] after its last frame.
     pub fn end_sequence(&mut self) {
         if self.current.take().is_some() {
+            self.arrow_shown = false;
             let end = self.last_ns.unwrap_or(0);
             self.next_start_ns = end + (SEQUENCE_GAP_S * 1e9) as u64;
         }
@@ -459,6 +707,21 @@ impl CellLog {
             .writer
             .take()
             .ok_or(LogError::Usage("log already finished"))?;
+        // Outside the chunks and after every message, so no chunk is cut short by them.
+        writer.write_metadata(&Metadata {
+            name: "cell".into(),
+            metadata: std::mem::take(&mut self.metadata),
+        })?;
+        let created = self.last_ns.unwrap_or(LOG_EPOCH_NS);
+        for a in std::mem::take(&mut self.attachments) {
+            writer.attach(&mcap::Attachment {
+                log_time: created,
+                create_time: created,
+                name: a.name,
+                media_type: a.media_type,
+                data: a.data.into(),
+            })?;
+        }
         writer.finish()?;
         let file = writer.into_inner().into_inner().map_err(|e| LogError::Io {
             path: self.partial.clone(),
@@ -489,6 +752,22 @@ impl Drop for CellLog {
     fn drop(&mut self) {
         self.discard();
     }
+}
+
+/// One `/state` message.
+#[derive(serde::Serialize)]
+struct StateMessage<'a> {
+    sequence: u64,
+    frame: u64,
+    time_s: f64,
+    qpos: &'a [f64],
+    qvel: &'a [f64],
+    act: &'a [f64],
+    servo_target: crate::robot::MotorTargets,
+    servo_setpoint: crate::robot::MotorTargets,
+    sha256: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    state: Option<crate::robot::sim::SnapshotRecord>,
 }
 
 /// Where a log is written until it is finished.

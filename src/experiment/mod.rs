@@ -12,12 +12,15 @@ pub mod compact;
 pub mod compare;
 pub mod config;
 pub mod fake;
+pub mod film;
 pub mod grid;
+pub mod initial;
 pub mod log;
 pub mod merge;
 pub mod once;
 pub mod paper;
 mod progress;
+pub mod replay;
 pub mod shard;
 pub mod store;
 pub mod verify;
@@ -399,6 +402,10 @@ pub(crate) struct LogSlot {
     pub(crate) dir: PathBuf,
     pub(crate) key: String,
     pub(crate) metadata: BTreeMap<String, String>,
+    /// The results folder's `experiment.json`, attached to the log.
+    pub(crate) experiment_json: Arc<Vec<u8>>,
+    /// Why the cell logs nothing, as the computer said ([`CellContext::no_log`]).
+    pub(crate) why_none: RefCell<Option<String>>,
     pub(crate) log: RefCell<Option<CellLog>>,
 }
 
@@ -467,11 +474,51 @@ impl<'a> CellContext<'a> {
         let mut slot = self.log.log.borrow_mut();
         if slot.is_none() {
             let path = log_path(&self.log.dir, &self.log.key);
-            *slot = Some(CellLog::create(&path, &self.log.metadata)?);
+            *slot = Some(CellLog::create(
+                &path,
+                &self.log.metadata,
+                self.log_attachments()?,
+            )?);
         }
         Ok(Some(RefMut::map(slot, |l| {
             l.as_mut().expect("created above")
         })))
+    }
+}
+
+impl CellContext<'_> {
+    /// Says why this cell writes no log (stored in its record if it indeed writes none).
+    pub fn no_log(&self, why: impl Into<String>) {
+        *self.log.why_none.borrow_mut() = Some(why.into());
+    }
+
+    /// What makes a cell's log self-contained: the compiled model (MJB, exact), its MJCF as
+    /// MuJoCo saves it, and `experiment.json`.
+    fn log_attachments(&self) -> Result<Vec<log::LogAttachment>, CellError> {
+        let model = self.model()?;
+        let mjcf = RobotModel::saved_mjcf(self.mjcf(), self.cell.head, self.cell.ground)?;
+        let attachment = |name: &str, media_type: &str, data: Vec<u8>| log::LogAttachment {
+            name: name.to_owned(),
+            media_type: media_type.to_owned(),
+            data,
+        };
+        Ok(vec![
+            attachment(
+                log::MJB_ATTACHMENT,
+                log::MJB_MEDIA_TYPE,
+                model.model.to_mjb(),
+            ),
+            attachment(
+                log::MJCF_ATTACHMENT,
+                log::MJCF_MEDIA_TYPE,
+                mjcf.into_bytes(),
+            ),
+            attachment(
+                log::EXPERIMENT_ATTACHMENT,
+                log::EXPERIMENT_MEDIA_TYPE,
+                self.log.experiment_json.as_ref().clone(),
+            ),
+        ])
     }
 }
 

@@ -14,10 +14,12 @@ use super::{
     ModelCache,
 };
 use crate::cell::{self, CellDocument, CellSettings, PhaseSteps};
-use crate::experiment::log::{CellLog, FrameScalars};
+use crate::experiment::log::{CellLog, FrameScalars, NoteLevel};
+use crate::experiment::replay::{Moment, Recipe, RecipeStep, SequenceHeader};
 use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionStore};
-use crate::primitives::{Vocabularies, Vocabulary, execute_observed};
+use crate::primitives::{Vocabularies, Vocabulary};
 use crate::robot::initial::InitialState;
+use crate::robot::knockdown::{KnockdownPhase, trial_seed};
 use crate::robot::model::{PhysicsOverrides, RobotModel};
 use crate::robot::{Head, Posture, Robot};
 
@@ -235,6 +237,119 @@ impl PaperCells {
         )
     }
 
+    /// Logs the story of every initial state into the cell's MCAP log: its knockdown trial
+    /// re-simulated from the spawn pose (settle, run-up, push, fall, rest), whose end state
+    /// must be the canonical state bit for bit. Returns the mj_step calls it made.
+    fn log_stories(
+        &self,
+        model: &Arc<RobotModel>,
+        states: &States,
+        exp: &Experiment,
+        ctx: &CellContext<'_>,
+    ) -> Result<u64, CellError> {
+        if states.is_empty() {
+            ctx.no_log(
+                "no log: no fallen class was reached in the knockdown trials, so there is no \
+                 knockdown, stand-up or learning episode to show",
+            );
+            return Ok(0);
+        }
+        let Some(mut log) = ctx.log(LogKind::Solution)? else {
+            return Ok(0);
+        };
+        ctx.phase("logging knockdowns");
+        // The plate covers every place the robot comes to rest (it runs there from the origin).
+        for state in states.values() {
+            let mut robot = Robot::new(model.clone(), self.settings.servo)?;
+            robot.restore(&state.state)?;
+            let c = robot.torso_centre();
+            log.cover([c.x, c.y]);
+        }
+        let seed = cell::initial_seed(exp.seed, model.head, model.ground);
+        let mut steps = 0;
+        for (k, (posture, state)) in states.iter().enumerate() {
+            let recipe = Recipe::Knockdown {
+                trial: state.trial,
+                trial_seed: trial_seed(seed, state.trial).to_string(),
+                gait: exp.gait,
+                knockdown: self.settings.knockdown,
+            };
+            let mut robot = Robot::new(model.clone(), self.settings.servo)?;
+            let header =
+                SequenceHeader::new(recipe.clone(), self.settings.servo, &robot.snapshot());
+            let id = STORY_SEQUENCE_IDS + k as u64;
+            let label = format!(
+                "knockdown trial {} → {posture} (run-up, push, fall, rest)",
+                state.trial
+            );
+            log.begin_sequence(id, &label, header.to_json())?;
+            let mut failure = None;
+            let mut last_phase = None;
+            let run = recipe.run(&mut robot, |r, moment| {
+                let Moment::Knockdown(tick) = moment else {
+                    return;
+                };
+                let push = match tick.phase {
+                    KnockdownPhase::Pushed { force } | KnockdownPhase::Nudged { force } => {
+                        Some(force)
+                    }
+                    _ => None,
+                };
+                let phase = std::mem::discriminant(&tick.phase);
+                let mut notes = Vec::new();
+                if last_phase != Some(phase) {
+                    notes.push(match tick.phase {
+                        KnockdownPhase::Spawn => "settling at the spawn pose, motors at mid".into(),
+                        KnockdownPhase::Running => "running the gait".into(),
+                        KnockdownPhase::Pushed { force } => format!(
+                            "push on the head: {:.1} N, world ({:.1}, {:.1}, {:.1})",
+                            nalgebra::Vector3::from(force).norm(),
+                            force[0],
+                            force[1],
+                            force[2]
+                        ),
+                        KnockdownPhase::AfterPush => "push over, running on".into(),
+                        KnockdownPhase::Settling => "holding the targets until still".into(),
+                        KnockdownPhase::Nudged { .. } => {
+                            "nudged sideways: a rest must survive it".into()
+                        }
+                    });
+                }
+                last_phase = Some(phase);
+                if tick.fall_detected {
+                    notes.push("fall detected: the reflex sets every motor to mid".to_owned());
+                }
+                let scalars = FrameScalars {
+                    push,
+                    ..FrameScalars::default()
+                };
+                for note in notes {
+                    if failure.is_none() {
+                        failure = log.note(NoteLevel::Info, &note).err();
+                    }
+                }
+                if failure.is_none() {
+                    failure = log.frame(r, &scalars).err();
+                }
+            });
+            if let Some(e) = failure {
+                return Err(e.into());
+            }
+            run.map_err(|e| CellError::failed(format!("logging knockdown trial: {e}")))?;
+            steps += robot.steps();
+            if robot.snapshot().digest() != state.state.digest() {
+                return Err(CellError::failed(format!(
+                    "the logged knockdown trial {} of {posture} did not end in the canonical \
+                     state (a determinism bug: please report it)",
+                    state.trial
+                )));
+            }
+            log.note(NoteLevel::Info, &format!("at rest: {posture}"))?;
+            log.end_sequence();
+        }
+        Ok(steps)
+    }
+
     /// Replays every solution of the cell into its MCAP log (the same execution path).
     fn log_solutions(
         &self,
@@ -268,8 +383,7 @@ impl PaperCells {
                 let label = format!("{posture}: {}", sequence.join(" → "));
                 let scalars = |_, index| FrameScalars {
                     primitive: Some(index),
-                    episode: None,
-                    reward: 0.0,
+                    ..FrameScalars::default()
                 };
                 steps += self.replay_logged(
                     &mut log, id, &label, vocabulary, model, state, &actions, scalars,
@@ -334,6 +448,7 @@ impl PaperCells {
                         primitive: Some(index),
                         episode: Some(evaluation.after_episodes as u64),
                         reward,
+                        push: None,
                     }
                 };
                 let actions = &greedy.actions;
@@ -346,9 +461,9 @@ impl PaperCells {
         Ok(steps)
     }
 
-    /// Executes `actions` from `state` through the one primitive path, logging every control
-    /// tick as sequence `id`; `scalars(step, action)` gives the plotted numbers of each step.
-    /// Returns the mj_step calls it made.
+    /// Executes `actions` from `state` through the one primitive path ([`Recipe::run`], as
+    /// `runner replay` does), logging every control tick as sequence `id`; `scalars(step,
+    /// action)` gives the plotted numbers of each step. Returns the mj_step calls it made.
     #[allow(clippy::too_many_arguments)]
     fn replay_logged(
         &self,
@@ -361,30 +476,52 @@ impl PaperCells {
         actions: &[usize],
         scalars: impl Fn(usize, usize) -> FrameScalars,
     ) -> Result<u64, CellError> {
+        let primitives = vocabulary.primitives();
+        let recipe = Recipe::Primitives {
+            hold_s: self.settings.hold_s,
+            steps: actions
+                .iter()
+                .map(|&index| RecipeStep {
+                    name: primitives[index].name.clone(),
+                    index,
+                    motors: primitives[index].motors,
+                })
+                .collect(),
+        };
         let mut robot = Robot::new(model.clone(), self.settings.servo)?;
         robot.restore(&state.state)?;
-        log.begin_sequence(id, label)?;
+        let header = SequenceHeader::new(recipe.clone(), self.settings.servo, &state.state);
+        log.begin_sequence(id, label, header.to_json())?;
         let mut failure = None;
-        for (step, &index) in actions.iter().enumerate() {
-            let frame = scalars(step, index);
-            execute_observed(
-                &mut robot,
-                &vocabulary.primitives()[index].motors,
-                self.settings.hold_s,
-                |r| {
-                    if failure.is_none() {
-                        failure = log.frame(r, &frame).err();
-                    }
-                },
-            )?;
-        }
+        let run = recipe.run(&mut robot, |r, moment| {
+            let Moment::Primitive { step, first } = moment else {
+                return;
+            };
+            let index = actions[step];
+            if first && failure.is_none() {
+                let p = &primitives[index];
+                let note = format!("primitive {}: {} ({})", step + 1, p.name, p.motors);
+                failure = log.note(NoteLevel::Info, &note).err();
+            }
+            if failure.is_none() {
+                failure = log.frame(r, &scalars(step, index)).err();
+            }
+        });
         if let Some(e) = failure {
             return Err(e.into());
         }
+        run.map_err(|e| match e {
+            crate::experiment::replay::RecipeError::Simulation(m) => CellError::from(m),
+            other => CellError::failed(other),
+        })?;
         log.end_sequence();
         Ok(robot.steps())
     }
 }
+
+/// Sequence ids of the knockdown stories (solutions count from 0, learning episodes from
+/// 1,000,000).
+pub const STORY_SEQUENCE_IDS: u64 = 2_000_000;
 
 /// The process's peak resident memory (VmHWM), where /proc has it.
 pub fn peak_rss_bytes() -> Option<u64> {
@@ -480,18 +617,23 @@ impl CellComputer for PaperCells {
             None
         };
         ctx.check_cancelled()?;
+        let mut story_steps = 0;
         let logged = walls.time("logging", || {
+            story_steps = self.log_stories(&model, states, exp, ctx)?;
             let mut steps = self.log_solutions(vocabulary, &model, states, &doc, ctx)?;
             if let Some(l) = &learning {
                 steps += self.log_learning(vocabulary, &model, states, l, ctx)?;
             }
             Ok::<_, CellError>(steps)
         })?;
+        // The stories are re-simulated knockdowns for watching only: they are counted apart
+        // (timings) so that a cell's step counts do not depend on its log.
         doc.steps.logging = logged;
         simulated.logging = logged;
         let timings = serde_json::json!({
             "cell": cell.key(),
             "simulated": simulated,
+            "simulated_logging_knockdowns": story_steps,
             "as_defined": doc.steps,
             "wall_s": walls.0.iter().map(|(p, s)| (p.to_string(), serde_json::json!(s)))
                 .collect::<serde_json::Map<_, _>>(),

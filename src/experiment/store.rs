@@ -63,6 +63,10 @@ pub struct CellRecord {
     pub status: Status,
     pub reason: Option<String>,
     pub result: serde_json::Value,
+    /// Why the cell wrote no MCAP log although its experiment logs (absent when it wrote one,
+    /// or when the experiment logs nothing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub log: Option<String>,
 }
 
 impl CellRecord {
@@ -251,6 +255,13 @@ pub struct ExperimentRecord {
 }
 
 impl ExperimentRecord {
+    /// The bytes of `experiment.json`: pretty JSON and a newline.
+    pub fn file_bytes(&self) -> Vec<u8> {
+        let mut bytes = serde_json::to_vec_pretty(self).expect("JSON serialises");
+        bytes.push(b'\n');
+        bytes
+    }
+
     /// Reads `<dir>/experiment.json`; the error names the file (and what to check).
     pub fn read(dir: &Path) -> Result<ExperimentRecord, (PathBuf, String)> {
         let meta = dir.join("experiment.json");
@@ -363,11 +374,20 @@ fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<()
                     || name.starts_with(LOCK_PREFIX)
                     || (name.starts_with('.') && name.contains(TEMP_MARK))
             };
-            let foreign = std::fs::read_dir(out)
+            let names: Vec<String> = std::fs::read_dir(out)
                 .map_err(io_err(out))?
                 .filter_map(Result::ok)
-                .any(|e| !ours(&e.file_name().to_string_lossy()));
-            if foreign {
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect();
+            // A shard starting beside another may see the other's experiment.json appear
+            // between the read above and the listing: then it is a results folder after all.
+            if names.iter().any(|n| n == "experiment.json") {
+                return match std::fs::read(&meta_path) {
+                    Ok(bytes) => compare(&bytes),
+                    Err(e) => Err(io_err(&meta_path)(e)),
+                };
+            }
+            if names.iter().any(|n| !ours(n)) {
                 return Err(StoreError::NotResults {
                     path: out.to_owned(),
                 });
@@ -509,8 +529,7 @@ impl Store {
     }
 
     fn write_meta(&self, record: &ExperimentRecord) -> Result<(), StoreError> {
-        let mut bytes = serde_json::to_vec_pretty(record).expect("JSON serialises");
-        bytes.push(b'\n');
+        let bytes = record.file_bytes();
         atomic_write(&self.out.join("experiment.json"), &bytes)?;
         std::fs::create_dir_all(self.cells_dir()).map_err(io_err(&self.cells_dir()))
     }

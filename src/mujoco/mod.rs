@@ -19,6 +19,7 @@
     clippy::all
 )]
 mod bindings;
+pub mod render;
 
 use std::ffi::{CStr, CString, c_char, c_int};
 use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
@@ -252,9 +253,137 @@ impl Model {
         result
     }
 
+    /// The MJCF of in-memory files (as [`Model::from_buffers`] takes them) as MuJoCo saves it:
+    /// one self-contained document, includes expanded. It is the source as parsed; changes made
+    /// to a compiled [`Model`] afterwards (timestep, gravity) are not in it (see [`Model::to_mjb`]).
+    pub fn saved_mjcf(main: &str, files: &[(&str, &[u8])]) -> Result<String> {
+        init()?;
+        let load_error = |message: String| Error::Load {
+            source_name: main.to_owned(),
+            message,
+        };
+        let main_text = files
+            .iter()
+            .find(|(name, _)| *name == main)
+            .map(|(_, bytes)| *bytes)
+            .ok_or_else(|| load_error("the main file is not among the files".into()))?;
+        let c_main =
+            CString::new(main_text).map_err(|_| load_error("contains a NUL byte".into()))?;
+        let mut error = [0 as c_char; ERROR_BUFFER];
+        let mut vfs = Box::new(std::mem::MaybeUninit::<ffi::mjVFS>::uninit());
+        unsafe { ffi::mj_defaultVFS(vfs.as_mut_ptr()) };
+        // SAFETY: initialised by mj_defaultVFS; freed by mj_deleteVFS below on every path.
+        let vfs = unsafe { vfs.assume_init_mut() };
+        let result = (|| {
+            for (name, bytes) in files {
+                let c_name = CString::new(*name)
+                    .map_err(|_| load_error(format!("bad file name {name:?}")))?;
+                let rc = guard(|| unsafe {
+                    ffi::mj_addBufferVFS(
+                        vfs,
+                        c_name.as_ptr(),
+                        bytes.as_ptr().cast(),
+                        bytes.len() as c_int,
+                    )
+                })?;
+                if rc != 0 {
+                    return Err(load_error(format!(
+                        "could not add {name} to the virtual file system ({rc})"
+                    )));
+                }
+            }
+            let spec = guard(|| unsafe {
+                ffi::mj_parseXMLString(
+                    c_main.as_ptr(),
+                    &*vfs,
+                    error.as_mut_ptr(),
+                    ERROR_BUFFER as c_int,
+                )
+            })?;
+            if spec.is_null() {
+                let message = unsafe { CStr::from_ptr(error.as_ptr()) };
+                return Err(load_error(message.to_string_lossy().trim().to_owned()));
+            }
+            let saved = (|| {
+                // MuJoCo writes only a compiled spec.
+                let compiled = guard(|| unsafe { ffi::mj_compile(spec, &*vfs) })?;
+                if compiled.is_null() {
+                    return Err(load_error("MuJoCo could not compile it to save it".into()));
+                }
+                unsafe { ffi::mj_deleteModel(compiled) };
+                let mut size = 1 << 16;
+                loop {
+                    let mut xml = vec![0 as c_char; size];
+                    let rc = guard(|| unsafe {
+                        // SAFETY: `xml` holds `size` bytes; MuJoCo writes at most that.
+                        ffi::mj_saveXMLString(
+                            spec,
+                            xml.as_mut_ptr(),
+                            size as c_int,
+                            error.as_mut_ptr(),
+                            ERROR_BUFFER as c_int,
+                        )
+                    })?;
+                    match rc {
+                        0 => {
+                            let text = unsafe { CStr::from_ptr(xml.as_ptr()) };
+                            return Ok(text.to_string_lossy().into_owned());
+                        }
+                        n if n > 0 && (n as usize) >= size => size = n as usize + 1,
+                        _ => {
+                            let message = unsafe { CStr::from_ptr(error.as_ptr()) };
+                            return Err(load_error(format!(
+                                "MuJoCo could not save it: {}",
+                                message.to_string_lossy().trim()
+                            )));
+                        }
+                    }
+                }
+            })();
+            unsafe { ffi::mj_deleteSpec(spec) };
+            saved
+        })();
+        unsafe { ffi::mj_deleteVFS(vfs) };
+        result
+    }
+
     /// Loads a model from a single XML string.
     pub fn from_xml_str(xml: &str) -> Result<Model> {
         Self::from_buffers("model.xml", &[("model.xml", xml.as_bytes())])
+    }
+
+    /// The compiled model as MuJoCo's binary MJB: loads back ([`Model::from_mjb`]) into a model
+    /// that simulates bitwise like this one, post-compile changes (timestep, gravity) included.
+    pub fn to_mjb(&self) -> Vec<u8> {
+        // SAFETY: the model is valid; the buffer has the size MuJoCo asks for.
+        let size = unsafe { ffi::mj_sizeModel(self.ptr.as_ptr()) };
+        let mut buffer = vec![0u8; usize::try_from(size).unwrap_or(0)];
+        unsafe {
+            ffi::mj_saveModel(
+                self.ptr.as_ptr(),
+                std::ptr::null(),
+                buffer.as_mut_ptr().cast(),
+                size,
+            )
+        };
+        buffer
+    }
+
+    /// Loads a model saved by [`Model::to_mjb`]; `source_name` names it in errors.
+    pub fn from_mjb(bytes: &[u8], source_name: &str) -> Result<Model> {
+        init()?;
+        let error = [0 as c_char; ERROR_BUFFER];
+        let raw = guard(|| unsafe {
+            // SAFETY: MuJoCo reads `bytes.len()` bytes and copies them into a new model.
+            ffi::mj_loadModelBuffer(bytes.as_ptr().cast(), bytes.len() as ffi::mjtSize)
+        });
+        let mut loaded = Self::finish_load(raw, &error, source_name.to_owned());
+        if let Err(Error::Load { message, .. }) = &mut loaded
+            && message.is_empty()
+        {
+            *message = "not a MuJoCo MJB model of this MuJoCo version".into();
+        }
+        loaded
     }
 
     fn finish_load(
@@ -301,6 +430,9 @@ impl Model {
     }
     pub fn nu(&self) -> usize {
         self.raw().nu as usize
+    }
+    pub fn na(&self) -> usize {
+        self.raw().na as usize
     }
     pub fn nbody(&self) -> usize {
         self.raw().nbody as usize
@@ -449,6 +581,10 @@ pub struct Snapshot {
 impl Snapshot {
     pub fn as_slice(&self) -> &[f64] {
         &self.values
+    }
+    /// A snapshot of these values; [`Data::restore`] checks their number against its model.
+    pub fn from_values(values: Vec<f64>) -> Snapshot {
+        Snapshot { values }
     }
 }
 
@@ -639,6 +775,10 @@ impl Data {
     }
     pub fn qvel(&self) -> &[f64] {
         self.slice(self.raw().qvel, self.model.nv())
+    }
+    /// Actuator activations (empty for the robot's position servos, which have no state).
+    pub fn act(&self) -> &[f64] {
+        self.slice(self.raw().act, self.model.na())
     }
     pub fn qvel_mut(&mut self) -> &mut [f64] {
         let (p, n) = (self.raw().qvel, self.model.nv());

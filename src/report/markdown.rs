@@ -203,6 +203,7 @@ pub fn report(
     doc: &ReportDocument,
     plots: &[String],
     plots_skipped: Option<&str>,
+    films: &[String],
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Standing up with motor primitives: our reproduction\n");
@@ -296,6 +297,20 @@ pub fn report(
                 let png = p.replace(".svg", ".png");
                 let _ = writeln!(s, "![{p}](plots/{p})  ([PNG](plots/{png}))\n");
             }
+        }
+    }
+    if !films.is_empty() {
+        let _ = writeln!(s, "## MiniDog6M standing up\n");
+        let _ = writeln!(
+            s,
+            "Rendered with MuJoCo's own renderer, headless: for each head, the shortest V5 \
+             solution from every class that has one, re-simulated from its canonical initial \
+             state through the search's execution path (`runner render --cell V5_<head>_flat \
+             --class all --out render/<head>.gif`; docs/report.md).\n"
+        );
+        for f in films {
+            let head = f.trim_start_matches("render/").trim_end_matches(".gif");
+            let _ = writeln!(s, "![{head} head standing up]({f})\n");
         }
     }
     let _ = writeln!(s, "## Reached initial positions (flat ground)\n");

@@ -328,7 +328,19 @@ pub fn write_with_seed_runs(dir: &Path, seed_runs: &[PathBuf]) -> Result<Written
         Ok(written) => (written, None),
         Err(e) => (Vec::new(), Some(e.to_string())),
     };
-    let mut report_md = markdown::report(&results, &doc, &plot_files, plots_skipped.as_deref());
+    let films: Vec<String> = results
+        .heads
+        .iter()
+        .map(|h| film_file(h.name()))
+        .filter(|f| dir.join(f).is_file())
+        .collect();
+    let mut report_md = markdown::report(
+        &results,
+        &doc,
+        &plot_files,
+        plots_skipped.as_deref(),
+        &films,
+    );
     if let Some(note) = &unused {
         report_md.push_str(note);
     }
@@ -343,6 +355,12 @@ pub fn write_with_seed_runs(dir: &Path, seed_runs: &[PathBuf]) -> Result<Written
         files,
         plots_skipped,
     })
+}
+
+/// Where a results folder keeps the rendered stand-ups of a head, which report.md embeds when
+/// they exist: `runner render --cell V5_<head>_flat --class all --out DIR/render/<head>.gif`.
+pub fn film_file(head: &str) -> String {
+    format!("render/{head}.gif")
 }
 
 /// The file in a results folder that remembers the knockdown seed runs of its report (the last

@@ -129,6 +129,32 @@ pub struct KnockdownOutcome {
     pub run_up_ticks: u64,
 }
 
+/// What a knockdown trial is doing at a control tick, for an observer ([`knock_down_observed`]):
+/// logs tell the story of a trial with it (run-up, push, fall, settle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KnockdownPhase {
+    /// Settling at the spawn pose with the motors at mid, before the gait starts.
+    Spawn,
+    /// Running the gait, no push applied.
+    Running,
+    /// Pushed on the head with this force (world frame, N).
+    Pushed { force: [f64; 3] },
+    /// After a push, or toppled by the gait itself: running on, or falling with the reflex.
+    AfterPush,
+    /// Holding the targets until still.
+    Settling,
+    /// The sideways nudge a rest state must survive, with its force (world frame, N).
+    Nudged { force: [f64; 3] },
+}
+
+/// One observed moment of a trial: called after every control tick with the phase that tick
+/// belonged to; `fall_detected` is true on the tick the fall reflex took over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnockdownTick {
+    pub phase: KnockdownPhase,
+    pub fall_detected: bool,
+}
+
 /// A per-trial seed from the base seed, so trials are independent of order and thread.
 pub fn trial_seed(seed: u64, trial: u64) -> u64 {
     // SplitMix64 finaliser over the pair.
@@ -200,6 +226,27 @@ pub fn knock_down_seeded(
     knock_down_from(robot, run_up, gait, params, || params.draw(&mut rng))
 }
 
+/// [`knock_down`] calling `observe` after every control tick with what the trial was doing: the
+/// same simulation (the observer only reads), so the outcome and end state are bitwise those of
+/// [`knock_down`].
+pub fn knock_down_observed(
+    robot: &mut Robot,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    seed: u64,
+    mut observe: impl FnMut(&Robot, KnockdownTick),
+) -> mujoco::Result<KnockdownOutcome> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    trial(
+        robot,
+        None,
+        gait,
+        params,
+        || params.draw(&mut rng),
+        &mut observe,
+    )
+}
+
 /// Runs one knockdown trial, taking each push from `next_push`; `params` supplies the rest
 /// (duration, number of pushes, reflex, settling).
 pub fn knock_down_with(
@@ -268,8 +315,24 @@ pub fn knock_down_from(
     run_up: Option<&RunUp>,
     gait: &GaitParams,
     params: &KnockdownParams,
-    mut next_push: impl FnMut() -> PushPlan,
+    next_push: impl FnMut() -> PushPlan,
 ) -> mujoco::Result<KnockdownOutcome> {
+    trial(robot, run_up, gait, params, next_push, &mut |_, _| {})
+}
+
+/// The one trial loop behind every knockdown function; `observe` sees each control tick.
+fn trial(
+    robot: &mut Robot,
+    run_up: Option<&RunUp>,
+    gait: &GaitParams,
+    params: &KnockdownParams,
+    mut next_push: impl FnMut() -> PushPlan,
+    observe: &mut dyn FnMut(&Robot, KnockdownTick),
+) -> mujoco::Result<KnockdownOutcome> {
+    let seen = |phase, fall_detected| KnockdownTick {
+        phase,
+        fall_detected,
+    };
     let mut plan = next_push();
     let ticks = robot.ticks_for(plan.run_before_push_s) as usize;
     let resume = run_up.and_then(|r| Some((r.t0, r.after(ticks.checked_sub(1)?)?)));
@@ -278,10 +341,14 @@ pub fn knock_down_from(
             robot.restore(state)?;
             robot.set_targets(gait.targets(robot.time() - t0));
             robot.tick()?;
+            observe(robot, seen(KnockdownPhase::Running, false));
             (t0, ticks)
         }
         None => {
-            robot.advance(SETTLE_S)?;
+            for _ in 0..robot.ticks_for(SETTLE_S) {
+                robot.tick()?;
+                observe(robot, seen(KnockdownPhase::Spawn, false));
+            }
             (robot.time(), 0)
         }
     };
@@ -305,6 +372,7 @@ pub fn knock_down_from(
             }
             robot.set_targets(gait.targets(gait_time(robot)));
             robot.tick()?;
+            observe(robot, seen(KnockdownPhase::Running, false));
         }
         done = 0;
 
@@ -331,16 +399,26 @@ pub fn knock_down_from(
                 force: [force.x, force.y, force.z],
             });
             for tick in 0..robot.ticks_for(params.max_run_after_push_s).max(push_ticks) {
-                if tick < push_ticks {
+                let pushed = tick < push_ticks;
+                if pushed {
                     robot.push_head(force);
                 } else {
                     robot.clear_push();
                 }
+                let was_fallen = fallen;
                 fallen = fallen || detect_fall(robot, params);
                 if !fallen {
                     robot.set_targets(gait.targets(gait_time(robot)));
                 }
                 robot.tick()?;
+                let phase = if pushed {
+                    KnockdownPhase::Pushed {
+                        force: [force.x, force.y, force.z],
+                    }
+                } else {
+                    KnockdownPhase::AfterPush
+                };
+                observe(robot, seen(phase, fallen && !was_fallen));
                 if fallen && tick >= push_ticks {
                     break;
                 }
@@ -352,10 +430,10 @@ pub fn knock_down_from(
         if !fallen && !last {
             continue;
         }
-        let mut settled = settle(robot, params, fallen)?;
+        let mut settled = settle(robot, params, fallen, observe)?;
         if params.nudge_n > 0.0 {
-            nudge(robot, params)?;
-            settled = settle(robot, params, fallen)?;
+            nudge(robot, params, observe)?;
+            settled = settle(robot, params, fallen, observe)?;
         }
         let n = robot.normal_in_torso();
         let posture = Posture::classify(n);
@@ -387,7 +465,11 @@ fn detect_fall(robot: &mut Robot, params: &KnockdownParams) -> bool {
 
 /// Pushes the head sideways, horizontally: along whichever of the torso's y and z axes lies
 /// flatter (the y axis unless the robot lies on a side).
-fn nudge(robot: &mut Robot, params: &KnockdownParams) -> mujoco::Result<()> {
+fn nudge(
+    robot: &mut Robot,
+    params: &KnockdownParams,
+    observe: &mut dyn FnMut(&Robot, KnockdownTick),
+) -> mujoco::Result<()> {
     let normal = robot.model().ground.normal();
     let frame = robot.torso_frame();
     let flat = |axis: usize| {
@@ -396,9 +478,20 @@ fn nudge(robot: &mut Robot, params: &KnockdownParams) -> mujoco::Result<()> {
     };
     let (y, z) = (flat(1), flat(2));
     let direction = if y.norm() >= z.norm() { y } else { z }.normalize();
+    let force = direction * params.nudge_n;
     for _ in 0..robot.ticks_for(params.nudge_s) {
-        robot.push_head(direction * params.nudge_n);
+        robot.push_head(force);
         robot.tick()?;
+        let phase = KnockdownPhase::Nudged {
+            force: [force.x, force.y, force.z],
+        };
+        observe(
+            robot,
+            KnockdownTick {
+                phase,
+                fall_detected: false,
+            },
+        );
     }
     robot.clear_push();
     Ok(())
@@ -406,14 +499,25 @@ fn nudge(robot: &mut Robot, params: &KnockdownParams) -> mujoco::Result<()> {
 
 /// Holds the targets until the robot is still (true) or `max_settle_s` has passed (false). A
 /// fall that only begins now still triggers the reflex.
-fn settle(robot: &mut Robot, params: &KnockdownParams, mut fallen: bool) -> mujoco::Result<bool> {
+fn settle(
+    robot: &mut Robot,
+    params: &KnockdownParams,
+    mut fallen: bool,
+    observe: &mut dyn FnMut(&Robot, KnockdownTick),
+) -> mujoco::Result<bool> {
     let still_ticks = robot.ticks_for(params.still_for_s);
     let mut still = 0;
     for _ in 0..robot.ticks_for(params.max_settle_s) {
-        if !fallen {
-            fallen = detect_fall(robot, params);
-        }
+        let fall_detected = !fallen && detect_fall(robot, params);
+        fallen = fallen || fall_detected;
         robot.tick()?;
+        observe(
+            robot,
+            KnockdownTick {
+                phase: KnockdownPhase::Settling,
+                fall_detected,
+            },
+        );
         let (v, w) = robot.root_speed();
         still = if v < params.still_speed[0] && w < params.still_speed[1] {
             still + 1

@@ -80,7 +80,19 @@ impl MjcfSource {
     fn head(&self, head: Head) -> &str {
         &self.heads[head as usize]
     }
+
+    /// The in-memory files one variant compiles from ([`MAIN_FILE`] includes the other two).
+    fn files<'a>(&'a self, head: Head, ground_xml: &'a str) -> [(&'a str, &'a [u8]); 3] {
+        [
+            (MAIN_FILE, self.robot.as_bytes()),
+            ("head.xml", self.head(head).as_bytes()),
+            ("ground.xml", ground_xml.as_bytes()),
+        ]
+    }
 }
+
+/// Name of the robot's top-level MJCF file among a variant's files.
+const MAIN_FILE: &str = "minidog6m.xml";
 
 /// Physics settings a study may change (sensitivity, fault injection).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,24 +149,18 @@ impl RobotModel {
         overrides: PhysicsOverrides,
     ) -> Result<RobotModel, ModelError> {
         let ground_xml = ground.mjcf();
-        let mut model = Model::from_buffers(
-            "minidog6m.xml",
-            &[
-                ("minidog6m.xml", source.robot.as_bytes()),
-                ("head.xml", source.head(head).as_bytes()),
-                ("ground.xml", ground_xml.as_bytes()),
-            ],
-        )
-        .map_err(|e| match e {
-            mujoco::Error::Load { message, .. } => mujoco::Error::Load {
-                source_name: format!(
-                    "{}: minidog6m.xml with heads/{head}.xml, ground {ground}",
-                    source.origin
-                ),
-                message,
+        let mut model = Model::from_buffers(MAIN_FILE, &source.files(head, &ground_xml)).map_err(
+            |e| match e {
+                mujoco::Error::Load { message, .. } => mujoco::Error::Load {
+                    source_name: format!(
+                        "{}: minidog6m.xml with heads/{head}.xml, ground {ground}",
+                        source.origin
+                    ),
+                    message,
+                },
+                other => other,
             },
-            other => other,
-        })?;
+        )?;
         if let Some(dt) = overrides.timestep {
             model.set_timestep(dt);
         }
@@ -167,9 +173,29 @@ impl RobotModel {
         if overrides.friction_scale != 1.0 {
             model.scale_friction(overrides.friction_scale);
         }
+        Self::from_compiled(model, head, ground, &source.origin)
+    }
+
+    /// The variant's MJCF as MuJoCo saves it: one document, the head and ground included. The
+    /// physics overrides are applied after compiling and are not in it; the exact compiled
+    /// model is [`Model::to_mjb`] of [`RobotModel::model`].
+    pub fn saved_mjcf(source: &MjcfSource, head: Head, ground: Ground) -> mujoco::Result<String> {
+        let ground_xml = ground.mjcf();
+        Model::saved_mjcf(MAIN_FILE, &source.files(head, &ground_xml))
+    }
+
+    /// A variant from an already compiled model (e.g. one loaded back from a log's MJB):
+    /// finds the bodies, joints, actuators and geoms the robot is driven and read through.
+    /// `origin` names the model's source in errors.
+    pub fn from_compiled(
+        model: Model,
+        head: Head,
+        ground: Ground,
+        origin: &str,
+    ) -> Result<RobotModel, ModelError> {
         let id = |kind: ObjType, name: &str| {
             model.id(kind, name).map_err(|_| ModelError::Incomplete {
-                origin: source.origin.clone(),
+                origin: origin.to_owned(),
                 kind: match kind {
                     ObjType::Body => "body",
                     ObjType::Joint => "joint",
@@ -198,7 +224,7 @@ impl RobotModel {
             .collect();
         if geom_head.is_empty() {
             return Err(ModelError::Incomplete {
-                origin: source.origin.clone(),
+                origin: origin.to_owned(),
                 kind: "geom on body",
                 name: "head".into(),
             });

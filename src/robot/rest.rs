@@ -42,6 +42,17 @@ impl RecentMotion {
         out.extend([self.next as u64, self.len as u64]);
     }
 
+    /// The ring as stored: every entry in slot order, the next slot, the count recorded.
+    pub fn parts(&self) -> (&[[f64; 2]; RECENT_TICKS], usize, usize) {
+        (&self.speeds, self.next, self.len)
+    }
+
+    /// The ring from [`RecentMotion::parts`]; `None` if the slots or counts are out of range.
+    pub fn from_parts(speeds: &[[f64; 2]], next: usize, len: usize) -> Option<RecentMotion> {
+        let speeds: [[f64; 2]; RECENT_TICKS] = speeds.try_into().ok()?;
+        (next < RECENT_TICKS && len <= RECENT_TICKS).then_some(RecentMotion { speeds, next, len })
+    }
+
     /// True when each of the last `ticks` ticks had both speeds below `below` (m/s, rad/s).
     /// False when fewer ticks were recorded, and for more than [`RECENT_TICKS`] ticks.
     pub fn still_for(&self, ticks: usize, below: [f64; 2]) -> bool {

@@ -55,10 +55,89 @@ impl RobotSnapshot {
         out
     }
 
+    /// sha256 of [`RobotSnapshot::bits`] (little-endian), hex: names a state exactly.
+    pub fn digest(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        for b in self.bits() {
+            h.update(b.to_le_bytes());
+        }
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// The snapshot as plain numbers, for logs and exports.
+    pub fn record(&self) -> SnapshotRecord {
+        let (speeds, next, len) = self.motion.parts();
+        SnapshotRecord {
+            integration: self.physics.as_slice().to_vec(),
+            servo_target: self.servos.target,
+            servo_setpoint: self.servos.setpoint,
+            ticks: self.ticks,
+            recent_speeds: speeds.to_vec(),
+            recent_next: next,
+            recent_len: len,
+        }
+    }
+
+    /// The snapshot a [`SnapshotRecord`] describes, for a robot of `model`; an error says what
+    /// does not fit (a record from another model, a damaged one).
+    pub fn from_record(model: &RobotModel, r: &SnapshotRecord) -> Result<RobotSnapshot, String> {
+        let expected = model.model.state_size();
+        if r.integration.len() != expected {
+            return Err(format!(
+                "the integration state has {} values; this model's has {expected}",
+                r.integration.len()
+            ));
+        }
+        if let Some(bad) = r.integration.iter().find(|v| !v.is_finite()) {
+            return Err(format!("the integration state holds {bad}"));
+        }
+        let motion = RecentMotion::from_parts(&r.recent_speeds, r.recent_next, r.recent_len)
+            .ok_or_else(|| {
+                format!(
+                    "the motion history needs {} speed pairs, a next slot below that and a count at \
+                     most that (got {}, {}, {})",
+                    super::rest::RECENT_TICKS,
+                    r.recent_speeds.len(),
+                    r.recent_next,
+                    r.recent_len
+                )
+            })?;
+        Ok(RobotSnapshot {
+            physics: Snapshot::from_values(r.integration.clone()),
+            servos: Servos {
+                target: r.servo_target,
+                setpoint: r.servo_setpoint,
+            },
+            ticks: r.ticks,
+            motion,
+        })
+    }
+
     /// Bytes this snapshot occupies, heap included (memory budgets).
     pub fn bytes(&self) -> usize {
         std::mem::size_of::<RobotSnapshot>() + self.physics.as_slice().len() * 8
     }
+}
+
+/// A [`RobotSnapshot`] in plain numbers (JSON-friendly; finite floats round-trip exactly with
+/// a shortest-representation writer): restores bitwise ([`RobotSnapshot::from_record`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SnapshotRecord {
+    /// MuJoCo's integration state (`mj_getState`, `mjSTATE_INTEGRATION`): time, qpos, qvel,
+    /// act, warm start, ctrl, applied forces, ..., in MuJoCo's order.
+    pub integration: Vec<f64>,
+    /// Servo targets and moving setpoints, rad, in motor order.
+    pub servo_target: MotorTargets,
+    pub servo_setpoint: MotorTargets,
+    /// Control ticks since the robot was created.
+    pub ticks: u64,
+    /// The stand judgement's motion history: root (linear m/s, angular rad/s) speed per ring
+    /// slot, the slot written next, and how many ticks it holds.
+    pub recent_speeds: Vec<[f64; 2]>,
+    pub recent_next: usize,
+    pub recent_len: usize,
 }
 
 impl Robot {
@@ -151,6 +230,11 @@ impl Robot {
             let [lo, hi] = self.model.range[m.index()];
             self.servos.target[m.index()] = targets[m.index()].clamp(lo, hi);
         }
+    }
+
+    /// The servos' setpoints now (moving towards the targets at the servo speed).
+    pub fn setpoints(&self) -> MotorTargets {
+        self.servos.setpoint
     }
 
     pub fn targets(&self) -> MotorTargets {

@@ -22,9 +22,12 @@ use commands::check::CheckArgs;
 use commands::compare::CompareArgs;
 use commands::gait::GaitArgs;
 use commands::indices::IndicesArgs;
+use commands::initial::InitialArgs;
 use commands::knockdown::KnockdownArgs;
 use commands::learn::LearnArgs;
 use commands::merge::MergeArgs;
+use commands::render::RenderArgs;
+use commands::replay::ReplayArgs;
 use commands::report::ReportArgs;
 use commands::run::RunArgs;
 use commands::search::SearchArgs;
@@ -51,6 +54,9 @@ struct Cli {
 enum Command {
     /// Knock the running robot over many times and print the resting-posture histogram.
     Knockdown(KnockdownArgs),
+    /// Export the canonical initial state of every fallen class of one (head, ground) as JSON,
+    /// every float as its exact bits, with the knockdown trial and pushes that made it.
+    Initial(InitialArgs),
     /// Run the gait and report distance, speed and whether the robot fell.
     Gait(GaitArgs),
     /// Full search for stand-up sequences in one (vocabulary, head, ground) cell.
@@ -73,6 +79,12 @@ enum Command {
     /// Compare the cell results (and table2.json/md) of two results folders, e.g. runs on two
     /// machines; prints every differing value. Exit 0 identical, 1 different, 2 unreadable.
     Compare(CompareArgs),
+    /// Re-simulate the sequences of a cell's MCAP log from its attached model and logged start
+    /// states and check every frame bit for bit. Exit 0 identical, 1 different, 2 unreadable.
+    Replay(ReplayArgs),
+    /// Film a logged sequence, or a stand-up of a results folder's cell, with MuJoCo's renderer
+    /// headless (EGL/Mesa): a GIF, or an MP4 through ffmpeg.
+    Render(RenderArgs),
     /// The ensemble of vocabularies sampled from the pre-registered grammar (docs/ensemble.md).
     #[command(subcommand)]
     Ensemble(commands::ensemble::EnsembleCommand),
@@ -117,6 +129,7 @@ fn main() -> ExitCode {
     let done = |r: Result<(), AnyError>| r.map(|()| ExitCode::SUCCESS);
     let result = match (&cli.command, &cli.experiment) {
         (Some(Command::Knockdown(args)), _) => done(commands::knockdown::run(args)),
+        (Some(Command::Initial(args)), _) => done(commands::initial::run(args)),
         (Some(Command::Gait(args)), _) => done(commands::gait::run(args)),
         (Some(Command::Bench(b)), _) => done(commands::bench::run(b)),
         (Some(Command::Search(args)), _) => done(commands::search::run(args)),
@@ -126,6 +139,8 @@ fn main() -> ExitCode {
         (Some(Command::Report(args)), _) => done(commands::report::run(args)),
         (Some(Command::Merge(args)), _) => commands::merge::run(args),
         (Some(Command::Compare(args)), _) => commands::compare::run(args),
+        (Some(Command::Replay(args)), _) => commands::replay::run(args),
+        (Some(Command::Render(args)), _) => done(commands::render::run(args)),
         (Some(Command::Ensemble(e)), _) => commands::ensemble::run(e),
         (None, Some(path)) => commands::run::run(path, &cli.run),
         (None, None) => Err("no command or experiment file given; see `runner --help`".into()),

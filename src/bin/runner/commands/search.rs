@@ -1,10 +1,15 @@
 //! `runner search`: the full search for stand-up sequences in one cell.
 
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
 use clap::Args;
-use minidog::cell::{self, CellSettings, PhaseSteps};
+use minidog::cell::{self, CellSettings, PhaseSteps, Prepared};
+use minidog::experiment::initial::InitialExport;
 use minidog::primitives::{TransitionStore, Vocabularies};
 use minidog::robot::gait::GaitParams;
-use minidog::robot::model::MjcfSource;
+use minidog::robot::initial::KnockdownSteps;
+use minidog::robot::model::{MjcfSource, RobotModel};
 
 use super::{AnyError, JobsArg, ModelArgs, Timings, find_vocabulary, positive_seconds};
 
@@ -24,6 +29,12 @@ pub struct SearchArgs {
     /// Experiment seed the initial states derive from.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Start from the initial states exported in this file (`runner initial --json --out
+    /// FILE`) instead of knocking the robot down: each state's sha256 is checked, and its head,
+    /// ground, model, servo and gait must be this search's. The result is the search's from
+    /// the seed the file was made with.
+    #[arg(long, value_name = "FILE", conflicts_with = "seed")]
+    from: Option<PathBuf>,
     #[command(flatten)]
     jobs: JobsArg,
     /// Skip the half-timestep replays of the solutions.
@@ -54,7 +65,10 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
     let quiet = args.json;
     let (prepared, (doc, searched), walls) = args.jobs.install(|| {
         let clock = std::time::Instant::now();
-        let prepared = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, false)?;
+        let prepared = match &args.from {
+            Some(path) => from_export(path, &model, &gait, &settings)?,
+            None => cell::initial_states_and_bank(&model, &gait, &settings, args.seed, false)?,
+        };
         let knockdown_s = clock.elapsed().as_secs_f64();
         let searched = cell::search_cell(
             vocabulary,
@@ -122,4 +136,28 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
     }
     println!("{}", timings.line());
     Ok(())
+}
+
+/// The initial states of an export (`--from`), checked against this search's model, servo and
+/// gait, as [`cell::initial_states_and_bank`] would give them: the knockdown's steps as defined
+/// are the export's, none simulated. Errors name the file (and the class, for a state).
+fn from_export(
+    path: &Path,
+    model: &Arc<RobotModel>,
+    gait: &GaitParams,
+    settings: &CellSettings,
+) -> Result<Prepared, super::SendError> {
+    let named = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let text = std::fs::read_to_string(path).map_err(|e| named(&e))?;
+    let export = InitialExport::from_json(&text).map_err(|e| named(&e))?;
+    export
+        .check_for(model, &settings.servo, gait)
+        .map_err(|e| named(&e))?;
+    let states = export.initial_states(model).map_err(|e| named(&e))?;
+    Ok(Prepared {
+        states,
+        bank: None,
+        as_defined: export.knockdown_steps(),
+        simulated: KnockdownSteps::default(),
+    })
 }

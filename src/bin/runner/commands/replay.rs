@@ -1,0 +1,136 @@
+//! `runner replay LOG.mcap`: re-simulates the sequences of a cell's log from their logged start
+//! states on the model attached to the log, and checks every frame bit for bit (the logic is
+//! `minidog::experiment::replay`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Args;
+use minidog::experiment::replay::{self, LoggedCell, Verdict};
+
+use super::AnyError;
+
+#[derive(Args)]
+#[command(after_help = "\
+A log written by the runner (results/<name>/logs/<cell>.mcap) carries the compiled model \
+(model.mjb), the variant's MJCF, experiment.json, and for every sequence what it executed and \
+its exact start state; every frame holds the full state. Replay loads the model from the log \
+alone, restores each start state, executes the sequence again through the same code and \
+compares each frame's state (integration state, servo targets and setpoints, tick count, motion \
+history) with the logged one, bit for bit.
+
+Exit status: 0 every replayed sequence identical, 1 a difference (the first differing frame and \
+value are printed), 2 a file that cannot be read or is not a replayable log.")]
+pub struct ReplayArgs {
+    /// The MCAP log of one cell, e.g. results/smoke/logs/V1_original_flat.mcap.
+    #[arg(value_name = "LOG.mcap")]
+    log: PathBuf,
+    /// Replay only the sequence with this id (see the list printed without it; the log's
+    /// /sequence channel has the ids and labels).
+    #[arg(long, value_name = "N")]
+    sequence: Option<u64>,
+    /// Print one JSON object instead of text: {log, sequences: [{id, label, frames, verdict,
+    /// frame, what}], identical}.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
+    let path = args.log.display();
+    let bytes = std::fs::read(&args.log).map_err(|e| format!("{path}: {e}"))?;
+    let cell = LoggedCell::parse(&bytes).map_err(|e| format!("{path}: {e}"))?;
+    let model = cell.model().map_err(|e| format!("{path}: {e}"))?;
+    let chosen: Vec<_> = match args.sequence {
+        Some(id) => {
+            let found: Vec<_> = cell.sequences.iter().filter(|s| s.id == id).collect();
+            if found.is_empty() {
+                let ids: Vec<String> = cell.sequences.iter().map(|s| s.id.to_string()).collect();
+                return Err(format!(
+                    "{path}: no sequence {id}; the log has {}",
+                    if ids.is_empty() {
+                        "none".into()
+                    } else {
+                        ids.join(", ")
+                    }
+                )
+                .into());
+            }
+            found
+        }
+        None => cell.sequences.iter().collect(),
+    };
+    let mut rows = Vec::new();
+    let mut identical = true;
+    let start = Instant::now();
+    for s in &chosen {
+        let verdict = replay::verify(&model, s).map_err(|e| format!("{path}: {e}"))?;
+        let (name, frame, what) = match &verdict {
+            Verdict::Identical { .. } => ("identical", None, None),
+            Verdict::Differs { frame, what } => ("differs", Some(*frame), Some(what.clone())),
+            Verdict::Length { logged, replayed } => (
+                "length",
+                None,
+                Some(format!("{logged} frames logged, {replayed} replayed")),
+            ),
+        };
+        identical &= name == "identical";
+        if !args.json {
+            match &verdict {
+                Verdict::Identical { frames } => {
+                    println!("sequence {}: {frames} frames identical ({})", s.id, s.label)
+                }
+                Verdict::Differs { frame, what } => println!(
+                    "sequence {}: frame {frame} differs: {what} ({})",
+                    s.id, s.label
+                ),
+                Verdict::Length { logged, replayed } => println!(
+                    "sequence {}: {logged} frames logged, {replayed} replayed ({})",
+                    s.id, s.label
+                ),
+            }
+        }
+        rows.push(serde_json::json!({
+            "id": s.id,
+            "label": s.label,
+            "frames": s.frames.len(),
+            "verdict": name,
+            "frame": frame,
+            "what": what,
+        }));
+    }
+    if args.json {
+        let out = serde_json::json!({
+            "log": args.log.display().to_string(),
+            "sequences": rows,
+            "identical": identical,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        let frames: usize = chosen.iter().map(|s| s.frames.len()).sum();
+        println!(
+            "{}: {} of {} sequences replayed ({frames} frames, {:.1} s): {}",
+            path,
+            chosen.len(),
+            cell.sequences.len(),
+            start.elapsed().as_secs_f64(),
+            if identical {
+                "every frame identical, bit for bit"
+            } else {
+                "DIFFERENT"
+            }
+        );
+        let missing = cell.missing_attachments();
+        if !missing.is_empty() {
+            println!(
+                "note: the log lacks the attachment(s) {}",
+                missing.join(", ")
+            );
+        }
+    }
+    Ok(if identical {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

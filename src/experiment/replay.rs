@@ -1,0 +1,440 @@
+//! What a logged sequence executed, and executing it again. A cell logs a sequence by running
+//! its [`Recipe`] with an observer that writes each control tick; `runner replay` runs the same
+//! recipe from the logged start state on the model attached to the log and checks every tick's
+//! state against the logged one, bit for bit. A log therefore proves what happened.
+//!
+//! Reading a log is I/O-free here: [`LoggedCell::parse`] takes the file's bytes.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::log::{EXPERIMENT_ATTACHMENT, MJB_ATTACHMENT, MJCF_ATTACHMENT};
+use crate::mujoco::{self, Model};
+use crate::primitives::Primitive;
+use crate::primitives::execute_observed;
+use crate::robot::gait::GaitParams;
+use crate::robot::knockdown::{KnockdownParams, KnockdownTick, knock_down_observed};
+use crate::robot::servo::ServoParams;
+use crate::robot::sim::{RobotSnapshot, SnapshotRecord};
+use crate::robot::{Ground, Head, MotorTargets, Robot, RobotModel};
+
+/// What a sequence executed, enough to execute it again from its start state.
+// One per logged sequence: the size of the knockdown variant does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Recipe {
+    /// One knockdown trial from the spawn pose: settle, run-up, pushes, fall, rest
+    /// (docs/knockdown.md); the pushes are drawn from `trial_seed`.
+    Knockdown {
+        /// Index of the trial in its (head, ground)'s scan.
+        trial: u64,
+        /// The trial's seed, as decimal text (u64 values above 2^53 lose digits as JSON numbers).
+        trial_seed: String,
+        gait: GaitParams,
+        knockdown: KnockdownParams,
+    },
+    /// Primitives executed one after another through the one primitive path, each held
+    /// `hold_s`.
+    Primitives { hold_s: f64, steps: Vec<RecipeStep> },
+}
+
+/// One primitive of a [`Recipe::Primitives`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecipeStep {
+    pub name: String,
+    /// Index in its vocabulary.
+    pub index: usize,
+    /// The motor string, e.g. `+-0D0+`.
+    pub motors: Primitive,
+}
+
+/// Where a control tick of a recipe is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Moment {
+    Knockdown(KnockdownTick),
+    /// Executing step `step` of a [`Recipe::Primitives`]; `first` on its first tick.
+    Primitive {
+        step: usize,
+        first: bool,
+    },
+}
+
+impl Recipe {
+    /// Runs the recipe on `robot` (at its start state), calling `observe` after every control
+    /// tick. The one execution path for logging and replay.
+    pub fn run(
+        &self,
+        robot: &mut Robot,
+        mut observe: impl FnMut(&Robot, Moment),
+    ) -> Result<(), RecipeError> {
+        match self {
+            Recipe::Knockdown {
+                trial_seed,
+                gait,
+                knockdown,
+                ..
+            } => {
+                let seed: u64 = trial_seed
+                    .parse()
+                    .map_err(|_| RecipeError::Invalid(format!("trial_seed {trial_seed:?}")))?;
+                knock_down_observed(robot, gait, knockdown, seed, |r, tick| {
+                    observe(r, Moment::Knockdown(tick))
+                })?;
+            }
+            Recipe::Primitives { hold_s, steps } => {
+                for (step, s) in steps.iter().enumerate() {
+                    let mut first = true;
+                    execute_observed(robot, &s.motors, *hold_s, |r| {
+                        observe(r, Moment::Primitive { step, first });
+                        first = false;
+                    })?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RecipeError {
+    #[error("the simulation failed: {0}")]
+    Simulation(#[from] mujoco::Error),
+    #[error("the recipe is not valid: {0}")]
+    Invalid(String),
+}
+
+/// The `/sequence` message's fields besides `id` and `label`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SequenceHeader {
+    pub recipe: Recipe,
+    pub servo: ServoParams,
+    /// The state the recipe starts from, exact.
+    pub start: SnapshotRecord,
+    /// [`RobotSnapshot::digest`] of `start`.
+    pub start_sha256: String,
+}
+
+impl SequenceHeader {
+    pub fn new(recipe: Recipe, servo: ServoParams, start: &RobotSnapshot) -> SequenceHeader {
+        SequenceHeader {
+            recipe,
+            servo,
+            start: start.record(),
+            start_sha256: start.digest(),
+        }
+    }
+
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("a sequence header serialises")
+    }
+}
+
+/// A sequence as read back from a log.
+#[derive(Debug, Clone)]
+pub struct LoggedSequence {
+    pub id: u64,
+    pub label: String,
+    pub header: SequenceHeader,
+    /// The `/state` of every frame, in order.
+    pub frames: Vec<LoggedFrame>,
+}
+
+/// Everything `runner replay` needs from a log.
+pub struct LoggedCell {
+    /// The `cell` metadata record (vocabulary, head, ground, ...).
+    pub metadata: BTreeMap<String, String>,
+    /// Attachments by name: media type and bytes.
+    pub attachments: BTreeMap<String, (String, Vec<u8>)>,
+    pub sequences: Vec<LoggedSequence>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    #[error("not a readable MCAP file: {0}")]
+    Mcap(#[from] mcap::McapError),
+    #[error("{0}")]
+    Content(String),
+}
+
+#[derive(Deserialize)]
+struct SequenceMessage {
+    id: u64,
+    label: String,
+    #[serde(flatten)]
+    header: SequenceHeader,
+}
+
+#[derive(Deserialize)]
+struct StateMessage {
+    sequence: u64,
+    frame: u64,
+    qpos: Vec<f64>,
+    qvel: Vec<f64>,
+    act: Vec<f64>,
+    servo_target: MotorTargets,
+    servo_setpoint: MotorTargets,
+    sha256: String,
+    #[serde(default)]
+    state: Option<SnapshotRecord>,
+}
+
+/// One frame as logged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoggedFrame {
+    pub qpos: Vec<f64>,
+    pub qvel: Vec<f64>,
+    pub act: Vec<f64>,
+    pub servo_target: MotorTargets,
+    pub servo_setpoint: MotorTargets,
+    /// [`RobotSnapshot::digest`] of the complete state after this frame's tick.
+    pub sha256: String,
+    /// The complete state, on key frames.
+    pub state: Option<SnapshotRecord>,
+}
+
+impl LoggedFrame {
+    /// The frame `robot` would log now.
+    pub fn of(robot: &Robot) -> LoggedFrame {
+        let snapshot = robot.snapshot();
+        let data = robot.data();
+        LoggedFrame {
+            qpos: data.qpos().to_vec(),
+            qvel: data.qvel().to_vec(),
+            act: data.act().to_vec(),
+            servo_target: robot.targets(),
+            servo_setpoint: robot.setpoints(),
+            sha256: snapshot.digest(),
+            state: Some(snapshot.record()),
+        }
+    }
+}
+
+impl LoggedCell {
+    /// Reads a log written by [`super::CellLog`] (a log of an older format, without `/state`
+    /// or attachments, is refused saying so).
+    pub fn parse(bytes: &[u8]) -> Result<LoggedCell, ReadError> {
+        let content = |m: String| ReadError::Content(m);
+        let summary = mcap::Summary::read(bytes)?
+            .ok_or_else(|| content("the file has no summary section (not finished?)".into()))?;
+        let mut attachments = BTreeMap::new();
+        for index in &summary.attachment_indexes {
+            let a = mcap::read::attachment(bytes, index)?;
+            attachments.insert(a.name, (a.media_type, a.data.into_owned()));
+        }
+        let mut metadata = BTreeMap::new();
+        for index in &summary.metadata_indexes {
+            let m = mcap::read::metadata(bytes, index)?;
+            if m.name == "cell" {
+                metadata = m.metadata;
+            }
+        }
+        let mut sequences: Vec<LoggedSequence> = Vec::new();
+        let mut open: BTreeMap<u64, usize> = BTreeMap::new();
+        for message in mcap::MessageStream::new(bytes)? {
+            let message = message?;
+            match message.channel.topic.as_str() {
+                "/sequence" => {
+                    let s: SequenceMessage =
+                        serde_json::from_slice(&message.data).map_err(|e| {
+                            content(format!(
+                                "a /sequence message lacks what replay needs ({e}); logs written \
+                             before replayable logs cannot be replayed: re-run the cell"
+                            ))
+                        })?;
+                    open.insert(s.id, sequences.len());
+                    sequences.push(LoggedSequence {
+                        id: s.id,
+                        label: s.label,
+                        header: s.header,
+                        frames: Vec::new(),
+                    });
+                }
+                "/state" => {
+                    let f: StateMessage = serde_json::from_slice(&message.data)
+                        .map_err(|e| content(format!("a /state message does not parse: {e}")))?;
+                    let &i = open.get(&f.sequence).ok_or_else(|| {
+                        content(format!(
+                            "a /state message of unknown sequence {}",
+                            f.sequence
+                        ))
+                    })?;
+                    let frames = &mut sequences[i].frames;
+                    if f.frame != frames.len() as u64 {
+                        return Err(content(format!(
+                            "sequence {}: frame {} logged where frame {} was due",
+                            f.sequence,
+                            f.frame,
+                            frames.len()
+                        )));
+                    }
+                    frames.push(LoggedFrame {
+                        qpos: f.qpos,
+                        qvel: f.qvel,
+                        act: f.act,
+                        servo_target: f.servo_target,
+                        servo_setpoint: f.servo_setpoint,
+                        sha256: f.sha256,
+                        state: f.state,
+                    });
+                }
+                _ => {}
+            }
+        }
+        Ok(LoggedCell {
+            metadata,
+            attachments,
+            sequences,
+        })
+    }
+
+    /// The robot model the log was written with: its MJB attachment, compiled back, for the
+    /// head and ground its metadata names.
+    pub fn model(&self) -> Result<Arc<RobotModel>, String> {
+        let (_, mjb) = self.attachments.get(MJB_ATTACHMENT).ok_or_else(|| {
+            format!(
+                "the log has no {MJB_ATTACHMENT} attachment (attachments: {})",
+                self.attachment_names()
+            )
+        })?;
+        let field = |key: &str| {
+            self.metadata
+                .get(key)
+                .ok_or_else(|| format!("the log's cell metadata has no {key:?}"))
+        };
+        let head: Head = field("head")?.parse().map_err(|e| format!("head: {e}"))?;
+        let ground: Ground = field("ground")?
+            .parse()
+            .map_err(|e| format!("ground: {e}"))?;
+        let model = Model::from_mjb(mjb, MJB_ATTACHMENT).map_err(|e| e.to_string())?;
+        RobotModel::from_compiled(model, head, ground, MJB_ATTACHMENT)
+            .map(Arc::new)
+            .map_err(|e| e.to_string())
+    }
+
+    fn attachment_names(&self) -> String {
+        let names: Vec<&str> = self.attachments.keys().map(String::as_str).collect();
+        if names.is_empty() {
+            "none".into()
+        } else {
+            names.join(", ")
+        }
+    }
+
+    /// Whether the log carries every attachment a self-contained log has.
+    pub fn missing_attachments(&self) -> Vec<&'static str> {
+        [MJB_ATTACHMENT, MJCF_ATTACHMENT, EXPERIMENT_ATTACHMENT]
+            .into_iter()
+            .filter(|n| !self.attachments.contains_key(*n))
+            .collect()
+    }
+}
+
+/// How a replayed sequence compared with its log.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// Every frame equal, bit for bit.
+    Identical { frames: usize },
+    /// The first frame that differs, and what differs in it.
+    Differs { frame: usize, what: String },
+    /// The replay made another number of frames than the log holds (all common ones equal).
+    Length { logged: usize, replayed: usize },
+}
+
+/// Re-simulates one logged sequence on `model` and compares it with the log.
+pub fn verify(model: &Arc<RobotModel>, sequence: &LoggedSequence) -> Result<Verdict, String> {
+    let h = &sequence.header;
+    let start = RobotSnapshot::from_record(model, &h.start)
+        .map_err(|e| format!("sequence {}: the start state: {e}", sequence.id))?;
+    if start.digest() != h.start_sha256 {
+        return Err(format!(
+            "sequence {}: the start state's sha256 is {}, the log says {}: the log is damaged",
+            sequence.id,
+            start.digest(),
+            h.start_sha256
+        ));
+    }
+    let mut robot = Robot::new(model.clone(), h.servo).map_err(|e| e.to_string())?;
+    robot.restore(&start).map_err(|e| e.to_string())?;
+    let mut replayed = 0usize;
+    let mut first_difference = None;
+    let run = h.recipe.run(&mut robot, |r, _| {
+        if first_difference.is_none()
+            && let Some(logged) = sequence.frames.get(replayed)
+            && let Some(what) = difference(logged, &LoggedFrame::of(r))
+        {
+            first_difference = Some((replayed, what));
+        }
+        replayed += 1;
+    });
+    if let Some((frame, what)) = first_difference {
+        return Ok(Verdict::Differs { frame, what });
+    }
+    run.map_err(|e| format!("sequence {}: {e}", sequence.id))?;
+    if replayed != sequence.frames.len() {
+        return Ok(Verdict::Length {
+            logged: sequence.frames.len(),
+            replayed,
+        });
+    }
+    Ok(Verdict::Identical { frames: replayed })
+}
+
+/// The first value where a logged frame and a replayed one differ bitwise, named; `None` when
+/// they are identical (the complete states' digests equal, and every logged value).
+pub fn difference(logged: &LoggedFrame, replayed: &LoggedFrame) -> Option<String> {
+    fn first(name: &str, a: &[f64], b: &[f64]) -> Option<String> {
+        if a.len() != b.len() {
+            return Some(format!(
+                "{name}: {} values logged, {} replayed",
+                a.len(),
+                b.len()
+            ));
+        }
+        a.iter()
+            .zip(b)
+            .position(|(x, y)| x.to_bits() != y.to_bits())
+            .map(|i| format!("{name}[{i}]: logged {:e}, replayed {:e}", a[i], b[i]))
+    }
+    let speeds =
+        |r: &SnapshotRecord| -> Vec<f64> { r.recent_speeds.iter().flatten().copied().collect() };
+    let values = first("qpos", &logged.qpos, &replayed.qpos)
+        .or_else(|| first("qvel", &logged.qvel, &replayed.qvel))
+        .or_else(|| first("act", &logged.act, &replayed.act))
+        .or_else(|| first("servo_target", &logged.servo_target, &replayed.servo_target))
+        .or_else(|| {
+            first(
+                "servo_setpoint",
+                &logged.servo_setpoint,
+                &replayed.servo_setpoint,
+            )
+        });
+    if values.is_some() {
+        return values;
+    }
+    if let (Some(l), Some(r)) = (&logged.state, &replayed.state) {
+        let complete = first("integration", &l.integration, &r.integration)
+            .or_else(|| first("recent_speeds", &speeds(l), &speeds(r)))
+            .or_else(|| {
+                (l.ticks != r.ticks)
+                    .then(|| format!("ticks: logged {}, replayed {}", l.ticks, r.ticks))
+            })
+            .or_else(|| {
+                (l.recent_next != r.recent_next || l.recent_len != r.recent_len)
+                    .then(|| "the motion history's ring position".to_owned())
+            });
+        if complete.is_some() {
+            return complete;
+        }
+    }
+    (logged.sha256 != replayed.sha256).then(|| {
+        format!(
+            "the complete state's sha256 (warm start, applied forces or motion history): logged \
+             {}, replayed {}",
+            logged.sha256, replayed.sha256
+        )
+    })
+}
