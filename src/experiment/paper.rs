@@ -19,7 +19,7 @@ use crate::experiment::replay::{Moment, Recipe, RecipeStep, SequenceHeader};
 use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionStore};
 use crate::primitives::{Vocabularies, Vocabulary};
 use crate::robot::initial::InitialState;
-use crate::robot::knockdown::{KnockdownPhase, trial_seed};
+use crate::robot::knockdown::KnockdownPhase;
 use crate::robot::model::{PhysicsOverrides, RobotModel};
 use crate::robot::{Head, Posture, Robot};
 
@@ -268,12 +268,7 @@ impl PaperCells {
         let seed = cell::initial_seed(exp.seed, model.head, model.ground);
         let mut steps = 0;
         for (k, (posture, state)) in states.iter().enumerate() {
-            let recipe = Recipe::Knockdown {
-                trial: state.trial,
-                trial_seed: trial_seed(seed, state.trial).to_string(),
-                gait: exp.gait,
-                knockdown: self.settings.knockdown,
-            };
+            let recipe = Recipe::knockdown_of(state, seed, exp.gait, self.settings.knockdown);
             let mut robot = Robot::new(model.clone(), self.settings.servo)?;
             let header =
                 SequenceHeader::new(recipe.clone(), self.settings.servo, &robot.snapshot());

@@ -15,7 +15,8 @@ use crate::mujoco::{self, Model};
 use crate::primitives::Primitive;
 use crate::primitives::execute_observed;
 use crate::robot::gait::GaitParams;
-use crate::robot::knockdown::{KnockdownParams, KnockdownTick, knock_down_observed};
+use crate::robot::initial::InitialState;
+use crate::robot::knockdown::{KnockdownParams, KnockdownTick, knock_down_observed, trial_seed};
 use crate::robot::servo::ServoParams;
 use crate::robot::sim::{RobotSnapshot, SnapshotRecord};
 use crate::robot::{Ground, Head, MotorTargets, Robot, RobotModel};
@@ -64,6 +65,22 @@ pub enum Moment {
 }
 
 impl Recipe {
+    /// The knockdown trial that produced an initial state, whose (head, ground) trials draw
+    /// from `initial_seed` ([`crate::cell::initial_seed`]).
+    pub fn knockdown_of(
+        state: &InitialState,
+        initial_seed: u64,
+        gait: GaitParams,
+        knockdown: KnockdownParams,
+    ) -> Recipe {
+        Recipe::Knockdown {
+            trial: state.trial,
+            trial_seed: trial_seed(initial_seed, state.trial).to_string(),
+            gait,
+            knockdown,
+        }
+    }
+
     /// Runs the recipe on `robot` (at its start state), calling `observe` after every control
     /// tick. The one execution path for logging and replay.
     pub fn run(

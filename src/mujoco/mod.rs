@@ -185,6 +185,41 @@ impl Drop for Model {
 
 const ERROR_BUFFER: usize = 1024;
 
+/// Runs `use_vfs` with a MuJoCo virtual file system holding `files`, deleted afterwards on
+/// every path; `error` turns a message into the caller's error.
+fn with_vfs<T>(
+    files: &[(&str, &[u8])],
+    error: impl Fn(String) -> Error,
+    use_vfs: impl FnOnce(&ffi::mjVFS) -> Result<T>,
+) -> Result<T> {
+    let mut vfs = Box::new(std::mem::MaybeUninit::<ffi::mjVFS>::uninit());
+    unsafe { ffi::mj_defaultVFS(vfs.as_mut_ptr()) };
+    // SAFETY: initialised by mj_defaultVFS; freed by mj_deleteVFS below on every path.
+    let vfs = unsafe { vfs.assume_init_mut() };
+    let result = (|| {
+        for (name, bytes) in files {
+            let c_name =
+                CString::new(*name).map_err(|_| error(format!("bad file name {name:?}")))?;
+            let rc = guard(|| unsafe {
+                ffi::mj_addBufferVFS(
+                    vfs,
+                    c_name.as_ptr(),
+                    bytes.as_ptr().cast(),
+                    bytes.len() as c_int,
+                )
+            })?;
+            if rc != 0 {
+                return Err(error(format!(
+                    "could not add {name} to the virtual file system ({rc})"
+                )));
+            }
+        }
+        use_vfs(vfs)
+    })();
+    unsafe { ffi::mj_deleteVFS(vfs) };
+    result
+}
+
 impl Model {
     /// Loads an MJCF (or URDF) file from disk.
     pub fn from_file(path: &Path) -> Result<Model> {
@@ -216,41 +251,18 @@ impl Model {
             message,
         };
         let mut error = [0 as c_char; ERROR_BUFFER];
-        let mut vfs = Box::new(std::mem::MaybeUninit::<ffi::mjVFS>::uninit());
-        unsafe { ffi::mj_defaultVFS(vfs.as_mut_ptr()) };
-        // SAFETY: initialised by mj_defaultVFS; freed by mj_deleteVFS below on every path.
-        let vfs = unsafe { vfs.assume_init_mut() };
-        let result = (|| {
-            for (name, bytes) in files {
-                let c_name = CString::new(*name)
-                    .map_err(|_| load_error(format!("bad file name {name:?}")))?;
-                let rc = guard(|| unsafe {
-                    ffi::mj_addBufferVFS(
-                        vfs,
-                        c_name.as_ptr(),
-                        bytes.as_ptr().cast(),
-                        bytes.len() as c_int,
-                    )
-                })?;
-                if rc != 0 {
-                    return Err(load_error(format!(
-                        "could not add {name} to the virtual file system ({rc})"
-                    )));
-                }
-            }
+        with_vfs(files, load_error, |vfs| {
             let c_main = CString::new(main).map_err(|_| load_error("bad file name".into()))?;
             let raw = guard(|| unsafe {
                 ffi::mj_loadXML(
                     c_main.as_ptr(),
-                    &*vfs,
+                    vfs,
                     error.as_mut_ptr(),
                     ERROR_BUFFER as c_int,
                 )
             });
             Self::finish_load(raw, &error, main.to_owned())
-        })();
-        unsafe { ffi::mj_deleteVFS(vfs) };
-        result
+        })
     }
 
     /// The MJCF of in-memory files (as [`Model::from_buffers`] takes them) as MuJoCo saves it:
@@ -270,32 +282,11 @@ impl Model {
         let c_main =
             CString::new(main_text).map_err(|_| load_error("contains a NUL byte".into()))?;
         let mut error = [0 as c_char; ERROR_BUFFER];
-        let mut vfs = Box::new(std::mem::MaybeUninit::<ffi::mjVFS>::uninit());
-        unsafe { ffi::mj_defaultVFS(vfs.as_mut_ptr()) };
-        // SAFETY: initialised by mj_defaultVFS; freed by mj_deleteVFS below on every path.
-        let vfs = unsafe { vfs.assume_init_mut() };
-        let result = (|| {
-            for (name, bytes) in files {
-                let c_name = CString::new(*name)
-                    .map_err(|_| load_error(format!("bad file name {name:?}")))?;
-                let rc = guard(|| unsafe {
-                    ffi::mj_addBufferVFS(
-                        vfs,
-                        c_name.as_ptr(),
-                        bytes.as_ptr().cast(),
-                        bytes.len() as c_int,
-                    )
-                })?;
-                if rc != 0 {
-                    return Err(load_error(format!(
-                        "could not add {name} to the virtual file system ({rc})"
-                    )));
-                }
-            }
+        with_vfs(files, load_error, |vfs| {
             let spec = guard(|| unsafe {
                 ffi::mj_parseXMLString(
                     c_main.as_ptr(),
-                    &*vfs,
+                    vfs,
                     error.as_mut_ptr(),
                     ERROR_BUFFER as c_int,
                 )
@@ -306,7 +297,7 @@ impl Model {
             }
             let saved = (|| {
                 // MuJoCo writes only a compiled spec.
-                let compiled = guard(|| unsafe { ffi::mj_compile(spec, &*vfs) })?;
+                let compiled = guard(|| unsafe { ffi::mj_compile(spec, vfs) })?;
                 if compiled.is_null() {
                     return Err(load_error("MuJoCo could not compile it to save it".into()));
                 }
@@ -342,9 +333,7 @@ impl Model {
             })();
             unsafe { ffi::mj_deleteSpec(spec) };
             saved
-        })();
-        unsafe { ffi::mj_deleteVFS(vfs) };
-        result
+        })
     }
 
     /// Loads a model from a single XML string.

@@ -16,7 +16,6 @@ use minidog::experiment::replay::{LoggedCell, Recipe, RecipeStep, SequenceHeader
 use minidog::experiment::{CellId, Experiment, ModelCache};
 use minidog::render::{Image, Renderer};
 use minidog::robot::Posture;
-use minidog::robot::knockdown::trial_seed;
 
 use super::AnyError;
 
@@ -298,12 +297,7 @@ fn from_cell(args: &RenderArgs, key: &str) -> Result<Shots, AnyError> {
             let seed = cell::initial_seed(exp.seed, id.head, id.ground);
             let robot = minidog::robot::Robot::new(model.clone(), settings.servo)?;
             shots.push(SequenceHeader::new(
-                Recipe::Knockdown {
-                    trial: state.trial,
-                    trial_seed: trial_seed(seed, state.trial).to_string(),
-                    gait: exp.gait,
-                    knockdown: settings.knockdown,
-                },
+                Recipe::knockdown_of(state, seed, exp.gait, settings.knockdown),
                 settings.servo,
                 &robot.snapshot(),
             ));
