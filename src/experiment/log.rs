@@ -477,10 +477,21 @@ impl CellLog {
             file: String::new(),
             line: 0,
         };
+        self.write_encoded(self.channels.log, ns, &log)
+    }
+
+    /// Encodes a well-known (protobuf) message into the scratch buffer and writes it.
+    fn write_encoded(
+        &mut self,
+        channel: u16,
+        ns: u64,
+        message: &impl Encode,
+    ) -> Result<(), LogError> {
         self.scratch.clear();
-        log.encode(&mut self.scratch)
+        message
+            .encode(&mut self.scratch)
             .map_err(|e| LogError::Encode(e.to_string()))?;
-        self.write(self.channels.log, ns)
+        self.write(channel, ns)
     }
 
     fn write(&mut self, channel: u16, ns: u64) -> Result<(), LogError> {
@@ -552,11 +563,7 @@ impl CellLog {
                 .map(|b| body_frame(model, b))
                 .collect();
             let scene = scene_update(model, ns, 2.0 * self.ground_half_m);
-            self.scratch.clear();
-            scene
-                .encode(&mut self.scratch)
-                .map_err(|e| LogError::Encode(e.to_string()))?;
-            self.write(self.channels.scene, ns)?;
+            self.write_encoded(self.channels.scene, ns, &scene)?;
             self.counts.scenes += 1;
         }
         let data = robot.data();
@@ -572,11 +579,7 @@ impl CellLog {
                 })
                 .collect(),
         };
-        self.scratch.clear();
-        transforms
-            .encode(&mut self.scratch)
-            .map_err(|e| LogError::Encode(e.to_string()))?;
-        self.write(self.channels.transforms, ns)?;
+        self.write_encoded(self.channels.transforms, ns, &transforms)?;
 
         self.push_arrow(robot, scalars.push, ns)?;
 
@@ -680,11 +683,7 @@ impl CellLog {
             }
             None => return Ok(()),
         };
-        self.scratch.clear();
-        update
-            .encode(&mut self.scratch)
-            .map_err(|e| LogError::Encode(e.to_string()))?;
-        self.write(self.channels.scene, ns)
+        self.write_encoded(self.channels.scene, ns, &update)
     }
 
     /// Ends the open sequence, if any; the next starts [`SEQUENCE_GAP_S`] after its last frame.
