@@ -66,6 +66,27 @@ fn gait() -> String {
         .unwrap()
 }
 
+/// `exp.yaml` naming `gait.yaml`, the repository's gait with a text replaced.
+fn gait_with(from: &str, to: &str) -> Vec<(&'static str, String)> {
+    let g = gait();
+    assert!(g.contains(from), "{from}");
+    vec![
+        ("exp.yaml", with_line(15, "gait: gait.yaml")),
+        ("gait.yaml", g.replacen(from, to, 1)),
+    ]
+}
+
+/// Inline vocabularies in `exp.yaml` (from line 10), V1's first motors as given.
+fn inline(motors: &str) -> Vec<(&'static str, String)> {
+    let body: String = VOCABULARIES
+        .replacen("\"000000\"", motors, 1)
+        .lines()
+        .skip(1)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    exp(10, &format!("vocabularies:\n{}", body.trim_end()))
+}
+
 fn cases() -> Vec<Case> {
     vec![
         // ---- YAML syntax ----
@@ -163,7 +184,7 @@ fn cases() -> Vec<Case> {
         case(
             "wrong type: a list given a name",
             exp(5, "  heads: original"),
-            &["exp.yaml:5:10", "sequence"],
+            &["exp.yaml:5:10", "grid.heads", "expected a list"],
         ),
         case(
             "wrong type: a flag",
@@ -333,6 +354,312 @@ fn cases() -> Vec<Case> {
                 "--allow-long-run",
             ],
         ),
+        // ---- text that YAML would read as something else ----
+        case(
+            "unquoted motors: a number",
+            vocab("motors: \"000000\" }", "motors: 000000 }"),
+            &[
+                "vocabularies.yaml:4:32",
+                "motors 000000 is read by YAML as the number 0",
+                "quote it: '000000'",
+            ],
+        ),
+        case(
+            "unquoted motors: a boolean",
+            vocab("\"++++xx\"", "true"),
+            &[
+                "vocabularies.yaml:5:32",
+                "motors true is read by YAML as the boolean true",
+                "quote it: 'true'",
+            ],
+        ),
+        case(
+            "unquoted motors: null",
+            vocab("\"++++xx\"", "~"),
+            &[
+                "vocabularies.yaml:5:32",
+                "motors ~",
+                "null",
+                "quote it: '~'",
+            ],
+        ),
+        case(
+            "unquoted motors: inline, not finite",
+            inline(".inf"),
+            &["exp.yaml:13:32", "motors .inf", "quote it: '.inf'"],
+        ),
+        case(
+            "empty motors",
+            vocab("motors: \"000000\" }", "motors: }"),
+            &["vocabularies.yaml:4:", "motors has no value", "in quotes"],
+        ),
+        case(
+            "duplicate key in a primitive",
+            vocab("{ name: tuck,", "{ name: tuck, name: fold,"),
+            &[
+                "vocabularies.yaml:5:",
+                "the key 'name' appears twice",
+                "keep one",
+            ],
+        ),
+        case(
+            "numeric vocabulary name",
+            vocab("  - name: V2\n", "  - name: 1e3\n"),
+            &[
+                "vocabularies.yaml:8:11",
+                "vocabulary name 1e3 is read by YAML as the number 1000",
+                "quote it: '1e3'",
+            ],
+        ),
+        case(
+            "numeric primitive name",
+            vocab("{ name: tuck,", "{ name: 0x10,"),
+            &[
+                "vocabularies.yaml:5:17",
+                "primitive name 0x10 is read by YAML as the number 16",
+                "quote it: '0x10'",
+            ],
+        ),
+        // ---- every parameter section's ranges ----
+        case(
+            "gait: NaN frequency",
+            gait_with("frequency_hz: 3.8", "frequency_hz: .nan"),
+            &[
+                "gait.yaml:12:49",
+                "front_left.frequency_hz .nan is not a finite number",
+                "above 0 to 20 Hz",
+            ],
+        ),
+        case(
+            "gait: zero frequency",
+            gait_with("frequency_hz: 3.8", "frequency_hz: 0"),
+            &["gait.yaml:12:49", "frequency_hz 0 Hz is out of range"],
+        ),
+        case(
+            "gait: negative frequency",
+            gait_with("frequency_hz: 7.6", "frequency_hz: -7.6"),
+            &["gait.yaml:16:", "bend.frequency_hz -7.6 Hz is out of range"],
+        ),
+        case(
+            "gait: huge amplitude",
+            gait_with("amplitude_deg: 20", "amplitude_deg: 1e308"),
+            &[
+                "gait.yaml:16:31",
+                "bend.amplitude_deg 1e308 degrees is out of range",
+                "from 0 to 90 degrees",
+            ],
+        ),
+        case(
+            "gait: infinite offset",
+            gait_with(
+                "twist:       { amplitude_deg: 0,  frequency_hz: 3.8, offset_deg: 0,",
+                "twist:       { amplitude_deg: 0,  frequency_hz: 3.8, offset_deg: .inf,",
+            ),
+            &[
+                "gait.yaml:17:66",
+                "twist.offset_deg .inf is not a finite number",
+                "-90 to 90",
+            ],
+        ),
+        case(
+            "gait: a text for a number",
+            gait_with("phase_deg: 107", "phase_deg: late"),
+            &[
+                "gait.yaml:14:",
+                "hind_left.phase_deg late is a text, not a number",
+            ],
+        ),
+        case(
+            "servo: zero speed",
+            exp(15, "servo:\n  speed_rad_s: 0"),
+            &[
+                "exp.yaml:16:16",
+                "servo.speed_rad_s 0 rad/s is out of range",
+                "above 0 to 1000 rad/s",
+            ],
+        ),
+        case(
+            "servo: NaN control period",
+            exp(15, "servo:\n  control_period_s: .nan"),
+            &[
+                "exp.yaml:16:21",
+                "servo.control_period_s .nan is not a finite number",
+            ],
+        ),
+        case(
+            "knockdown: huge force",
+            exp(15, "knockdown:\n  force_n: [5, 1e308]"),
+            &[
+                "exp.yaml:16:12",
+                "knockdown.force_n [5, 1e308] is out of range",
+                "0 <= low <= high <= 1000 N",
+            ],
+        ),
+        case(
+            "knockdown: a fraction of a push",
+            exp(15, "knockdown:\n  max_pushes: 1.5"),
+            &[
+                "exp.yaml:16:15",
+                "knockdown.max_pushes 1.5 must be a whole number, e.g. 2",
+            ],
+        ),
+        case(
+            "knockdown: a number for a choice",
+            exp(15, "knockdown:\n  reflex: 5"),
+            &[
+                "exp.yaml:16:11",
+                "knockdown.reflex 5 is a number",
+                "valid: mid, hold_gait",
+            ],
+        ),
+        case(
+            "criteria: negative tilt",
+            exp(15, "criteria:\n  max_tilt_deg: -5"),
+            &[
+                "exp.yaml:16:17",
+                "criteria.max_tilt_deg -5 degrees is out of range",
+            ],
+        ),
+        case(
+            "criteria: speeds are a pair of speeds",
+            exp(15, "criteria:\n  still_speed: [1, 2, 3]"),
+            &[
+                "exp.yaml:16:16",
+                "criteria.still_speed [1, 2, 3] is not two numbers",
+                "m/s",
+                "rad/s",
+            ],
+        ),
+        case(
+            "learning: too many seeds",
+            exp(12, "  seeds: 20000"),
+            &[
+                "exp.yaml:12:10",
+                "learning.seeds 20000 is out of range",
+                "from 1 to 10000",
+            ],
+        ),
+        case(
+            "learning: infinite discount",
+            exp(13, "  episodes: 10\n  gamma: .inf"),
+            &[
+                "exp.yaml:14:10",
+                ".inf is not a finite number",
+                "from 0 to 1",
+            ],
+        ),
+        // ---- durations shorter than a control tick ----
+        case(
+            "hold shorter than a tick",
+            exp(9, "  hold_s: 1e-300"),
+            &[
+                "exp.yaml:9:11",
+                "search.hold_s 1e-300 s is shorter than one control tick (0.01 s, \
+                 servo.control_period_s)",
+            ],
+        ),
+        case(
+            "settling shorter than a tick",
+            exp(15, "criteria:\n  settle_s: 0.001"),
+            &[
+                "exp.yaml:16:13",
+                "criteria.settle_s 0.001 s is shorter than one control tick",
+            ],
+        ),
+        case(
+            "nudge shorter than a longer tick",
+            exp(
+                15,
+                "servo:\n  control_period_s: 0.05\nknockdown:\n  nudge_s: 0.02",
+            ),
+            &[
+                "exp.yaml:18:12",
+                "knockdown.nudge_s 0.02 s",
+                "(0.05 s, servo.control_period_s)",
+            ],
+        ),
+        // ---- messages in the user's words ----
+        case(
+            "duplicate key in a section",
+            exp(8, "  depth: 2\n  depth: 3"),
+            &[
+                "exp.yaml:9:3",
+                "the key 'depth' appears twice in search; keep one",
+            ],
+        ),
+        case(
+            "several YAML documents",
+            vec![("exp.yaml", format!("{EXPERIMENT}---\n{EXPERIMENT}"))],
+            &["exp.yaml:", "a second YAML document", "remove the --- line"],
+        ),
+        case(
+            "deep nesting",
+            exp(
+                15,
+                &format!("criteria:\n  run_s: {}{}", "[".repeat(70), "]".repeat(70)),
+            ),
+            &[
+                "exp.yaml:",
+                "nests lists and mappings deeper than 64 levels",
+            ],
+        ),
+        case(
+            "a list for the logging level",
+            exp(14, "logging: [all]"),
+            &[
+                "exp.yaml:14:10",
+                "a list is not a logging level",
+                "valid: none, solutions, all",
+            ],
+        ),
+        case(
+            "a mapping for a head",
+            exp(5, "  heads: [original, { a: 1 }]"),
+            &[
+                "exp.yaml:5:21",
+                "a mapping is not a head",
+                "valid: original, vertical, round",
+            ],
+        ),
+        case(
+            "a mapping expected, a number given",
+            exp(11, "learning: 5"),
+            &["exp.yaml:11:11", "learning: expected a mapping"],
+        ),
+        case(
+            "an empty name",
+            exp(1, "name: ~"),
+            &["exp.yaml:1:7", "name: an empty value"],
+        ),
+        case(
+            "a name of 101 characters",
+            vec![(
+                "exp.yaml",
+                with_line(1, &format!("name: {}", "n".repeat(101))),
+            )],
+            &["exp.yaml:1:7", "(101 characters)", "at most 100 characters"],
+        ),
+        case(
+            "a fractional depth",
+            exp(8, "  depth: 1.0"),
+            &[
+                "exp.yaml:8:10",
+                "search.depth must be a whole number, e.g. 1",
+            ],
+        ),
+        case(
+            "a list for a duration",
+            exp(9, "  hold_s: [1]"),
+            &["exp.yaml:9:11", "a list is not a number"],
+        ),
+        case(
+            "a 1 MB bad value",
+            vec![(
+                "exp.yaml",
+                with_line(2, &format!("seed: {}", "7x".repeat(500_000))),
+            )],
+            &["exp.yaml:2:7", "…(1000000 characters)", "is not a number"],
+        ),
         // ---- files and folders ----
         Case {
             args: vec!["nothere.yaml", "--out", "out"],
@@ -437,6 +764,26 @@ fn earlier_results(dir: &Path) {
     assert!(dir.join("out/cells/V1_original_flat.json").exists());
 }
 
+/// Wordings of serde, serde-saphyr and serde_json that speak of the code, not the file (an
+/// option to set, a function to call, a Rust type); no message may contain them.
+const LIBRARY_PHRASES: &[&str] = &[
+    "DuplicateKeyPolicy",
+    "from_str_multiple",
+    "budget breached",
+    "externally tagged",
+    "invalid type:",
+    "invalid value:",
+    "expected u64",
+    "expected u32",
+    "expected f64",
+    "u128",
+    "Option<String>",
+    "string scalar",
+    "mapping start",
+    "configured policy",
+    "unknown variant",
+];
+
 /// Every entry under `dir`: folders (as `None`) and files with their bytes.
 fn snapshot(dir: &Path) -> BTreeMap<String, Option<Vec<u8>>> {
     fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<String, Option<Vec<u8>>>) {
@@ -522,6 +869,14 @@ fn check(case: &Case) -> Result<(), String> {
             wrong.push(format!("no '{e}' in the message"));
         }
     }
+    for phrase in LIBRARY_PHRASES {
+        if stderr.contains(phrase) {
+            wrong.push(format!("a library phrase in the message: '{phrase}'"));
+        }
+    }
+    if stderr.len() > 2500 {
+        wrong.push(format!("stderr is {} bytes long", stderr.len()));
+    }
     let after = snapshot(dir.path());
     if after != before {
         let changed: Vec<&String> = before
@@ -546,7 +901,25 @@ fn check(case: &Case) -> Result<(), String> {
 fn every_bad_input_exits_2_with_a_located_message_and_writes_nothing() {
     let cases = cases();
     assert!(cases.len() >= 25, "{} cases", cases.len());
-    let failures: Vec<String> = cases.iter().filter_map(|c| check(c).err()).collect();
+    // Two at a time (each case is one process of the binary, mostly waiting on start-up).
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let failures = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(c) = cases.get(i) else { break };
+                    if let Err(e) = check(c) {
+                        failures.lock().unwrap().push((i, e));
+                    }
+                }
+            });
+        }
+    });
+    let mut failures = failures.into_inner().unwrap();
+    failures.sort();
+    let failures: Vec<String> = failures.into_iter().map(|(_, e)| e).collect();
     assert!(
         failures.is_empty(),
         "{} of {} cases wrong:\n{}",
@@ -590,4 +963,25 @@ fn a_long_run_starts_when_asked_for() {
     child.kill().unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(started, "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Every committed experiment (the files of experiments/ with a grid) loads: the ranges admit
+/// every value the repository uses.
+#[test]
+fn every_committed_experiment_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let mut loaded = Vec::new();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        if path.extension().is_some_and(|x| x == "yaml") && text.contains("\ngrid:") {
+            if let Err(err) = minidog::experiment::Experiment::load(&path) {
+                panic!("{}: {err}", path.display());
+            }
+            loaded.push(path.file_name().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    loaded.sort();
+    assert!(loaded.len() >= 6, "{loaded:?}");
+    assert!(loaded.contains(&"full_grid.yaml".to_owned()), "{loaded:?}");
 }

@@ -33,13 +33,16 @@ fn folder(root: &Path, name: &str) -> PathBuf {
     dir
 }
 
-/// Rewrites one value of a cell record (a JSON Pointer into the record).
+/// Rewrites one value of a cell record (a JSON Pointer into the record), with the digest a run
+/// that computed that value would have given it (compare refuses a record whose digest does not
+/// match).
 fn edit(dir: &Path, cell: &str, pointer: &str, value: serde_json::Value) {
     let path = dir.join(format!("cells/{cell}.json"));
     let mut record: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     *record.pointer_mut(pointer).expect("the value exists") = value;
-    std::fs::write(&path, serde_json::to_vec_pretty(&record).unwrap()).unwrap();
+    let record: minidog::experiment::CellRecord = serde_json::from_value(record).unwrap();
+    std::fs::write(&path, serde_json::to_vec_pretty(&record.sealed()).unwrap()).unwrap();
 }
 
 #[test]

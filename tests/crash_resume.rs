@@ -1,5 +1,5 @@
 //! Interrupted runs: SIGKILL at set points of a seeded grid (start-up, about 10 %, 50 % and 90 %
-//! of the cells, and in the middle of writing a result file), and SIGINT through the graceful
+//! of the cells, and in the middle of writing a result file), and SIGINT and SIGTERM through the graceful
 //! path, each followed by a re-run. After every interruption nothing unfinished looks finished
 //! (every record under its final name parses, every `.mcap` reads back completely), the re-run
 //! keeps exactly the complete records, and the final files are byte-identical to an
@@ -66,6 +66,13 @@ fn wait_for(child: &mut Child, mut ready: impl FnMut() -> bool) -> bool {
 /// temporary or `.partial` files besides. Returns the complete records.
 fn assert_nothing_unfinished_looks_finished(out: &Path) -> Vec<String> {
     let records = complete_records(out);
+    // The lock files hold nothing (only their locks matter): nothing to leave half written.
+    for e in std::fs::read_dir(out).into_iter().flatten() {
+        let e = e.unwrap();
+        if e.file_name().to_string_lossy().starts_with(".lock") {
+            assert_eq!(e.metadata().unwrap().len(), 0, "{:?}", e.file_name());
+        }
+    }
     if let Ok(entries) = std::fs::read_dir(out.join("logs")) {
         for e in entries {
             let path = e.unwrap().path();
@@ -149,6 +156,18 @@ fn sigkill_in_the_middle_of_writing_a_result_file() {
 
 #[test]
 fn sigint_at_10_50_and_90_percent_stops_cleanly_and_resumes_identically() {
+    stops_cleanly_and_resumes_identically("-INT", 130);
+}
+
+/// SIGTERM (a cluster's time limit, preemption) takes the same graceful path, with 143.
+#[test]
+fn sigterm_at_10_50_and_90_percent_stops_cleanly_and_resumes_identically() {
+    stops_cleanly_and_resumes_identically("-TERM", 143);
+}
+
+/// `kill SIGNAL` at about 10 %, 50 % and 90 % of the cells: exit `code`, the resume command, no
+/// unfinished log, summaries with the missing cells; then a byte-identical resume.
+fn stops_cleanly_and_resumes_identically(signal: &str, code: i32) {
     let dir = tempfile::tempdir().unwrap();
     experiment(dir.path());
     let reference = reference(dir.path());
@@ -158,13 +177,13 @@ fn sigint_at_10_50_and_90_percent_stops_cleanly_and_resumes_identically() {
         let mut child = spawn(dir.path(), &[]);
         assert!(wait_for(&mut child, || complete_records(&out).len() >= target));
         let sent = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
+            .args([signal, &child.id().to_string()])
             .status()
             .unwrap();
         assert!(sent.success());
         let result = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&result.stderr);
-        assert_eq!(result.status.code(), Some(130), "{stderr}");
+        assert_eq!(result.status.code(), Some(code), "{stderr}");
         assert!(
             stderr.contains("resume with: runner exp.yaml --out out"),
             "{stderr}"
@@ -194,6 +213,54 @@ fn sigint_at_10_50_and_90_percent_stops_cleanly_and_resumes_identically() {
     eprintln!("cells stored at each interrupt: {stored:?}");
     let kept = *stored.last().unwrap();
     resume_and_compare(dir.path(), &reference, kept);
+}
+
+/// A running cell that does not stop for SIGTERM (a phase that cannot be abandoned) does not
+/// hold the runner past its grace period: it exits 143 about `--grace-s` after the signal,
+/// and the resume computes every cell as an uninterrupted run does.
+#[test]
+fn sigterm_exits_within_the_grace_period_when_a_cell_does_not_stop() {
+    let dir = tempfile::tempdir().unwrap();
+    experiment(dir.path());
+    let reference = reference(dir.path());
+    let out = dir.path().join("out");
+    let mut cmd = runner(
+        dir.path(),
+        &["exp.yaml", "--out", "out", "--quiet", "--grace-s", "1"],
+        Some(&format!("{SPEC},stubborn_ms=60000")),
+    );
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The folder is opened before the first cell starts; give the workers a moment to be in it.
+    assert!(wait_for(&mut child, || out
+        .join("experiment.json")
+        .exists()));
+    std::thread::sleep(Duration::from_millis(300));
+    let sent = Instant::now();
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let result = child.wait_with_output().unwrap();
+    let waited = sent.elapsed();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(143), "{stderr}");
+    assert!(
+        waited >= Duration::from_millis(900) && waited < Duration::from_secs(5),
+        "exited {waited:?} after SIGTERM with a grace period of 1 s: {stderr}"
+    );
+    assert!(stderr.contains("did not stop within 1 s"), "{stderr}");
+    assert!(
+        stderr.contains("resume with: runner exp.yaml --out out --grace-s 1"),
+        "{stderr}"
+    );
+    let records = assert_nothing_unfinished_looks_finished(&out);
+    assert!(records.is_empty(), "no cell could finish: {records:?}");
+    resume_and_compare(dir.path(), &reference, 0);
 }
 
 /// The real computer on a tiny experiment (one vocabulary, one head, flat and a slope, depth 1,

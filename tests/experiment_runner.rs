@@ -424,6 +424,8 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
         status: Status::Ok,
         reason: None,
         log: None,
+        log_sha256: None,
+        digest: None,
         result,
     };
     let flat_result = serde_json::json!({

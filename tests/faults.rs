@@ -11,7 +11,9 @@ use std::process::Command;
 use common::{
     assert_mcap_complete, assert_same_tree, complete_records, output, runner, write_experiment,
 };
-use minidog::experiment::{CellRecord, Status};
+use minidog::experiment::grid::{self, RunOptions};
+use minidog::experiment::paper::PaperCells;
+use minidog::experiment::{CellRecord, Experiment, Status};
 
 /// One vocabulary on two heads on flat ground, depth 1, no learning: two real cells.
 const TWO_HEADS: &str = "\
@@ -104,6 +106,32 @@ fn a_mujoco_error_in_one_worker_fails_that_cell_only() {
         Status::Failed,
         "out of memory",
     );
+}
+
+/// A control MuJoCo has to zero (a NaN gait target, set after loading: the loader refuses
+/// it) fails the cell with MuJoCo's warning and the time: never stored ok, nor counted as a
+/// divergence. Through the library, in about a second.
+#[test]
+fn bad_controls_fail_the_cell_with_the_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let one_head = TWO_HEADS.replace("[original, round]", "[original]");
+    let mut exp = Experiment::load(&write_experiment(dir.path(), &one_head)).unwrap();
+    exp.gait.front_left.frequency_hz = f64::NAN;
+    let computer = PaperCells::new(&exp).unwrap();
+    let out = dir.path().join("out");
+    grid::run(&exp, &computer, &RunOptions::new(&out, 1)).unwrap();
+    let bad = record(&out, "V1_original_flat");
+    assert_eq!(bad.status, Status::Failed, "{bad:?}");
+    let why = bad.reason.unwrap_or_default();
+    if std::env::var_os("SHOW_ERRORS").is_some() {
+        eprintln!("{why}");
+    }
+    assert!(
+        why.contains("MuJoCo: Nan, Inf or huge value in CTRL (actuator ")
+            && why.contains(" at t = "),
+        "{why}"
+    );
+    assert_no_mujoco_log(dir.path());
 }
 
 /// The fake grid of `common::EXPERIMENT` with logs: 12 cells, a few kB of results each.

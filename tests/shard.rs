@@ -417,6 +417,13 @@ fn bad_shards_exit_2_and_say_why() {
     }
 }
 
+/// An edited record with the digest a run that computed it would have given it (merge refuses
+/// a record whose digest does not match).
+fn sealed(record: &serde_json::Value) -> String {
+    let record: minidog::experiment::CellRecord = serde_json::from_value(record.clone()).unwrap();
+    serde_json::to_string_pretty(&record.sealed()).unwrap()
+}
+
 #[test]
 fn merge_refuses_other_configurations_and_conflicts_and_lists_missing_cells() {
     let dir = tempfile::tempdir().unwrap();
@@ -467,11 +474,7 @@ fn merge_refuses_other_configurations_and_conflicts_and_lists_missing_cells() {
     let text = std::fs::read_to_string(d.join("a").join(&file)).unwrap();
     let mut record: serde_json::Value = serde_json::from_str(&text).unwrap();
     record["result"]["n"] = 100_000.into();
-    std::fs::write(
-        d.join("x").join(&file),
-        serde_json::to_string_pretty(&record).unwrap(),
-    )
-    .unwrap();
+    std::fs::write(d.join("x").join(&file), sealed(&record)).unwrap();
     let before = tree(&d.join("m2"));
     let (code, _, stderr) = output(runner(d, &["merge", "a", "b", "x", "--out", "m2"]));
     assert_eq!(code, 2, "{stderr}");
@@ -490,11 +493,7 @@ fn merge_refuses_other_configurations_and_conflicts_and_lists_missing_cells() {
     // A failed record gives way to a final one of the same cell.
     record["status"] = "failed".into();
     record["reason"] = "injected".into();
-    std::fs::write(
-        d.join("x").join(&file),
-        serde_json::to_string_pretty(&record).unwrap(),
-    )
-    .unwrap();
+    std::fs::write(d.join("x").join(&file), sealed(&record)).unwrap();
     let (code, stdout, stderr) = output(runner(d, &["merge", "x", "a", "b", "--out", "m3"]));
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert_eq!(

@@ -32,6 +32,10 @@
 #SBATCH --job-name=minidog-ensemble
 #SBATCH --cpus-per-task=4
 #SBATCH --time=24:00:00
+# SIGTERM to the runner (exec'd below) 120 s before the time limit: it stops handing out cells,
+# exits 143 within its grace period (--grace-s 100 below) and the resubmitted task resumes
+# (docs/cluster.md).
+#SBATCH --signal=B:TERM@120
 #SBATCH --output=slurm-%x-%A_%a.out
 set -euo pipefail
 
@@ -137,7 +141,7 @@ stage)
   # The shard comes from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT; stage 2 reads the flat
   # cells stage 1 stored in the same folder.
   exec "$MINIDOG_RUNNER" "$MINIDOG_EXPERIMENT" --stage "$MINIDOG_STAGE" --out "$MINIDOG_OUT" \
-    --jobs "${SLURM_CPUS_PER_TASK:-2}" --quiet
+    --jobs "${SLURM_CPUS_PER_TASK:-2}" --quiet --grace-s 100
   ;;
 report)
   exec "$MINIDOG_RUNNER" report "$MINIDOG_OUT"

@@ -24,6 +24,10 @@
 #SBATCH --job-name=minidog-grid
 #SBATCH --cpus-per-task=4
 #SBATCH --time=24:00:00
+# SIGTERM to the runner (exec'd below) 120 s before the time limit: it stops handing out cells,
+# exits 143 within its grace period (--grace-s 100 below) and the resubmitted task resumes
+# (docs/cluster.md).
+#SBATCH --signal=B:TERM@120
 #SBATCH --output=slurm-%x-%A_%a.out
 set -euo pipefail
 
@@ -67,7 +71,7 @@ shard)
   fi
   # The shard comes from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT.
   exec "$MINIDOG_RUNNER" "$MINIDOG_EXPERIMENT" --out "$out" \
-    --jobs "${SLURM_CPUS_PER_TASK:-2}" --quiet
+    --jobs "${SLURM_CPUS_PER_TASK:-2}" --quiet --grace-s 100
   ;;
 report)
   if [ "$MINIDOG_SEPARATE" = 1 ]; then

@@ -26,6 +26,8 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::store::{self, CellRecord};
+
 /// The value shown for a key or array element (or a whole cell) that one side does not have.
 pub const ABSENT: &str = "(absent)";
 
@@ -409,14 +411,31 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<Value, CompareError> {
     serde_json::from_slice(bytes).map_err(|e| input_error(path, format!("not valid JSON: {e}")))
 }
 
-/// A cell record, as JSON: an object with at least `status` and `result`.
+/// A cell record, as JSON: an object with at least `status` and `result`. A record of the
+/// current format must carry a digest that matches its content (format 1 had none: compared as
+/// it is, so a folder compares with its copy from before `runner upgrade`).
 fn read_record(path: &Path) -> Result<Value, CompareError> {
-    let record = parse(path, &read(path)?)?;
+    let bytes = read(path)?;
+    let record = parse(path, &bytes)?;
     if !record.get("status").is_some_and(Value::is_string) || record.get("result").is_none() {
         return Err(input_error(
             path,
             "not a cell record (it has no `status` and `result`)",
         ));
+    }
+    if record.get("format").and_then(Value::as_u64) == Some(u64::from(store::FORMAT)) {
+        let intact = serde_json::from_slice::<CellRecord>(&bytes)
+            .is_ok_and(|r: CellRecord| r.digest_matches());
+        if !intact {
+            let dir = path
+                .parent()
+                .and_then(Path::parent)
+                .unwrap_or(Path::new("."));
+            let why = store::Stored::Corrupt
+                .refusal(dir)
+                .expect("a corrupt record is refused");
+            return Err(input_error(path, why));
+        }
     }
     Ok(record)
 }

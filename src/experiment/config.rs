@@ -1,8 +1,14 @@
 //! Experiment files (YAML): parsing, validation and the resolved [`Experiment`].
 //!
-//! Every error names the file, line and column, the offending value and what would be valid.
-//! Values are range-checked while they are deserialised (the newtypes below), so serde-saphyr
-//! attaches the location of the value itself; checks across values use [`Spanned`] locations.
+//! Every error names the file, line and column, the offending value (as the user wrote it, cut
+//! at 80 characters) and what would be valid. Values are range-checked while they are
+//! deserialised (the newtypes below), so serde-saphyr attaches the location of the value itself;
+//! parameter sections (gait, servo, knockdown, criteria) are read as written values with their
+//! locations and checked against the table of [`super::ranges`]; checks across values (a
+//! duration against the control tick) use [`Spanned`] locations. serde-saphyr's own messages
+//! that speak of the library (options, functions, budgets, Rust types) are said again in the
+//! file's terms (`reworded`), and text that YAML would read as a number, boolean or null
+//! (`motors: 000000`) is refused with the advice to quote it (`check_texts`).
 //!
 //! The grid's vocabularies are a list of names defined in the vocabularies document, or `all`:
 //!
@@ -39,8 +45,9 @@ use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_saphyr::{Location, Spanned};
 
+use super::ranges;
 use crate::primitives::{Vocabularies, VocabularyError};
-use crate::robot::gait::GaitParams;
+use crate::robot::gait::{GaitParams, Sinusoid};
 use crate::robot::knockdown::KnockdownParams;
 use crate::robot::model::{MjcfSource, PhysicsOverrides};
 use crate::robot::rest::RECENT_TICKS;
@@ -64,32 +71,329 @@ pub enum ConfigError {
 
 impl ConfigError {
     fn at(path: &Path, location: Location, message: impl Into<String>) -> ConfigError {
+        let message = limit(&message.into());
         if location.line() == 0 {
             return ConfigError::File {
                 path: path.to_owned(),
-                message: message.into(),
+                message,
             };
         }
         ConfigError::At {
             path: path.to_owned(),
             line: location.line(),
             column: location.column(),
-            message: message.into(),
+            message,
         }
     }
 
-    fn yaml(path: &Path, err: &serde_saphyr::Error) -> ConfigError {
+    /// A serde-saphyr error in `text` (the file at `path`), in the user's words.
+    fn yaml(path: &Path, text: &str, err: &serde_saphyr::Error) -> ConfigError {
         let options = serde_saphyr::render_options! { snippets: serde_saphyr::SnippetMode::Off };
         // The plain rendering includes " at line L, column C"; we put the location in front.
-        let message = strip_location(&err.render_with_options(options));
-        ConfigError::at(path, err.location().unwrap_or(Location::UNKNOWN), message)
+        let plain = strip_location(&err.render_with_options(options));
+        let location = err.location().unwrap_or(Location::UNKNOWN);
+        let message = reworded(err, text, location).unwrap_or(plain);
+        ConfigError::at(path, location, message)
     }
 }
 
 /// Parses YAML text into `T`, with errors located in `path`.
 pub fn parse_yaml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
-    serde_saphyr::from_str(text).map_err(|e| ConfigError::yaml(path, &e))
+    serde_saphyr::from_str(text).map_err(|e| ConfigError::yaml(path, text, &e))
 }
+
+// ---- messages in the user's words ----
+
+/// Longest value echoed in a message, in characters.
+const SHOWN_CHARS: usize = 80;
+
+/// `s` for a message: whole if short, else its first 80 characters and the length, so a huge
+/// value never floods the terminal.
+fn shown(s: &str) -> String {
+    let n = s.chars().count();
+    if n <= SHOWN_CHARS {
+        return s.to_owned();
+    }
+    let head: String = s.chars().take(SHOWN_CHARS).collect();
+    format!("{head}…({n} characters)")
+}
+
+/// The last guard on a message's length: any word longer than 160 characters is cut (values
+/// a library echoes whole; `shown` values are shorter), and the whole stays below about 2000
+/// characters.
+fn limit(message: &str) -> String {
+    const WORD: usize = 2 * SHOWN_CHARS;
+    let long = |w: &str| w.chars().count() > WORD;
+    if message.chars().count() <= 2000 && !message.split(' ').any(long) {
+        return message.to_owned();
+    }
+    let cut: Vec<String> = message
+        .split(' ')
+        .map(|w| {
+            if long(w) {
+                let head: String = w.chars().take(SHOWN_CHARS).collect();
+                format!("{head}…({} characters)", w.chars().count())
+            } else {
+                w.to_owned()
+            }
+        })
+        .collect();
+    let joined = cut.join(" ");
+    let n = joined.chars().count();
+    if n <= 2000 {
+        return joined;
+    }
+    let head: String = joined.chars().take(2000).collect();
+    format!("{head}…({n} characters)")
+}
+
+/// The scalar (or one-line flow collection) written at `at` in `text`, as the user wrote it.
+fn source_at(text: &str, at: Location) -> String {
+    scalar_at(text, (at.line(), at.column()))
+}
+
+/// [`source_at`] at (line, column), both from 1.
+fn scalar_at(text: &str, (line, column): (u64, u64)) -> String {
+    let Some(line) = (line as usize)
+        .checked_sub(1)
+        .and_then(|i| text.lines().nth(i))
+    else {
+        return String::new();
+    };
+    let rest: String = line
+        .chars()
+        .skip((column as usize).saturating_sub(1))
+        .collect();
+    // serde-saphyr places an empty value at its key's colon.
+    if rest.starts_with(':') {
+        return String::new();
+    }
+    let mut depth = 0i32;
+    let mut quote: Option<char> = None;
+    let mut end = rest.len();
+    let mut prev = ' ';
+    for (i, c) in rest.char_indices() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') if i == 0 || depth > 0 => quote = Some(c),
+            (None, '[' | '{') => depth += 1,
+            (None, ']' | '}') if depth > 0 => {
+                depth -= 1;
+                if depth == 0 {
+                    end = i + 1;
+                    break;
+                }
+            }
+            (None, ',' | ']' | '}') if depth == 0 => {
+                end = i;
+                break;
+            }
+            (None, '#') if prev == ' ' => {
+                end = i;
+                break;
+            }
+            _ => {}
+        }
+        prev = c;
+    }
+    rest[..end].trim().to_owned()
+}
+
+/// The keys leading to position `at` of `text` (e.g. `["search", "depth"]` for the value of
+/// `depth:` in `search:`), read from the text's layout: flow braces on the line, then the block
+/// indentation above it. For a key's own position, its parents.
+fn keys_to(text: &str, at: Location) -> Vec<String> {
+    keys_at(text, (at.line(), at.column()))
+}
+
+/// [`keys_to`] at (line, column), both from 1.
+fn keys_at(text: &str, (line, column): (u64, u64)) -> Vec<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let Some(i) = (line as usize).checked_sub(1).filter(|&i| i < lines.len()) else {
+        return Vec::new();
+    };
+    let key_of = |s: &str| s.trim().trim_matches(['"', '\'']).to_owned();
+    // Flow part: the line up to the column.
+    let prefix: String = lines[i]
+        .chars()
+        .take((column as usize).saturating_sub(1))
+        .collect();
+    let mut flow: Vec<String> = Vec::new();
+    let mut token = String::new();
+    let mut last_key: Option<String> = None;
+    for c in prefix.chars() {
+        match c {
+            '{' | '[' => {
+                flow.push(last_key.take().unwrap_or_default());
+                token.clear();
+            }
+            '}' | ']' => {
+                flow.pop();
+                token.clear();
+                last_key = None;
+            }
+            ',' => {
+                token.clear();
+                last_key = None;
+            }
+            ':' => {
+                last_key = Some(key_of(token.trim_start_matches(['-', ' '])));
+                token.clear();
+            }
+            c => token.push(c),
+        }
+    }
+    // Block part: lines above with less indentation that end in `key:`.
+    let indent_of = |l: &str| l.len() - l.trim_start().len();
+    let first = prefix.len() - prefix.trim_start().len();
+    let mut indent = first;
+    let mut block: Vec<String> = Vec::new();
+    for l in lines[..i].iter().rev() {
+        let content = l.split(" #").next().unwrap_or("");
+        if content.trim().is_empty() || content.trim_start().starts_with('#') {
+            continue;
+        }
+        let ind = indent_of(content);
+        if ind >= indent {
+            continue;
+        }
+        indent = ind;
+        let body = content.trim();
+        let body = body.strip_prefix("- ").unwrap_or(body);
+        if let Some(key) = body.strip_suffix(':') {
+            block.push(key_of(key));
+        }
+        if ind == 0 {
+            break;
+        }
+    }
+    block.reverse();
+    block.extend(flow.into_iter().filter(|k| !k.is_empty()));
+    block.extend(last_key);
+    block
+}
+
+/// The kinds of serde-saphyr errors whose own wording speaks of the library (options to set,
+/// functions to call, internal budgets) rather than of the file, said again in the user's
+/// words. `None` keeps the library's message (it is already about the file).
+fn reworded(err: &serde_saphyr::Error, text: &str, at: Location) -> Option<String> {
+    use serde_saphyr::Error as E;
+    use serde_saphyr::budget::BudgetBreach;
+    let mut err = err;
+    while let E::WithSnippet { error, .. } | E::AliasError { error, .. } = err {
+        err = error;
+    }
+    // "section.key: " before a message about the value at `at`, when the layout names it.
+    let key = || {
+        let keys = keys_to(text, at);
+        if keys.is_empty() {
+            String::new()
+        } else {
+            format!("{}: ", keys.join("."))
+        }
+    };
+    // "section.key " before the value itself.
+    let named = || key().replace(": ", " ");
+    let shape = |expected: &str| {
+        match expected {
+            "mapping start" | "mapping" => "a mapping (key: value pairs)",
+            "sequence start" | "sequence" => "a list",
+            "string scalar" | "scalar" => "a single value",
+            other => other,
+        }
+        .to_owned()
+    };
+    Some(match err {
+        E::DuplicateMappingKey { key: k, .. } => {
+            let name = k.clone().unwrap_or_else(|| source_at(text, at));
+            let parents = keys_to(text, at);
+            let name = shown(name.trim_end_matches(':'));
+            if parents.is_empty() {
+                format!("the key '{name}' appears twice in this file; keep one")
+            } else {
+                format!(
+                    "the key '{name}' appears twice in {}; keep one",
+                    parents.join(".")
+                )
+            }
+        }
+        E::MultipleDocuments { .. } => "a second YAML document starts here (a line ---); this \
+             file must hold one document: remove the --- line and what follows it, or merge the \
+             two"
+        .to_owned(),
+        E::Budget { breach, .. } => match breach {
+            BudgetBreach::Depth { .. } => format!(
+                "the file nests lists and mappings deeper than {MAX_NESTING} levels; an \
+                 experiment needs at most a few, so look for unclosed brackets or runaway \
+                 indentation"
+            ),
+            _ => "the file is too large or too repetitive to read (more nodes, aliases or \
+                  documents than any experiment needs); check it for runaway repetition"
+                .to_owned(),
+        },
+        E::ExternallyTaggedEnumExpectedScalarOrMapping { .. }
+        | E::UnexpectedValueForUnitEnumVariant { .. } => {
+            format!("{}a single word belongs here, not a list or mapping", key())
+        }
+        E::NullIntoString { .. } => format!(
+            "{}an empty value (nothing, ~ or null) where text belongs; write the text, in \
+             quotes if YAML could read it as a number or true/false",
+            key()
+        ),
+        E::Unexpected { expected, .. } => {
+            format!("{}expected {} here", key(), shape(expected))
+        }
+        E::SerdeInvalidType {
+            unexpected,
+            expected,
+            ..
+        } => format!(
+            "{}{} {} is not valid here; expected {}",
+            key(),
+            shape(unexpected.split(' ').next().unwrap_or("")),
+            shown(&source_at(text, at)),
+            shape(expected)
+        ),
+        E::SerdeUnknownVariant {
+            variant, expected, ..
+        } => format!(
+            "{}'{}' is not valid here; valid: {}",
+            key(),
+            shown(variant),
+            expected.join(", ")
+        ),
+        E::SerdeMissingField { field, .. } => {
+            let parents = keys_to(text, at);
+            if parents.is_empty() {
+                format!("the key '{field}' is missing; add it")
+            } else {
+                format!(
+                    "the key '{field}' is missing in {}; add it",
+                    parents.join(".")
+                )
+            }
+        }
+        E::NonFiniteFloat { value, .. } => {
+            format!("{}{} is not a finite number", named(), shown(value))
+        }
+        E::InvalidScalar { ty, .. } => format!(
+            "{}{} is not valid here; expected {}",
+            named(),
+            shown(&source_at(text, at)),
+            match *ty {
+                "f64" | "f32" => "a number",
+                "bool" => "true or false",
+                t if t.starts_with('u') || t.starts_with('i') => "a whole number",
+                _ => "another value",
+            }
+        ),
+        _ => return None,
+    })
+}
+
+/// How deep serde-saphyr lets lists and mappings nest (its default budget).
+const MAX_NESTING: usize = 64;
 
 // ---- validated scalars: the error is raised where the value is, naming it and the range ----
 
@@ -101,7 +405,7 @@ enum Num {
 
 struct NumVisitor;
 
-impl serde::de::Visitor<'_> for NumVisitor {
+impl<'de> serde::de::Visitor<'de> for NumVisitor {
     type Value = Num;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("a number")
@@ -116,7 +420,7 @@ impl serde::de::Visitor<'_> for NumVisitor {
         Ok(Num::Int(v as i128))
     }
     fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Num, E> {
-        Err(E::custom(format!("'{v}' is not a number")))
+        Err(E::custom(format!("'{}' is not a number", shown(v))))
     }
     fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Num, E> {
         Err(E::custom(format!("{v} is not a number")))
@@ -124,11 +428,30 @@ impl serde::de::Visitor<'_> for NumVisitor {
     fn visit_unit<E: serde::de::Error>(self) -> Result<Num, E> {
         Err(E::custom("an empty value is not a number"))
     }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, _: A) -> Result<Num, A::Error> {
+        Err(A::Error::custom("a list is not a number"))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, _: A) -> Result<Num, A::Error> {
+        Err(A::Error::custom("a mapping is not a number"))
+    }
 }
 
+/// A number, or an error in the user's words followed by `what` (the valid values).
 fn number<'de, D: Deserializer<'de>>(d: D, what: &str) -> Result<Num, D::Error> {
-    d.deserialize_any(NumVisitor)
-        .map_err(|e| D::Error::custom(format!("{}; {what}", strip_location(&e.to_string()))))
+    d.deserialize_any(NumVisitor).map_err(|e| {
+        let message = strip_location(&e.to_string());
+        // serde-saphyr's own wordings of a non-finite float and a missing key.
+        let message = if let Some(rest) = message.strip_prefix("non-finite float `") {
+            let value = rest.split('`').next().unwrap_or("");
+            format!("{} is not a finite number", shown(value))
+        } else if let Some(rest) = message.strip_prefix("missing field `") {
+            let field = rest.split('`').next().unwrap_or("");
+            format!("the key '{field}' is missing; add it")
+        } else {
+            message
+        };
+        D::Error::custom(format!("{message}; {what}"))
+    })
 }
 
 fn finite_number<'de, D: Deserializer<'de>>(d: D, what: &str) -> Result<f64, D::Error> {
@@ -169,7 +492,8 @@ fn strip_location(message: &str) -> String {
     out.trim_end().to_owned()
 }
 
-/// A positive, finite duration in seconds.
+/// A positive, finite duration in seconds (whether it spans a control tick is checked once
+/// the servo's period is known, see [`at_least_a_tick`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
 struct Seconds(f64);
@@ -179,7 +503,10 @@ impl<'de> Deserialize<'de> for Seconds {
         let what = "valid: a positive, finite number of seconds";
         let v = finite_number(d, what)?;
         if v <= 0.0 {
-            return Err(D::Error::custom(format!("{v} s is not positive; {what}")));
+            return Err(D::Error::custom(format!(
+                "{} s is not positive; {what}",
+                ranges::num(v)
+            )));
         }
         Ok(Seconds(v))
     }
@@ -195,46 +522,72 @@ impl<'de> Deserialize<'de> for Unit {
         let what = "valid: a number from 0 to 1";
         let v = finite_number(d, what)?;
         if !(0.0..=1.0).contains(&v) {
-            return Err(D::Error::custom(format!("{v} is outside [0, 1]; {what}")));
+            return Err(D::Error::custom(format!(
+                "{} is outside [0, 1]; {what}",
+                ranges::num(v)
+            )));
         }
         Ok(Unit(v))
     }
 }
 
-/// An integer within an inclusive range, named for the message.
-fn bounded<'de, D: Deserializer<'de>>(d: D, lo: u64, hi: u64, what: &str) -> Result<u64, D::Error> {
+/// An integer within an inclusive range; `key` and `what` name it for the message.
+fn bounded<'de, D: Deserializer<'de>>(
+    d: D,
+    key: &str,
+    lo: u64,
+    hi: u64,
+    what: &str,
+) -> Result<u64, D::Error> {
     let valid = format!("valid: a whole number of {what} from {lo} to {hi}");
     let v = match number(d, &valid)? {
         Num::Int(i) => i,
-        Num::Float(f) => {
+        // A whole number written as a float (`1e3`) out of range is out of range, not a fraction.
+        Num::Float(f) if f.fract() == 0.0 && (f < lo as f64 || f > hi as f64) => {
             return Err(D::Error::custom(format!(
-                "{f} is not a whole number; {valid}"
+                "{key} {} is out of range; {valid}",
+                ranges::num(f)
+            )));
+        }
+        Num::Float(f) => {
+            let example = if f.is_finite() {
+                ranges::num(f.round().clamp(lo as f64, hi as f64))
+            } else {
+                lo.to_string()
+            };
+            return Err(D::Error::custom(format!(
+                "{key} must be a whole number, e.g. {example}; {valid}"
             )));
         }
     };
     if v < lo as i128 || v > hi as i128 {
-        return Err(D::Error::custom(format!("{v} is out of range; {valid}")));
+        return Err(D::Error::custom(format!(
+            "{key} {v} is out of range; {valid}"
+        )));
     }
     Ok(v as u64)
 }
 
 macro_rules! bounded_int {
-    ($name:ident, $lo:expr, $hi:expr, $what:expr) => {
+    ($name:ident, $key:expr, $lo:expr, $hi:expr, $what:expr) => {
         #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
         #[serde(transparent)]
         struct $name(u64);
         impl<'de> Deserialize<'de> for $name {
             fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                bounded(d, $lo, $hi, $what).map($name)
+                bounded(d, $key, $lo, $hi, $what).map($name)
             }
         }
     };
 }
 
-bounded_int!(Jobs, 1, 512, "worker threads");
-bounded_int!(Depth, 1, 12, "primitives per sequence");
-bounded_int!(Count, 1, 1_000_000_000, "repetitions");
-bounded_int!(MemoryBytes, 1024, 1 << 36, "bytes");
+bounded_int!(Jobs, "jobs", 1, 512, "worker threads");
+bounded_int!(Depth, "search.depth", 1, 12, "primitives per sequence");
+// Seeds and episodes: whole runs of the learner; the long-run guard refuses what would take
+// days long before these ends.
+bounded_int!(Seeds, "learning.seeds", 1, 10_000, "learning runs");
+bounded_int!(Episodes, "learning.episodes", 1, 1_000_000_000, "episodes");
+bounded_int!(MemoryBytes, "memory_bytes", 1024, 1 << 36, "bytes");
 
 /// A random seed: any whole number from 0 to 2^64 − 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -248,7 +601,8 @@ impl<'de> Deserialize<'de> for Seed {
             Num::Int(i) if (0..=u64::MAX as i128).contains(&i) => Ok(Seed(i as u64)),
             Num::Int(i) => Err(D::Error::custom(format!("{i} is out of range; {valid}"))),
             Num::Float(f) => Err(D::Error::custom(format!(
-                "{f} is not a whole number; {valid}"
+                "seed must be a whole number, not {}; {valid}",
+                ranges::num(f)
             ))),
         }
     }
@@ -261,7 +615,9 @@ struct Flag(bool);
 
 struct FlagVisitor;
 
-impl serde::de::Visitor<'_> for FlagVisitor {
+const FLAG_RULE: &str = "valid: true, false";
+
+impl<'de> serde::de::Visitor<'de> for FlagVisitor {
     type Value = Flag;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("true or false")
@@ -271,28 +627,33 @@ impl serde::de::Visitor<'_> for FlagVisitor {
     }
     fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Flag, E> {
         Err(E::custom(format!(
-            "'{v}' is not true or false; valid: true, false"
+            "'{}' is not true or false; {FLAG_RULE}",
+            shown(v)
         )))
     }
     fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Flag, E> {
-        Err(E::custom(format!(
-            "{v} is not true or false; valid: true, false"
-        )))
+        Err(E::custom(format!("{v} is not true or false; {FLAG_RULE}")))
     }
     fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Flag, E> {
-        Err(E::custom(format!(
-            "{v} is not true or false; valid: true, false"
-        )))
+        Err(E::custom(format!("{v} is not true or false; {FLAG_RULE}")))
     }
     fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Flag, E> {
-        Err(E::custom(format!(
-            "{v} is not true or false; valid: true, false"
-        )))
+        Err(E::custom(format!("{v} is not true or false; {FLAG_RULE}")))
     }
     fn visit_unit<E: serde::de::Error>(self) -> Result<Flag, E> {
-        Err(E::custom(
-            "an empty value is not true or false; valid: true, false",
-        ))
+        Err(E::custom(format!(
+            "an empty value is not true or false; {FLAG_RULE}"
+        )))
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, _: A) -> Result<Flag, A::Error> {
+        Err(A::Error::custom(format!(
+            "a list is not true or false; {FLAG_RULE}"
+        )))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, _: A) -> Result<Flag, A::Error> {
+        Err(A::Error::custom(format!(
+            "a mapping is not true or false; {FLAG_RULE}"
+        )))
     }
 }
 
@@ -307,27 +668,231 @@ impl<'de> Deserialize<'de> for Flag {
 #[serde(transparent)]
 struct Name(String);
 
+/// Longest name, in characters (names become file names).
+const NAME_MAX: usize = 100;
+
 const NAME_RULE: &str = "valid: letters, digits, '_', '-' and '.', not starting with '.'";
 
 fn check_name(s: &str) -> Result<(), String> {
+    if s.chars().count() > NAME_MAX {
+        return Err(format!(
+            "'{}' is too long for a name; valid: at most {NAME_MAX} characters",
+            shown(s)
+        ));
+    }
     let ok = !s.is_empty()
         && !s.starts_with('.')
-        && s.len() <= 100
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
     if ok {
         Ok(())
     } else {
-        Err(format!("'{s}' is not a usable name; {NAME_RULE}"))
+        Err(format!("'{}' is not a usable name; {NAME_RULE}", shown(s)))
     }
 }
 
 impl<'de> Deserialize<'de> for Name {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        // serde-saphyr hands a plain scalar's source text to a string (so `1e3` stays "1e3").
         let s = String::deserialize(d)?;
         check_name(&s).map_err(D::Error::custom)?;
         Ok(Name(s))
     }
+}
+
+/// A word from a fixed list, read without serde's enum machinery so every wrong value (a list,
+/// a number, another word) gets the same message listing the valid words.
+struct WordVisitor {
+    what: &'static str,
+    words: &'static [&'static str],
+}
+
+impl WordVisitor {
+    fn wrong<E: serde::de::Error>(&self, written: impl fmt::Display) -> E {
+        E::custom(format!(
+            "{written} is not {}; valid: {}",
+            self.what,
+            self.words.join(", ")
+        ))
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for WordVisitor {
+    type Value = usize;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.what)
+    }
+    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<usize, E> {
+        self.words
+            .iter()
+            .position(|w| *w == v)
+            .ok_or_else(|| self.wrong(format!("'{}'", shown(v))))
+    }
+    fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<usize, E> {
+        Err(self.wrong(v))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<usize, E> {
+        Err(self.wrong(v))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<usize, E> {
+        Err(self.wrong(v))
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<usize, E> {
+        Err(self.wrong(v))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<usize, E> {
+        Err(self.wrong("an empty value"))
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, _: A) -> Result<usize, A::Error> {
+        Err(self.wrong("a list"))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, _: A) -> Result<usize, A::Error> {
+        Err(self.wrong("a mapping"))
+    }
+}
+
+/// A head name as written (`grid.heads`, `physics.heads`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct HeadName(Head);
+
+impl<'de> Deserialize<'de> for HeadName {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        const WORDS: &[&str] = &["original", "vertical", "round"];
+        let i = d.deserialize_any(WordVisitor {
+            what: "a head",
+            words: WORDS,
+        })?;
+        Ok(HeadName(Head::ALL[i]))
+    }
+}
+
+/// `logging:` as written.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct LogLevelFile(LogLevel);
+
+impl<'de> Deserialize<'de> for LogLevelFile {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let i = d.deserialize_any(WordVisitor {
+            what: "a logging level",
+            words: &["none", "solutions", "all"],
+        })?;
+        Ok(LogLevelFile(
+            [LogLevel::None, LogLevel::Solutions, LogLevel::All][i],
+        ))
+    }
+}
+
+/// A parameter value as written, for the range table ([`ranges`]): any scalar, list or
+/// mapping is accepted here (a non-finite float too), so the message about it can name its
+/// field and valid range.
+#[derive(Debug, Clone, PartialEq)]
+struct Written(ranges::Value);
+
+struct WrittenVisitor;
+
+impl<'de> serde::de::Visitor<'de> for WrittenVisitor {
+    type Value = ranges::Value;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a value")
+    }
+    fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<ranges::Value, E> {
+        Ok(ranges::Value::Bool(v))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<ranges::Value, E> {
+        Ok(ranges::Value::Number(v as f64))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ranges::Value, E> {
+        Ok(ranges::Value::Number(v as f64))
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<ranges::Value, E> {
+        Ok(ranges::Value::Number(v))
+    }
+    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<ranges::Value, E> {
+        Ok(ranges::Value::Text(v.to_owned()))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<ranges::Value, E> {
+        Ok(ranges::Value::Null)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(
+        self,
+        mut seq: A,
+    ) -> Result<ranges::Value, A::Error> {
+        let mut items = Vec::new();
+        while let Some(Written(v)) = seq.next_element()? {
+            items.push(v);
+        }
+        Ok(ranges::Value::List(items))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut map: A,
+    ) -> Result<ranges::Value, A::Error> {
+        while map
+            .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
+            .is_some()
+        {}
+        Ok(ranges::Value::Map)
+    }
+}
+
+impl<'de> Deserialize<'de> for Written {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match d.deserialize_any(WrittenVisitor) {
+            Ok(v) => Ok(Written(v)),
+            // serde-saphyr refuses `.nan`/`.inf` where any type may come, after reading the
+            // scalar; keep it as a number that no range admits.
+            Err(e) if e.to_string().starts_with("non-finite float") => {
+                Ok(Written(ranges::Value::Number(f64::NAN)))
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+impl Written {
+    /// As JSON, for a parameter struct (whole numbers as integers, for count fields).
+    fn to_json(&self) -> serde_json::Value {
+        fn json(v: &ranges::Value) -> serde_json::Value {
+            match v {
+                ranges::Value::Number(n) if n.fract() == 0.0 && n.abs() < 9e15 => {
+                    serde_json::json!(*n as i64)
+                }
+                ranges::Value::Number(n) => serde_json::json!(*n),
+                ranges::Value::Text(t) => serde_json::json!(t),
+                ranges::Value::Bool(b) => serde_json::json!(b),
+                ranges::Value::Null => serde_json::Value::Null,
+                ranges::Value::List(items) => items.iter().map(json).collect(),
+                ranges::Value::Map => serde_json::json!({}),
+            }
+        }
+        json(&self.0)
+    }
+}
+
+/// A field's value checked against its rule of [`ranges::FIELDS`]: `Err` is the message,
+/// `path value [unit] problem; valid: …`, with the value as the user wrote it.
+fn check_field(
+    text: &str,
+    at: Location,
+    path: &str,
+    field: &ranges::Field,
+    value: &ranges::Value,
+    tick: f64,
+) -> Result<(), String> {
+    field.rule.check(value, tick).map_err(|problem| {
+        let written = shown(&source_at(text, at));
+        if written.is_empty() {
+            return format!("{path} has no value; valid: {}", field.rule.valid(tick));
+        }
+        let unit = match (field.rule.unit(), value) {
+            (Some(u), ranges::Value::Number(n)) if n.is_finite() => format!(" {u}"),
+            _ => String::new(),
+        };
+        format!(
+            "{path} {written}{unit} {problem}; valid: {}",
+            field.rule.valid(tick)
+        )
+    })
 }
 
 // ---- the file as written ----
@@ -352,7 +917,7 @@ struct ExperimentFile {
     #[serde(default)]
     learning: Option<Spanned<LearningFile>>,
     #[serde(default)]
-    logging: LogLevel,
+    logging: LogLevelFile,
     vocabularies: Spanned<serde_json::Value>,
     #[serde(default)]
     mjcf: Option<Spanned<PathBuf>>,
@@ -369,7 +934,7 @@ struct PhysicsFile {
     #[serde(default)]
     memory_bytes: Option<MemoryBytes>,
     #[serde(default)]
-    heads: BTreeMap<Head, PhysicsHeadFile>,
+    heads: BTreeMap<HeadName, PhysicsHeadFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -382,14 +947,14 @@ struct PhysicsHeadFile {
 }
 
 /// Field-by-field replacements of a parameter struct's defaults.
-type Overrides = BTreeMap<String, Spanned<serde_json::Value>>;
+type Overrides = BTreeMap<String, Spanned<Written>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GridFile {
     /// A list of names, or `all`; see [`VocabularyAxis`].
     vocabularies: Spanned<VocabularyAxis>,
-    heads: Spanned<Vec<Spanned<Head>>>,
+    heads: Spanned<Vec<Spanned<HeadName>>>,
     grounds: Spanned<Vec<Spanned<Ground>>>,
 }
 
@@ -470,7 +1035,7 @@ impl<'de> Deserialize<'de> for VocabularyAxis {
 #[serde(deny_unknown_fields)]
 struct SearchFile {
     depth: Depth,
-    hold_s: Seconds,
+    hold_s: Spanned<Seconds>,
     #[serde(default = "yes")]
     sensitivity: Flag,
 }
@@ -489,9 +1054,9 @@ struct LearningFile {
     #[serde(default)]
     lambda: Option<Unit>,
     #[serde(default)]
-    seeds: Option<Count>,
+    seeds: Option<Seeds>,
     #[serde(default)]
-    episodes: Option<Count>,
+    episodes: Option<Episodes>,
     #[serde(default)]
     grounds: Option<Vec<Spanned<Ground>>>,
 }
@@ -703,10 +1268,17 @@ impl Experiment {
 
     /// Validates experiment text as if read from `path` (included files are relative to it).
     pub fn from_yaml(path: &Path, text: &str) -> Result<Experiment, ConfigError> {
-        let file: ExperimentFile = parse_yaml(path, text)?;
+        let file: ExperimentFile = parse_yaml(path, text).map_err(|e| {
+            // A motor string YAML read as a number (`.inf`) may fail the parse; say that.
+            check_texts(path, text).err().unwrap_or(e)
+        })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let mut grid = resolve_grid(path, &file.grid)?;
-        let vocabularies = resolve_vocabularies(path, base, &file.vocabularies)?;
+        let vocabularies = resolve_vocabularies(path, text, base, &file.vocabularies)?;
+        match &vocabularies.source {
+            Some(included) => check_texts(included, &vocabularies.yaml)?,
+            None => check_texts(path, text)?,
+        }
         check_vocabularies(path, &file.vocabularies, &vocabularies)?;
         match &file.grid.vocabularies.value {
             VocabularyAxis::All => {
@@ -744,7 +1316,7 @@ impl Experiment {
                         format!("gait: cannot read '{}': {e}", gait_path.display()),
                     )
                 })?;
-                parse_yaml(&gait_path, &text)?
+                parse_gait(&gait_path, &text)?
             }
         };
         let learning = resolve_learning(path, file.learning.as_ref(), &grid)?;
@@ -773,12 +1345,28 @@ impl Experiment {
                 heads: p
                     .heads
                     .into_iter()
-                    .map(|(h, f)| (h, settings(f.timestep, f.memory_bytes)))
+                    .map(|(h, f)| (h.0, settings(f.timestep, f.memory_bytes)))
                     .collect(),
             }
         });
-        let servo: ServoParams = overridden(path, "servo", file.servo.as_ref())?;
-        let criteria: StandCriteria = overridden(path, "criteria", file.criteria.as_ref())?;
+        let servo: ServoParams = overridden(path, text, "servo", file.servo.as_ref(), 0.0)?;
+        // Durations must span at least one control tick: a shorter one simulates nothing.
+        let tick = servo.control_period_s;
+        let hold = &file.search.hold_s;
+        let rule = ranges::rule("search.hold_s").expect("search.hold_s has a rule");
+        check_field(
+            text,
+            hold.referenced,
+            "search.hold_s",
+            rule,
+            &ranges::Value::Number(hold.value.0),
+            tick,
+        )
+        .map_err(|m| ConfigError::at(path, hold.referenced, m))?;
+        let criteria: StandCriteria =
+            overridden(path, text, "criteria", file.criteria.as_ref(), tick)?;
+        let knockdown: KnockdownParams =
+            overridden(path, text, "knockdown", file.knockdown.as_ref(), tick)?;
         let window_ticks = (criteria.still_for_s / servo.control_period_s).ceil();
         if window_ticks > RECENT_TICKS as f64 {
             let location = file
@@ -805,15 +1393,15 @@ impl Experiment {
             grid,
             search: SearchConfig {
                 depth: file.search.depth.0 as usize,
-                hold_s: file.search.hold_s.0,
+                hold_s: file.search.hold_s.value.0,
                 sensitivity: file.search.sensitivity.0,
             },
             gait,
-            knockdown: overridden(path, "knockdown", file.knockdown.as_ref())?,
+            knockdown,
             servo,
             criteria,
             learning,
-            logging: file.logging,
+            logging: file.logging.0,
             vocabularies,
             mjcf,
             physics,
@@ -907,9 +1495,12 @@ fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
             "heads",
             grid.heads.referenced,
             &grid.heads.value,
-            |h: &Head| h.name(),
+            |h: &HeadName| h.0.name(),
             "original, vertical, round",
-        )?,
+        )?
+        .into_iter()
+        .map(|h| h.0)
+        .collect(),
         // Ground names are canonical, so "up22" and "up22.5" are the same ground.
         grounds: axis(
             path,
@@ -970,6 +1561,7 @@ fn all_vocabularies(
 
 fn resolve_vocabularies(
     path: &Path,
+    text: &str,
     base: &Path,
     value: &Spanned<serde_json::Value>,
 ) -> Result<VocabularyDoc, ConfigError> {
@@ -987,7 +1579,8 @@ fn resolve_vocabularies(
                     ),
                 )
             })?;
-            let document: serde_json::Value = parse_yaml(&file, &yaml)?;
+            let document: serde_json::Value = parse_yaml(&file, &yaml)
+                .map_err(|e| check_texts(&file, &yaml).err().unwrap_or(e))?;
             Ok(VocabularyDoc {
                 source: Some(file),
                 yaml,
@@ -1005,12 +1598,17 @@ fn resolve_vocabularies(
                 document,
             })
         }
-        other => Err(ConfigError::at(
+        _ => Err(ConfigError::at(
             path,
             value.referenced,
             format!(
-                "vocabularies: {other} is neither a file name nor a list; valid: a path such as \
-                 vocabularies.yaml (relative to this file), or the vocabularies inline"
+                "vocabularies: {} is neither a file name nor a list; valid: a path such as \
+                 vocabularies.yaml (relative to this file, quoted if YAML could read it as a \
+                 number), or the vocabularies inline",
+                match source_at(text, value.referenced) {
+                    written if written.is_empty() => "an empty value".to_owned(),
+                    written => shown(&written),
+                }
             ),
         )),
     }
@@ -1033,14 +1631,21 @@ fn check_vocabularies(
         None => (path, value.referenced),
     };
     match &err {
-        VocabularyError::Yaml(e) if doc.source.is_some() => Err(ConfigError::yaml(file, e)),
+        VocabularyError::Yaml(e) if doc.source.is_some() => {
+            Err(ConfigError::yaml(file, &doc.yaml, e))
+        }
         VocabularyError::Yaml(e) => {
             let (ConfigError::At { message, .. } | ConfigError::File { message, .. }) =
-                ConfigError::yaml(file, e);
+                ConfigError::yaml(file, &doc.yaml, e);
             Err(ConfigError::at(
                 path,
                 fallback,
-                format!("vocabularies: {message}"),
+                // The regenerated text's own keys may already say `vocabularies`.
+                if message.starts_with("vocabularies") {
+                    message
+                } else {
+                    format!("vocabularies: {message}")
+                },
             ))
         }
         other => {
@@ -1100,9 +1705,9 @@ fn resolve_learning(
         });
     };
     let l = &spanned.value;
-    let need = |field: &str, v: Option<Count>| -> Result<u64, ConfigError> {
+    let need = |field: &str, v: Option<u64>| -> Result<u64, ConfigError> {
         match (v, l.enabled.0) {
-            (Some(c), _) => Ok(c.0),
+            (Some(c), _) => Ok(c),
             (None, false) => Ok(0),
             (None, true) => Err(ConfigError::at(
                 path,
@@ -1147,18 +1752,21 @@ fn resolve_learning(
         alpha: l.alpha.map_or(LearningConfig::PAPER_ALPHA, |u| u.0),
         gamma: l.gamma.map_or(LearningConfig::PAPER_GAMMA, |u| u.0),
         lambda: l.lambda.map_or(LearningConfig::PAPER_LAMBDA, |u| u.0),
-        seeds: need("seeds", l.seeds)?,
-        episodes: need("episodes", l.episodes)?,
+        seeds: need("seeds", l.seeds.map(|c| c.0))?,
+        episodes: need("episodes", l.episodes.map(|c| c.0))?,
         grounds,
     })
 }
 
 /// `T::default()` with the fields given in the file replaced; each replaced field is checked
-/// alone so an error points at it.
+/// alone against its rule in [`ranges::FIELDS`] so an error points at it, shows it as written
+/// and says what is valid. `tick` is one control tick, s (the shortest valid duration).
 fn overridden<T>(
     path: &Path,
+    text: &str,
     section: &str,
     overrides: Option<&Overrides>,
+    tick: f64,
 ) -> Result<T, ConfigError>
 where
     T: Default + Serialize + DeserializeOwned,
@@ -1176,49 +1784,211 @@ where
         let at = |message: String| ConfigError::at(path, value.referenced, message);
         if !fields.contains_key(key) {
             return Err(at(format!(
-                "{section}: unknown field '{key}'; valid fields: {}",
+                "{section}: unknown field '{}'; valid fields: {}",
+                shown(key),
                 valid.join(", ")
             )));
         }
+        let name = format!("{section}.{key}");
+        if let Some(field) = ranges::rule(&name) {
+            check_field(text, value.referenced, &name, field, &value.value.0, tick).map_err(&at)?;
+        }
+        let json = value.value.to_json();
         let mut one = fields.clone();
-        one.insert(key.clone(), value.value.clone());
-        if let Err(e) = serde_json::from_value::<T>(serde_json::Value::Object(one)) {
+        one.insert(key.clone(), json.clone());
+        if serde_json::from_value::<T>(serde_json::Value::Object(one)).is_err() {
             return Err(at(format!(
-                "{section}.{key}: {} is not valid here ({e}); the default is {}",
-                value.value, fields[key]
+                "{name} {} is not valid here; the default is {}",
+                shown(&source_at(text, value.referenced)),
+                fields[key]
             )));
         }
-        check_ranges(key, &value.value).map_err(|m| at(format!("{section}.{key}: {m}")))?;
-        merged.insert(key.clone(), value.value.clone());
+        merged.insert(key.clone(), json);
     }
     Ok(serde_json::from_value(serde_json::Value::Object(merged))
         .expect("each field was checked alone"))
 }
 
-/// Generic rules for parameter fields: numbers finite, `*_s` durations positive (a `[lo, hi]`
-/// range of durations non-negative), and every `[lo, hi]` range ordered.
-fn check_ranges(key: &str, value: &serde_json::Value) -> Result<(), String> {
-    let duration = key.ends_with("_s");
-    match value {
-        serde_json::Value::Number(n) => {
-            let v = n.as_f64().unwrap_or(f64::NAN);
-            if duration && !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{v} is not a positive, finite number of seconds"));
+/// One motor's sinusoid in a gait file, each number with its location.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SinusoidFile {
+    amplitude_deg: Spanned<Written>,
+    frequency_hz: Spanned<Written>,
+    offset_deg: Spanned<Written>,
+    phase_deg: Spanned<Written>,
+}
+
+/// A gait file as written (the fields of [`GaitParams`]).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GaitFile {
+    front_left: SinusoidFile,
+    front_right: SinusoidFile,
+    hind_left: SinusoidFile,
+    hind_right: SinusoidFile,
+    bend: SinusoidFile,
+    twist: SinusoidFile,
+}
+
+/// Reads a gait file, every number checked against its range (`ranges`: frequencies above 0,
+/// offsets within the joint's range, …) where it is written.
+fn parse_gait(path: &Path, text: &str) -> Result<GaitParams, ConfigError> {
+    let file: GaitFile = parse_yaml(path, text)?;
+    let sinusoid = |motor: &str, s: &SinusoidFile| -> Result<Sinusoid, ConfigError> {
+        let get = |field: &str, v: &Spanned<Written>| -> Result<f64, ConfigError> {
+            let name = format!("{motor}.{field}");
+            let rule = ranges::rule(&format!("gait.{name}")).expect("every gait field has a rule");
+            check_field(text, v.referenced, &name, rule, &v.value.0, 0.0)
+                .map_err(|m| ConfigError::at(path, v.referenced, m))?;
+            match v.value.0 {
+                ranges::Value::Number(n) => Ok(n),
+                _ => unreachable!("a rule for numbers passed only a number"),
             }
+        };
+        Ok(Sinusoid {
+            amplitude_deg: get("amplitude_deg", &s.amplitude_deg)?,
+            frequency_hz: get("frequency_hz", &s.frequency_hz)?,
+            offset_deg: get("offset_deg", &s.offset_deg)?,
+            phase_deg: get("phase_deg", &s.phase_deg)?,
+        })
+    };
+    Ok(GaitParams {
+        front_left: sinusoid("front_left", &file.front_left)?,
+        front_right: sinusoid("front_right", &file.front_right)?,
+        hind_left: sinusoid("hind_left", &file.hind_left)?,
+        hind_right: sinusoid("hind_right", &file.hind_right)?,
+        bend: sinusoid("bend", &file.bend)?,
+        twist: sinusoid("twist", &file.twist)?,
+    })
+}
+
+// ---- text that must stay text ----
+
+/// A scalar of a vocabularies document that must be text, as YAML typed it: a plain `000000`
+/// is the number 0 to YAML (and to the JSON the configuration is stored as), so it is refused
+/// with the advice to quote it rather than silently stored as `0.0`.
+#[derive(Debug, Clone, PartialEq)]
+enum Typed {
+    Text,
+    /// What YAML read instead, e.g. "the number 0".
+    Other(String),
+}
+
+struct TypedVisitor;
+
+impl<'de> serde::de::Visitor<'de> for TypedVisitor {
+    type Value = Typed;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("text")
+    }
+    fn visit_str<E: serde::de::Error>(self, _: &str) -> Result<Typed, E> {
+        Ok(Typed::Text)
+    }
+    fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Typed, E> {
+        Ok(Typed::Other(format!("the boolean {v}")))
+    }
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Typed, E> {
+        Ok(Typed::Other(format!("the number {v}")))
+    }
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Typed, E> {
+        Ok(Typed::Other(format!("the number {v}")))
+    }
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Typed, E> {
+        Ok(Typed::Other(format!("the number {}", ranges::num(v))))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<Typed, E> {
+        Ok(Typed::Other("null (no value)".into()))
+    }
+    // Lists and mappings are the vocabulary parser's to report (a wrong shape, not a type).
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Typed, A::Error> {
+        while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {}
+        Ok(Typed::Text)
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Typed, A::Error> {
+        while map
+            .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
+            .is_some()
+        {}
+        Ok(Typed::Text)
+    }
+}
+
+impl<'de> Deserialize<'de> for Typed {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match d.deserialize_any(TypedVisitor) {
+            Err(e) if e.to_string().starts_with("non-finite float") => {
+                Ok(Typed::Other("a number that is not finite".into()))
+            }
+            other => other,
         }
-        serde_json::Value::Array(items) if items.len() == 2 => {
-            let lo = items[0].as_f64().unwrap_or(f64::NAN);
-            let hi = items[1].as_f64().unwrap_or(f64::NAN);
-            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                return Err(format!(
-                    "[{lo}, {hi}] is not a range; valid: [low, high] with low <= high"
-                ));
+    }
+}
+
+fn untyped() -> Spanned<Typed> {
+    Spanned::new(Typed::Text, Location::UNKNOWN, Location::UNKNOWN)
+}
+
+#[derive(Deserialize)]
+struct TypedPrimitive {
+    #[serde(default = "untyped")]
+    name: Spanned<Typed>,
+    #[serde(default = "untyped")]
+    motors: Spanned<Typed>,
+}
+
+#[derive(Deserialize)]
+struct TypedVocabulary {
+    #[serde(default = "untyped")]
+    name: Spanned<Typed>,
+    #[serde(default)]
+    primitives: Vec<TypedPrimitive>,
+}
+
+#[derive(Deserialize)]
+struct TypedDocument {
+    #[serde(default)]
+    vocabularies: Vec<TypedVocabulary>,
+}
+
+/// Refuses a vocabulary name, primitive name or motor string that YAML reads as something
+/// other than text (`motors: 000000`, `name: 1e3`, `name: true`, `motors: ~`), at its location
+/// in `text` (the vocabularies file, or the experiment file for inline vocabularies), showing
+/// what the user wrote and how to quote it. A document of another shape is left to the
+/// vocabulary parser, which says what is wrong with it.
+fn check_texts(path: &Path, text: &str) -> Result<(), ConfigError> {
+    let Ok(doc) = serde_saphyr::from_str::<TypedDocument>(text) else {
+        return Ok(());
+    };
+    let refuse = |what: &str, v: &Spanned<Typed>| -> Result<(), ConfigError> {
+        let Typed::Other(read_as) = &v.value else {
+            return Ok(());
+        };
+        let written = source_at(text, v.referenced);
+        let message = if written.is_empty() {
+            match what {
+                "motors" => {
+                    "motors has no value; write the six symbols in quotes, e.g. '000000'".to_owned()
+                }
+                _ => format!(
+                    "{what} has no value; write one, in quotes if it could be read as a number"
+                ),
             }
-            if duration && lo < 0.0 {
-                return Err(format!("[{lo}, {hi}]: durations cannot be negative"));
-            }
+        } else {
+            format!(
+                "{what} {} is read by YAML as {read_as}; quote it: '{}'",
+                shown(&written),
+                shown(&written.replace('\'', "''"))
+            )
+        };
+        Err(ConfigError::at(path, v.referenced, message))
+    };
+    for v in &doc.vocabularies {
+        refuse("vocabulary name", &v.name)?;
+        for p in &v.primitives {
+            refuse("primitive name", &p.name)?;
+            refuse("motors", &p.motors)?;
         }
-        _ => {}
     }
     Ok(())
 }
@@ -1243,6 +2013,34 @@ mod tests {
         ] {
             assert_eq!(strip_location(raw), clean);
         }
+    }
+
+    #[test]
+    fn values_and_keys_are_read_from_the_text() {
+        let text =
+            "search:\n  depth: 2 # two\n  hold: [1, 2]\nv:\n  - { name: a, motors: 000000 }\n";
+        assert_eq!(scalar_at(text, (2, 10)), "2");
+        assert_eq!(scalar_at(text, (3, 9)), "[1, 2]");
+        assert_eq!(scalar_at(text, (5, 24)), "000000");
+        assert_eq!(keys_at(text, (2, 10)), ["search", "depth"]);
+        assert_eq!(keys_at(text, (2, 3)), ["search"]);
+        assert_eq!(keys_at(text, (5, 24)), ["v", "motors"]);
+        assert_eq!(keys_at(text, (1, 1)), Vec::<String>::new());
+        assert_eq!(scalar_at(text, (9, 1)), "");
+        assert_eq!(scalar_at("a: \n", (1, 2)), "");
+    }
+
+    #[test]
+    fn long_values_are_cut() {
+        let long = "x".repeat(1_000_000);
+        let s = shown(&long);
+        assert!(
+            s.ends_with("…(1000000 characters)") && s.chars().count() < 110,
+            "{s}"
+        );
+        assert_eq!(shown("short"), "short");
+        let m = limit(&format!("'{long}' and {}", "word ".repeat(10_000)));
+        assert!(m.chars().count() < 2100, "{}", m.len());
     }
 
     #[test]

@@ -33,13 +33,16 @@ pub struct FakeCells {
     pub no_dependencies: bool,
     /// Use 4 − scale instead of the scale: another completion order.
     pub reverse: bool,
+    /// A pause at the start of each cell that ignores Ctrl-C (a phase that cannot be
+    /// abandoned), to test the runner's grace period.
+    pub stubborn: Duration,
     /// Keys in the order cells started.
     pub started: Mutex<Vec<String>>,
 }
 
 impl FakeCells {
     /// Parses `key=value` pairs separated by commas: `sleep_ms=20`, `fail=K1+K2`,
-    /// `diverge=K`, `panic=K`, `log_ticks=30`, `deps=0`, `reverse=1` (K: cell keys such as
+    /// `diverge=K`, `panic=K`, `log_ticks=30`, `deps=0`, `reverse=1`, `stubborn_ms=5000` (K: cell keys such as
     /// `V1_original_flat`). An empty spec (or `1`) is the default.
     pub fn from_spec(spec: &str) -> Result<FakeCells, String> {
         let mut fake = FakeCells::default();
@@ -64,10 +67,11 @@ impl FakeCells {
                 "log_ticks" => fake.log_ticks = num()?,
                 "deps" => fake.no_dependencies = num()? == 0,
                 "reverse" => fake.reverse = num()? != 0,
+                "stubborn_ms" => fake.stubborn = Duration::from_millis(num()?),
                 other => {
                     return Err(format!(
                         "fake cells: unknown key '{other}'; valid: sleep_ms, fail, diverge, \
-                         panic, log_ticks, deps, reverse"
+                         panic, log_ticks, deps, reverse, stubborn_ms"
                     ));
                 }
             }
@@ -88,6 +92,7 @@ impl CellComputer for FakeCells {
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.seed());
         let a: f64 = rng.random();
         let n: u64 = rng.random_range(0..1000);
+        std::thread::sleep(self.stubborn);
         const SLICES: u32 = 10;
         for k in 0..SLICES {
             ctx.check_cancelled()?;

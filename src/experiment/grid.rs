@@ -19,7 +19,10 @@ use std::time::{Duration, Instant};
 use super::compact::{self, CompactCell};
 use super::progress::{Progress, WorkerHandle};
 use super::shard::{self, ClusterEstimate, Shard, Stage};
-use super::store::{CellRecord, ExperimentRecord, FORMAT, Status, Store, StoreError};
+use super::store::{
+    self, CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, FORMAT, Status, Store, StoreError,
+    Stored,
+};
 use super::{
     CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, CellStatus, LogSlot,
     ModelCache, cell_seed, config_hash,
@@ -72,20 +75,18 @@ pub enum RunError {
     #[error("{}: mjcf: {message}", file.display())]
     Model { file: PathBuf, message: String },
     #[error(
-        "{}: this run would take about {} with {jobs} jobs ({sim_seconds:.0} s simulated in {cells} \
-         cells, at {speed:.0}x real time per thread here); that is more than the {} a run may \
-         take unasked. Lower search.depth (now {depth}) or shrink the grid, or start it anyway \
-         with --allow-long-run",
+        "{}: this run would take about {} with {jobs} jobs ({detail}); that is more than the {} a \
+         run may take unasked. {advice}, or start it anyway with --allow-long-run",
         file.display(), human_duration(*wall_seconds), human_duration(LONG_RUN_S)
     )]
     TooLong {
         file: PathBuf,
         wall_seconds: f64,
-        sim_seconds: f64,
-        cells: usize,
         jobs: usize,
-        speed: f64,
-        depth: usize,
+        /// What the estimate counts and the rate it divides by.
+        detail: String,
+        /// Which settings make it long and what to lower ([`long_run_advice`]).
+        advice: String,
     },
 }
 
@@ -107,9 +108,12 @@ pub fn human_duration(seconds: f64) -> String {
     }
 }
 
-/// Compiles each head of the grid from the experiment's MJCF (without physics overrides) and
-/// resolves every name MiniDog6M needs, so a missing, malformed or incomplete model is a bad
-/// input reported before anything is written, not a failure of every cell.
+/// Compiles each head of the grid from the experiment's MJCF (without physics overrides),
+/// checks its `<option>`s, `<size memory>` and motor ranges ([`crate::mujoco::Model::check_options`],
+/// in [`crate::robot::model::RobotModel::load`]) and resolves every name MiniDog6M needs, so a
+/// missing, malformed, incomplete or unsimulatable model (a zero timestep that would loop
+/// forever, a NaN gravity that would diverge) is a bad input reported before anything is
+/// written, not a failure (or a hang) of every cell.
 pub fn validate_models(exp: &Experiment) -> Result<(), RunError> {
     let ground = exp.grid.grounds[0];
     for &head in &exp.grid.heads {
@@ -352,7 +356,7 @@ pub fn experiment_record(
     computer: &dyn CellComputer,
 ) -> ExperimentRecord {
     ExperimentRecord {
-        format: FORMAT,
+        format: EXPERIMENT_FORMAT,
         experiment: exp.name.clone(),
         config_hash: hash.to_owned(),
         mujoco: crate::mujoco::version_string(),
@@ -432,7 +436,7 @@ impl Sched {
 }
 
 enum Outcome {
-    Stored(CellRecord),
+    Stored(Box<CellRecord>),
     /// Could not be stored (I/O): reported, not counted as done.
     Unstored,
     Cancelled,
@@ -462,22 +466,7 @@ pub fn run(
     if !opts.allow_long_run {
         let jobs = opts.jobs.clamp(1, 512).min(selected.len().max(1));
         let cells: Vec<&PlannedCell> = selected.iter().map(|&i| &plan.cells[i]).collect();
-        // At real time or faster, the estimate stays below the limit: no need to measure.
-        if lower_bound_s(&cells, jobs) > LONG_RUN_S {
-            let speed = measure_speed(exp, &models)?;
-            let wall_seconds = lower_bound_s(&cells, jobs) / speed;
-            if wall_seconds > LONG_RUN_S {
-                return Err(RunError::TooLong {
-                    file: exp.file.clone(),
-                    wall_seconds,
-                    sim_seconds: cells.iter().map(|c| c.estimate.sim_seconds).sum(),
-                    cells: cells.len(),
-                    jobs,
-                    speed,
-                    depth: exp.search.depth,
-                });
-            }
-        }
+        guard_long_run(exp, &models, &cells, jobs)?;
     }
     if opts.fresh && opts.stage == Some(Stage::Two) {
         return Err(RunError::Setup(format!(
@@ -502,17 +491,19 @@ pub fn run(
         Store::open_shard(&opts.out, &record, opts.shard, &own)?
     };
 
+    let mut without_digest = Vec::new();
     let mut records: Vec<Option<Arc<CellRecord>>> = plan
         .cells
         .iter()
         .zip(&in_shard)
         .map(|(c, &mine)| {
-            mine.then(|| store.load(&c.id))
+            mine.then(|| kept_record(&store, &c.id, &mut without_digest))
                 .flatten()
                 .filter(CellRecord::is_final)
                 .map(Arc::new)
         })
         .collect();
+    warn_without_digest(&store, &without_digest);
     // A cell with no record but a compact line of this configuration with a final status
     // counts as done (docs/ensemble-results.md); --fresh discards them as it does records.
     let compact: BTreeMap<String, CompactCell> = if opts.fresh {
@@ -674,6 +665,8 @@ pub fn run(
                 reason,
                 result,
                 log: None,
+                log_sha256: None,
+                digest: None,
             };
         let mut rec = if let Some(reason) = failed_prerequisite(prerequisite.as_deref()) {
             record(Status::Failed, Some(reason), serde_json::Value::Null)
@@ -749,15 +742,22 @@ pub fn run(
             // The log is complete before the record exists: a stored record never points at an
             // unfinished log.
             match log {
-                Some(log) => {
-                    if let Err(e) = log.finish() {
+                // Its sha256 goes into the record: a resume regenerates a log that differs.
+                Some(log) => match log
+                    .finish()
+                    .map_err(|e| e.to_string())
+                    .and_then(|(path, _)| {
+                        store::file_sha256(&path).map_err(|e| format!("{}: {e}", path.display()))
+                    }) {
+                    Ok(sha256) => rec.log_sha256 = Some(sha256),
+                    Err(e) => {
                         rec = record(
                             Status::Failed,
                             Some(format!("MCAP log could not be finished: {e}")),
                             serde_json::Value::Null,
                         );
                     }
-                }
+                },
                 None if exp.logging != crate::experiment::LogLevel::None
                     && rec.status == Status::Ok =>
                 {
@@ -810,7 +810,7 @@ pub fn run(
                 s.finished(i, &shared_work);
                 match outcome {
                     Outcome::Stored(rec) => {
-                        s.records[i] = Some(Arc::new(rec));
+                        s.records[i] = Some(Arc::new(*rec));
                         for &j in &dependents[i] {
                             s.ready.push(Ready(block(j), priority(j), j));
                         }
@@ -1005,6 +1005,56 @@ pub fn run(
     })
 }
 
+/// The stored record of `cell` if it counts as done: digest intact, and the log it names there
+/// as written. A record that was edited or damaged, or whose log went missing or changed, is
+/// recomputed, and a line on stderr says so (so the log comes back too: results are
+/// deterministic). Format-1 records do not count ([`warn_without_digest`] says what to do).
+fn kept_record(
+    store: &Store,
+    cell: &CellId,
+    without_digest: &mut Vec<CellId>,
+) -> Option<CellRecord> {
+    let path = store.cell_path(cell);
+    let recompute = |why: &str| {
+        eprintln!("warning: {why}; cell {} will be recomputed", cell.key());
+        None
+    };
+    match store.examine(cell) {
+        Stored::Valid(r) => match store.log_problem(&r) {
+            None => Some(r),
+            Some(why) => recompute(&why),
+        },
+        Stored::Corrupt => recompute(&format!(
+            "{}: its digest does not match its content (edited or damaged)",
+            path.display()
+        )),
+        Stored::Unreadable(why) => recompute(&format!("{}: {why}", path.display())),
+        Stored::WithoutDigest(_) => {
+            without_digest.push(cell.clone());
+            None
+        }
+        Stored::Absent | Stored::Other(_) => None,
+    }
+}
+
+/// One line for the run's format-1 records (no digest), which it recomputes: how to keep them.
+fn warn_without_digest(store: &Store, old: &[CellId]) {
+    if let Some(first) = old.first() {
+        eprintln!(
+            "warning: {} of the records in {} ({} among them) are of format {}, written before \
+             records carried a digest; this run recomputes them. To keep them instead, stop it \
+             and run `runner upgrade {}` first (it adds the digests, trusting the records' \
+             content as format {} did)",
+            old.len(),
+            store.cells_dir().display(),
+            store.cell_path(first).display(),
+            store::FORMAT_WITHOUT_DIGEST,
+            store.out().display(),
+            store::FORMAT_WITHOUT_DIGEST,
+        );
+    }
+}
+
 /// The reason of a cell whose prerequisite failed: it is not computed, and fails with this.
 fn failed_prerequisite(prerequisite: Option<&CellRecord>) -> Option<String> {
     prerequisite
@@ -1082,6 +1132,8 @@ pub fn compute_record(
         reason,
         result,
         log: None,
+        log_sha256: None,
+        digest: None,
     };
     normalise_reason(&mut rec);
     Store::as_stored(&rec)
@@ -1162,7 +1214,7 @@ fn finish(
                 rec.reason.as_deref(),
                 cost,
             );
-            Outcome::Stored(stored)
+            Outcome::Stored(Box::new(stored))
         }
         Err(e) => {
             let reason = format!("result could not be stored: {e}");
@@ -1206,19 +1258,249 @@ pub struct CheckReport {
     pub core_steps_per_s: f64,
 }
 
-/// Simulated seconds the speed measurement runs.
+/// Simulated seconds the speed measurement runs at most.
 const SPEED_PROBE_S: f64 = 1.0;
+/// mj_step calls any speed or rate measurement makes at most per thread (under half a second
+/// here, a little over the 0.4 s a trial measurement takes at the defaults): whatever the
+/// timestep and control period, a measurement ends.
+const PROBE_STEPS: u64 = 50_000;
+/// Bare mj_step calls per thread of the rate probes that need no robot: where one control
+/// tick is more than [`PROBE_STEPS`], and the single-run commands' guard.
+const RAW_PROBE_STEPS: usize = 20_000;
 
-/// Simulated seconds per wall-clock second on one thread, measured on the grid's first model.
+/// Simulated seconds per wall-clock second on one thread, measured on the grid's first model
+/// (the gait's spawn pose settling, at most [`SPEED_PROBE_S`] and [`PROBE_STEPS`]).
 fn measure_speed(exp: &Experiment, models: &ModelCache) -> Result<f64, RunError> {
     let setup = |e: &dyn std::fmt::Display| RunError::Setup(e.to_string());
     let model = models
         .get(exp.grid.heads[0], exp.grid.grounds[0])
         .map_err(|e| setup(&e))?;
-    let mut robot = Robot::new(model, exp.servo).map_err(|e| setup(&e))?;
+    let mut robot = Robot::new(model.clone(), exp.servo).map_err(|e| setup(&e))?;
+    robot.limit_steps(PROBE_STEPS);
     let t0 = Instant::now();
-    robot.advance(SPEED_PROBE_S).map_err(|e| setup(&e))?;
+    match robot.advance(SPEED_PROBE_S) {
+        Ok(()) | Err(crate::mujoco::Error::StepLimit { .. }) => {}
+        Err(e) => return Err(setup(&e)),
+    }
+    if robot.steps() == 0 {
+        // One control tick is more than the probe may simulate: a bare loop instead.
+        let rate = raw_step_rate(&model, 1, RAW_PROBE_STEPS).map_err(|e| setup(&e))?;
+        return Ok(rate * model.model.timestep());
+    }
     Ok(robot.time() / t0.elapsed().as_secs_f64().max(1e-9))
+}
+
+/// mj_step calls per second a thread makes on MiniDog6M at the slowest (a tenth of the
+/// slowest rate measured here, on a loaded machine): a run whose busiest worker has fewer than
+/// [`LONG_RUN_S`] times this to simulate (1.7 G; the full grid has 45 M) cannot be long, so
+/// the guard measures nothing and costs nothing for ordinary runs.
+const SLOWEST_STEPS_PER_S: f64 = 1e4;
+
+/// The long-run guard: refuses a run estimated above [`LONG_RUN_S`] before anything is
+/// written. The estimate is the computer's step model (every phase, with the experiment's
+/// settings) for the busiest worker, at a rate measured here with a bounded probe; a computer
+/// without a step model is estimated by simulated time instead.
+fn guard_long_run(
+    exp: &Experiment,
+    models: &ModelCache,
+    cells: &[&PlannedCell],
+    jobs: usize,
+) -> Result<(), RunError> {
+    let total: f64 = cells.iter().map(|c| c.estimate.steps() as f64).sum();
+    let longest = cells
+        .iter()
+        .map(|c| c.estimate.steps() as f64)
+        .fold(0.0, f64::max);
+    let worker_steps = (total / jobs.max(1) as f64).max(longest);
+    let (wall_seconds, detail) = if total > 0.0 {
+        if worker_steps / SLOWEST_STEPS_PER_S <= LONG_RUN_S {
+            return Ok(());
+        }
+        let rate = trial_step_rate(exp, models, jobs)? / jobs.max(1) as f64;
+        (
+            worker_steps / rate,
+            format!(
+                "{} mj_step calls in {} cells, at {rate:.0} steps/s per thread measured here",
+                count_text(total),
+                cells.len()
+            ),
+        )
+    } else {
+        // At real time or faster, the estimate stays below the limit: no need to measure.
+        if lower_bound_s(cells, jobs) <= LONG_RUN_S {
+            return Ok(());
+        }
+        let speed = measure_speed(exp, models)?;
+        let sim_seconds: f64 = cells.iter().map(|c| c.estimate.sim_seconds).sum();
+        (
+            lower_bound_s(cells, jobs) / speed,
+            format!(
+                "{sim_seconds:.0} s simulated in {} cells, at {speed:.0}x real time per thread \
+                 here",
+                cells.len()
+            ),
+        )
+    };
+    if wall_seconds <= LONG_RUN_S {
+        return Ok(());
+    }
+    let mut phases: BTreeMap<&'static str, f64> = BTreeMap::new();
+    for c in cells {
+        for (phase, n) in c.estimate.phases {
+            *phases.entry(phase).or_default() += n as f64;
+        }
+    }
+    Err(RunError::TooLong {
+        file: exp.file.clone(),
+        wall_seconds,
+        jobs,
+        detail,
+        advice: long_run_advice(exp, models, &phases),
+    })
+}
+
+/// The long-run guard of a single-run command (`runner knockdown`, `gait`, `search`,
+/// `learn`): `steps` mj_step calls (the step model's) on `threads` threads of `model`, refused
+/// above [`LONG_RUN_S`] with the estimate and `advice` (what to lower). The rate is a bare
+/// loop's, measured with a bounded probe only where [`SLOWEST_STEPS_PER_S`] would not do.
+pub fn guard_command(
+    command: &str,
+    steps: f64,
+    threads: usize,
+    model: &Arc<crate::robot::RobotModel>,
+    advice: &str,
+) -> Result<(), String> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = threads.clamp(1, cores);
+    if steps / (SLOWEST_STEPS_PER_S * threads as f64) <= LONG_RUN_S {
+        return Ok(());
+    }
+    let rate =
+        raw_step_rate(model, 1, RAW_PROBE_STEPS).map_err(|e| e.to_string())? * threads as f64;
+    let on = if threads == 1 { "thread" } else { "threads" };
+    let wall_seconds = steps / rate;
+    if wall_seconds <= LONG_RUN_S {
+        return Ok(());
+    }
+    let (how_long, steps) = if wall_seconds.is_finite() {
+        (
+            format!("take about {}", human_duration(wall_seconds)),
+            count_text(steps),
+        )
+    } else {
+        ("never end".to_owned(), "endless".to_owned())
+    };
+    Err(format!(
+        "runner {command}: this would {how_long} ({steps} mj_step calls, at {rate:.0} steps/s \
+         on {threads} {on} measured here); that is more than the {} a run may take unasked. \
+         {advice}, or start it anyway with --allow-long-run",
+        human_duration(LONG_RUN_S)
+    ))
+}
+
+/// A count for messages: `123456`, `2.1e9`.
+fn count_text(n: f64) -> String {
+    if n < 1e6 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:.1e}")
+    }
+}
+
+/// A setting's value for messages, as one would write it in the file: `0.75`, `1e6`, `1e-12`.
+pub fn value_text(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Which settings make a run long, in the experiment file's words: first the clock (a tiny
+/// timestep or a long control tick multiplies every phase), then the costliest part's own
+/// settings (`phases`: estimated steps per phase).
+fn long_run_advice(
+    exp: &Experiment,
+    models: &ModelCache,
+    phases: &BTreeMap<&'static str, f64>,
+) -> String {
+    let mut said = Vec::new();
+    let reference = crate::robot::servo::ServoParams::default().control_period_s;
+    let period = exp.servo.control_period_s;
+    let mut clock_said = false;
+    for &head in &exp.grid.heads {
+        let Ok(model) = models.get(head, exp.grid.grounds[0]) else {
+            continue;
+        };
+        let dt = model.model.timestep();
+        let steps_per_tick = (period / dt).round().max(1.0);
+        if dt < 2e-4 && !clock_said {
+            let setting = if exp.physics.overrides(head).timestep.is_some() {
+                "raise physics.timestep"
+            } else {
+                "raise <option timestep> in the mjcf"
+            };
+            said.push(format!(
+                "the timestep {} s makes {} steps per simulated second (MiniDog6M's 0.002 s: \
+                 500): {setting}",
+                value_text(dt),
+                value_text((1.0 / dt).round())
+            ));
+            clock_said = true;
+        }
+        if steps_per_tick * dt > 1.0 && !clock_said {
+            said.push(format!(
+                "servo.control_period_s (now {} s) makes each control tick {} mj_step calls, \
+                 and every hold, push and settle lasts whole ticks: lower it (the servos run at \
+                 {reference} s)",
+                value_text(period),
+                value_text(steps_per_tick)
+            ));
+            clock_said = true;
+        }
+    }
+    let sum = |names: &[&str]| -> f64 { names.iter().filter_map(|n| phases.get(n)).sum() };
+    let total: f64 = phases.values().sum();
+    let knockdown = sum(&["knockdown", "run_up"]);
+    let search = sum(&["search", "half_dt", "slope_replays", "logging"]);
+    let learning = sum(&["learning", "evaluation"]);
+    let share = |part: f64| 100.0 * part / total.max(1.0);
+    let k = &exp.knockdown;
+    let part = if learning >= knockdown && learning >= search {
+        format!(
+            "most of it ({:.0}%) is learning: lower learning.episodes (now {}) or learning.seeds \
+             (now {})",
+            share(learning),
+            value_text(exp.learning.episodes as f64),
+            exp.learning.seeds
+        )
+    } else if knockdown >= search {
+        format!(
+            "most of it ({:.0}%) is knockdown trials: lower knockdown.run_before_push_s (now \
+             [{}, {}]), knockdown.max_pushes (now {}), knockdown.max_run_after_push_s (now {}) or \
+             knockdown.max_settle_s (now {})",
+            share(knockdown),
+            value_text(k.run_before_push_s[0]),
+            value_text(k.run_before_push_s[1]),
+            k.max_pushes,
+            value_text(k.max_run_after_push_s),
+            value_text(k.max_settle_s)
+        )
+    } else {
+        format!(
+            "most of it ({:.0}%) is the search and its replays: lower search.depth (now {}) or \
+             search.hold_s (now {}), or use smaller vocabularies",
+            share(search),
+            exp.search.depth,
+            value_text(exp.search.hold_s)
+        )
+    };
+    said.push(part);
+    let mut text = said.join("; ");
+    text.push_str(", or shrink the grid");
+    // A message starts with a capital, as the runner's others do after the file name.
+    text[..1].make_ascii_uppercase();
+    text
 }
 
 /// Adds a worker thread's CPU time since `cpu0` to `busy` when the worker loop returns.
@@ -1326,11 +1608,12 @@ pub fn check(
     for c in &cells {
         for (phase, n) in c.estimate.phases {
             if !phase.is_empty() {
-                *phases.entry(phase).or_default() += n;
+                let sum = phases.entry(phase).or_default();
+                *sum = sum.saturating_add(n);
             }
         }
     }
-    let steps: u64 = phases.values().sum();
+    let steps: u64 = phases.values().fold(0, |a, &b| a.saturating_add(b));
     let (steps_per_s, wall_seconds) = if steps > 0 {
         let rate = trial_step_rate(exp, &models, jobs)?;
         (rate, steps as f64 / rate)
@@ -1387,7 +1670,8 @@ const TRIAL_CALIBRATION_S: f64 = 0.4;
 
 /// Steps per second of `jobs` threads at once, each running knockdown trials of the grid's
 /// first model from the start (settle, gait, push, fall, rest: the states the cells simulate)
-/// for [`TRIAL_CALIBRATION_S`].
+/// for [`TRIAL_CALIBRATION_S`], each thread at most [`PROBE_STEPS`] in all, so that it ends
+/// whatever the settings make a trial; where one control tick is already more, a bare loop.
 fn trial_step_rate(exp: &Experiment, models: &ModelCache, jobs: usize) -> Result<f64, RunError> {
     let setup = |e: &dyn std::fmt::Display| RunError::Setup(e.to_string());
     let model = models
@@ -1399,9 +1683,11 @@ fn trial_step_rate(exp: &Experiment, models: &ModelCache, jobs: usize) -> Result
         let mut trial = first;
         while start.elapsed().as_secs_f64() < TRIAL_CALIBRATION_S {
             let mut robot = Robot::new(model.clone(), exp.servo)?;
+            robot.limit_steps(PROBE_STEPS - steps);
             let seed = crate::robot::knockdown::trial_seed(exp.seed, trial);
             match crate::robot::knockdown::knock_down(&mut robot, &exp.gait, &exp.knockdown, seed) {
                 Ok(_) | Err(crate::mujoco::Error::Diverged { .. }) => steps += robot.steps(),
+                Err(crate::mujoco::Error::StepLimit { .. }) => return Ok(steps + robot.steps()),
                 Err(e) => return Err(e),
             }
             trial += jobs as u64;
@@ -1421,6 +1707,9 @@ fn trial_step_rate(exp: &Experiment, models: &ModelCache, jobs: usize) -> Result
             .collect::<crate::mujoco::Result<Vec<u64>>>()
     })
     .map_err(|e| setup(&e))?;
+    if steps.iter().all(|&n| n == 0) {
+        return raw_step_rate(&model, jobs, RAW_PROBE_STEPS).map_err(|e| setup(&e));
+    }
     Ok(steps.iter().sum::<u64>() as f64 / start.elapsed().as_secs_f64().max(1e-9))
 }
 

@@ -4,8 +4,11 @@
 //! Every input must carry the same configuration hash. A cell's record is taken from whichever
 //! folder has it, with its log; a final record (ok, diverged) wins over a failed one (which a
 //! re-run would redo anyway). Two final records of one cell that differ, or two failed ones, are
-//! a conflict: nothing is written and each is named. Files that are not complete records of the
-//! configuration are ignored (and listed). The output folder may be one of the inputs.
+//! a conflict: nothing is written and each is named. Records of another configuration are ignored
+//! (and listed). A record whose digest does not match its content (edited or damaged), one that
+//! does not parse, one of format 1 (no digest: `runner upgrade` adds it), and a log that is
+//! missing or differs from the sha256 its record holds are refused: nothing is written and each
+//! file is named with what to do. The output folder may be one of the inputs.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -14,7 +17,7 @@ use super::CellId;
 use super::config::GridAxes;
 use super::grid::grid_cells;
 use super::log_path;
-use super::store::{self, ExperimentRecord, Status, Store, StoreError};
+use super::store::{self, ExperimentRecord, Status, Store, StoreError, Stored};
 
 #[derive(Debug, thiserror::Error)]
 pub enum MergeError {
@@ -48,6 +51,8 @@ struct Candidate {
     dir: PathBuf,
     bytes: Vec<u8>,
     is_final: bool,
+    /// The sha256 of the log the record says its cell wrote.
+    log_sha256: Option<String>,
 }
 
 /// What to do for one cell.
@@ -153,6 +158,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
     // Decide everything before writing anything, so a conflict leaves `out` as it was.
     let mut ignored = Vec::new();
     let mut conflicts = Vec::new();
+    let mut damaged = Vec::new();
     let mut steps = Vec::new();
     for cell in &cells {
         let file = Store::cell_file(cell);
@@ -162,16 +168,19 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
             let Ok(bytes) = std::fs::read(&path) else {
                 continue;
             };
-            match store::parse_record(&bytes, &record.config_hash, cell) {
-                Some(r) if r.experiment == record.experiment => pool.push(Candidate {
+            let stored = Stored::judge(&bytes, &record.config_hash, cell);
+            if let Some(why) = stored.refusal(dir) {
+                damaged.push(format!("  {}: {why}", path.display()));
+                continue;
+            }
+            match stored {
+                Stored::Valid(r) if r.experiment == record.experiment => pool.push(Candidate {
                     dir: dir.clone(),
                     bytes,
                     is_final: r.is_final(),
+                    log_sha256: r.log_sha256,
                 }),
-                _ => ignored.push((
-                    path,
-                    "not a complete record of this configuration".to_owned(),
-                )),
+                _ => ignored.push((path, "a record of another configuration".to_owned())),
             }
         }
         let any_final = pool.iter().any(|c| c.is_final);
@@ -206,11 +215,33 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
             }
         }
         let chosen = with_log.first().map_or(first, |(c, _)| *c);
+        // The log goes with its record: it must be the one the record names (unless the
+        // folder carries no logs at all, as a clone of committed results does not).
+        if let Some(want) = &chosen.log_sha256
+            && chosen.dir.join("logs").is_dir()
+        {
+            let log = log_path(&chosen.dir.join("logs"), &cell.key());
+            if store::file_sha256(&log).ok().as_ref() != Some(want) {
+                damaged.push(format!(
+                    "  {}: missing or not the log its record {} names (sha256); re-run the \
+                     experiment on {} to regenerate it, or restore the file",
+                    log.display(),
+                    chosen.dir.join(&file).display(),
+                    chosen.dir.display()
+                ));
+            }
+        }
         let from_out = canonical(&chosen.dir) == out_canonical;
         steps.push(Step {
             cell: cell.clone(),
             from: (!from_out).then(|| chosen.dir.clone()),
         });
+    }
+    if !damaged.is_empty() {
+        return Err(MergeError::Input(format!(
+            "records or logs that cannot be vouched for; nothing was merged:\n{}",
+            damaged.join("\n")
+        )));
     }
     if !conflicts.is_empty() {
         return Err(MergeError::Input(format!(

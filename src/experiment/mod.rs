@@ -20,6 +20,7 @@ pub mod merge;
 pub mod once;
 pub mod paper;
 mod progress;
+pub mod ranges;
 pub mod replay;
 pub mod shard;
 pub mod store;

@@ -3,7 +3,7 @@
 //! bank are computed once per (head, ground) and shared by every vocabulary's cell.
 
 use std::collections::{BTreeMap, HashMap};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -68,6 +68,8 @@ pub struct PaperCells {
     /// episodes, of every vocabulary and model), simulated once while remembered (exact:
     /// keyed by model, start and commanded targets; src/primitives/transitions.rs).
     transitions: TransitionStore,
+    /// The MJCF's timestep per head, for the step model ([`PaperCells::mjcf_timestep`]).
+    mjcf_timesteps: [OnceLock<f64>; 3],
 }
 
 impl PaperCells {
@@ -122,6 +124,7 @@ impl PaperCells {
             learning,
             starts: Mutex::default(),
             transitions,
+            mjcf_timesteps: Default::default(),
         })
     }
 
@@ -676,8 +679,25 @@ impl CellComputer for PaperCells {
             .physics
             .overrides(cell.head)
             .timestep
-            .unwrap_or(cost::MJCF_TIMESTEP_S);
-        let phases = cost::phase_steps(cell, n, exp, dt, &self.settings, self.learning.eval_every);
+            .unwrap_or_else(|| self.mjcf_timestep(exp, cell));
+        let learning = exp
+            .learning
+            .applies_to(&cell.ground)
+            .then_some(cost::Learning {
+                seeds: exp.learning.seeds,
+                episodes: exp.learning.episodes,
+                eval_every: self.learning.eval_every,
+            });
+        let phases = cost::phase_steps(&cost::Inputs {
+            head: cell.head,
+            flat: cell.ground.is_flat(),
+            primitives: n,
+            dt,
+            settings: &self.settings,
+            sharing: exp.grid.vocabularies.len(),
+            logging: exp.logging != crate::experiment::LogLevel::None,
+            learning,
+        });
         let steps = phases.total();
         CellEstimate {
             simulations: cost::nodes(cell.head, n, exp.search.depth),
@@ -687,13 +707,36 @@ impl CellComputer for PaperCells {
     }
 }
 
-/// The step model behind [`PaperCells::estimate`] and `runner check`: mj_step calls a cell
-/// simulates, per phase, from its settings. The coefficients were measured on the full grid
-/// (docs/performance.md, "The step model"); wall time then follows from a step rate measured
-/// when the estimate is made.
-mod cost {
-    use super::{CellId, CellSettings, Experiment, PhaseSteps};
+impl PaperCells {
+    /// The timestep of the experiment's MJCF (compiled once per head: a folder's
+    /// `<option timestep>` may be anything), or MiniDog6M's where it does not compile (the run
+    /// then stops at `validate_models` with the reason).
+    fn mjcf_timestep(&self, exp: &Experiment, cell: &CellId) -> f64 {
+        *self.mjcf_timesteps[cell.head as usize].get_or_init(|| {
+            RobotModel::load(
+                &exp.mjcf,
+                cell.head,
+                cell.ground,
+                PhysicsOverrides::default(),
+            )
+            .map_or(cost::MJCF_TIMESTEP_S, |m| m.model.timestep())
+        })
+    }
+}
+
+/// The step model behind [`PaperCells::estimate`], `runner check`, the long-run guard and the
+/// single-run commands' guard: mj_step calls a cell simulates, per phase, from its settings.
+/// The coefficients were measured on the full grid at the default settings (docs/performance.md,
+/// "The step model"); every phase scales with the settings that drive it (timestep, control
+/// period, holds, judging, the knockdown's durations and counts), in whole control ticks as
+/// [`crate::robot::Robot`] simulates them, so that a setting that makes a run long makes its
+/// estimate long. Pure arithmetic: it never simulates and cannot loop on a user's value.
+/// Wall time then follows from a step rate measured when the estimate is made.
+pub mod cost {
+    use crate::cell::{CellSettings, PhaseSteps};
     use crate::robot::Head;
+    use crate::robot::knockdown::KnockdownParams;
+    use crate::robot::stand::StandCriteria;
 
     /// `<option timestep>` of mjcf/minidog6m.xml, for experiments that do not override it.
     pub const MJCF_TIMESTEP_S: f64 = 0.002;
@@ -725,6 +768,122 @@ mod cost {
     const LOGGED_EVALUATIONS: f64 = 5.0;
     /// A slope cell logs its surviving solutions, on the positions its ground reaches.
     const SLOPE_LOGGED_SHARE: f64 = 0.24;
+    /// Largest step count of one phase of one cell (about 180 years at 200 k steps/s): sums
+    /// over phases and many cells stay far from u64's end.
+    pub const PHASE_CAP: u64 = 1 << 50;
+
+    /// The control clock, as [`crate::robot::Robot`] runs it: whole ticks of
+    /// `round(control period / timestep)` mj_step calls (at least one).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Clock {
+        pub dt: f64,
+        pub steps_per_tick: f64,
+    }
+
+    impl Clock {
+        pub fn new(dt: f64, control_period_s: f64) -> Clock {
+            Clock {
+                dt,
+                steps_per_tick: (control_period_s / dt).round().max(1.0),
+            }
+        }
+
+        /// The clock the coefficients were measured with: MiniDog6M's timestep, 100 Hz.
+        fn reference() -> Clock {
+            Clock::new(
+                MJCF_TIMESTEP_S,
+                CellSettings::default().servo.control_period_s,
+            )
+        }
+
+        /// mj_step calls of one stretch of `seconds` ([`crate::robot::Robot::advance`]: the
+        /// whole ticks that cover it); infinite where the numbers overflow.
+        pub fn steps(&self, seconds: f64) -> f64 {
+            let tick_s = self.steps_per_tick * self.dt;
+            let ticks = (seconds / tick_s - 1e-9).ceil().max(0.0);
+            let steps = ticks * self.steps_per_tick;
+            if steps.is_nan() { f64::INFINITY } else { steps }
+        }
+    }
+
+    /// A step count as a phase's figure, capped at [`PHASE_CAP`].
+    fn count(steps: f64) -> u64 {
+        if steps.is_nan() || steps >= PHASE_CAP as f64 {
+            PHASE_CAP
+        } else {
+            steps.round().max(0.0) as u64
+        }
+    }
+
+    /// The longest a knockdown trial lasts after the run-up, in steps: every push after the
+    /// first with its longest run before it, every push with its longest run after it, and the
+    /// settling (twice with the nudge) at its longest.
+    fn longest_trial(k: &KnockdownParams, c: Clock) -> f64 {
+        let pushes = f64::from(k.max_pushes.max(1));
+        let before = k.run_before_push_s[0].max(k.run_before_push_s[1]);
+        let settles = if k.nudge_n > 0.0 { 2.0 } else { 1.0 };
+        let nudge = if k.nudge_n > 0.0 {
+            c.steps(k.nudge_s)
+        } else {
+            0.0
+        };
+        (pushes - 1.0) * c.steps(before)
+            + pushes * c.steps(k.max_run_after_push_s.max(k.push_duration_s))
+            + settles * c.steps(k.max_settle_s)
+            + nudge
+    }
+
+    /// Expected steps of one knockdown trial after the run-up: the measured mean, scaled by
+    /// how much longer the settings let a trial last than the defaults it was measured with.
+    pub fn trial_steps(k: &KnockdownParams, c: Clock) -> f64 {
+        let reference = Clock::reference();
+        let reference_steps = longest_trial(&KnockdownParams::default(), reference);
+        KNOCKDOWN_TRIAL_S / reference.dt * longest_trial(k, c) / reference_steps
+    }
+
+    /// Steps of the run-up the trials of a model share: the settling, then the gait until the
+    /// latest first push.
+    pub fn run_up_steps(k: &KnockdownParams, c: Clock) -> f64 {
+        c.steps(crate::robot::gait::SETTLE_S)
+            + c.steps(k.run_before_push_s[0].max(k.run_before_push_s[1]))
+    }
+
+    /// The settings a decision step's cost depends on.
+    fn decision(hold_s: f64, criteria: &StandCriteria, c: Clock) -> f64 {
+        c.steps(hold_s) + JUDGED_SHARE * judge(criteria, c)
+    }
+
+    /// A full judgement: the settling at its longest and the run.
+    fn judge(criteria: &StandCriteria, c: Clock) -> f64 {
+        c.steps(criteria.settle_s) + c.steps(criteria.run_s)
+    }
+
+    /// What the coefficient `coefficient_s` (seconds at the reference settings) becomes with
+    /// these settings: scaled by `unit`, the steps of what drives it, against its reference.
+    fn scaled(
+        coefficient_s: f64,
+        unit: impl Fn(&CellSettings, Clock) -> f64,
+        s: &CellSettings,
+        c: Clock,
+    ) -> f64 {
+        let reference = Clock::reference();
+        coefficient_s / reference.dt * unit(s, c) / unit(&CellSettings::default(), reference)
+    }
+
+    /// A judged replay: a solution's holds (two on average), the settling and the run.
+    fn replay_unit(s: &CellSettings, c: Clock) -> f64 {
+        2.0 * c.steps(s.hold_s) + judge(&s.criteria, c)
+    }
+
+    /// A logged replay: the holds only.
+    fn logged_unit(s: &CellSettings, c: Clock) -> f64 {
+        c.steps(s.hold_s)
+    }
+
+    /// An episode: decision steps.
+    fn episode_unit(s: &CellSettings, c: Clock) -> f64 {
+        decision(s.hold_s, &s.criteria, c)
+    }
 
     /// Initial positions a knockdown reaches for each head (docs/knockdown.md).
     fn positions(head: Head) -> u64 {
@@ -737,69 +896,189 @@ mod cost {
 
     /// Search tree nodes: every sequence up to the depth from every reachable position.
     pub fn nodes(head: Head, n: u64, depth: usize) -> u64 {
-        let per_position: u64 = (1..=depth as u32).map(|d| n.saturating_pow(d)).sum();
+        let per_position: u64 = (1..=depth.min(64) as u32)
+            .map(|d| n.saturating_pow(d))
+            .fold(0, u64::saturating_add);
         per_position.saturating_mul(positions(head))
     }
 
-    pub fn phase_steps(
-        cell: &CellId,
-        n: u64,
-        exp: &Experiment,
-        dt: f64,
-        settings: &CellSettings,
-        eval_every: usize,
-    ) -> PhaseSteps {
-        let evaluations = (exp.learning.episodes / eval_every.max(1) as u64) as f64 + 1.0;
-        let steps = |seconds: f64| (seconds / dt).round().max(0.0) as u64;
+    /// The learning settings of a cell that learns.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Learning {
+        pub seeds: u64,
+        pub episodes: u64,
+        pub eval_every: usize,
+    }
+
+    /// What the step model needs to know about a cell.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Inputs<'a> {
+        pub head: Head,
+        pub flat: bool,
+        /// The vocabulary's primitives.
+        pub primitives: u64,
+        /// The cell's timestep (the MJCF's or the experiment's override), s.
+        pub dt: f64,
+        /// Search, judging, servo and knockdown settings.
+        pub settings: &'a CellSettings,
+        /// Cells (vocabularies) that share a (head, ground)'s knockdown trials.
+        pub sharing: usize,
+        /// Solutions (and greedy episodes) are logged.
+        pub logging: bool,
+        /// Learning, if the cell learns.
+        pub learning: Option<Learning>,
+    }
+
+    pub fn phase_steps(i: &Inputs<'_>) -> PhaseSteps {
+        let s = i.settings;
+        let c = Clock::new(i.dt, s.servo.control_period_s);
+        let k = &s.knockdown;
         // The pair's knockdown trials and run-up, shared by its vocabularies' cells.
-        let sharing = exp.grid.vocabularies.len().max(1) as f64;
-        let all_classes = positions(cell.head) == 4 && cell.ground.is_flat();
+        let sharing = i.sharing.max(1) as f64;
+        let all_classes = positions(i.head) == 4 && i.flat;
         let trials = if all_classes {
-            TRIALS_ALL_CLASSES.min(settings.initial_trials as f64)
+            TRIALS_ALL_CLASSES.min(s.initial_trials as f64)
         } else {
-            settings.initial_trials as f64
+            s.initial_trials as f64
         };
         let mut p = PhaseSteps {
-            knockdown: steps(trials * KNOCKDOWN_TRIAL_S / sharing),
-            run_up: steps(
-                (crate::robot::gait::SETTLE_S + exp.knockdown.run_before_push_s[1]) / sharing,
-            ),
+            knockdown: count(trials * trial_steps(k, c) / sharing),
+            run_up: count(run_up_steps(k, c) / sharing),
             ..PhaseSteps::default()
         };
-        let positions = positions(cell.head) as f64;
-        let nodes = nodes(cell.head, n, exp.search.depth) as f64;
+        let positions = positions(i.head) as f64;
+        let nodes = nodes(i.head, i.primitives, s.depth) as f64;
         let solutions = nodes * SOLUTIONS_PER_NODE;
-        let judge = exp.criteria.settle_s + exp.criteria.run_s;
-        let learns = exp.learning.applies_to(&cell.ground);
-        if cell.ground.is_flat() {
-            p.search = steps(nodes * (exp.search.hold_s + JUDGED_SHARE * judge));
-            if exp.search.sensitivity {
+        let replay = scaled(REPLAY_S, replay_unit, s, c);
+        let logged = scaled(LOGGED_S, logged_unit, s, c);
+        let episode = scaled(EPISODE_S, episode_unit, s, c);
+        let evaluations = i.learning.map_or(1.0, |l| {
+            (l.episodes / l.eval_every.max(1) as u64) as f64 + 1.0
+        });
+        if i.flat {
+            p.search = count(nodes * decision(s.hold_s, &s.criteria, c));
+            if s.sensitivity {
                 // Half the timestep: twice the steps.
-                p.half_dt = 2 * steps(solutions * REPLAY_S);
+                let half = Clock::new(i.dt / 2.0, s.servo.control_period_s);
+                p.half_dt = count(solutions * scaled(REPLAY_S, replay_unit, s, half));
             }
-            if exp.logging != crate::experiment::LogLevel::None {
-                let greedy = if learns {
-                    LOGGED_EVALUATIONS.min(evaluations) * positions * EPISODE_S
+            if i.logging {
+                let greedy = if i.learning.is_some() {
+                    LOGGED_EVALUATIONS.min(evaluations) * positions * episode
                 } else {
                     0.0
                 };
-                p.logging = steps(solutions * LOGGED_S + greedy);
+                p.logging = count(solutions * logged + greedy);
             }
         } else {
-            p.slope_replays = steps(solutions * REPLAY_S * SLOPE_REPLAY_SHARE);
-            if exp.logging != crate::experiment::LogLevel::None {
-                p.logging = steps(solutions * SLOPE_LOGGED_SHARE * LOGGED_S);
+            p.slope_replays = count(solutions * replay * SLOPE_REPLAY_SHARE);
+            if i.logging {
+                p.logging = count(solutions * SLOPE_LOGGED_SHARE * logged);
             }
         }
-        if learns {
-            let seeds = exp.learning.seeds as f64;
-            let episodes = exp.learning.episodes as f64;
+        if let Some(l) = i.learning {
+            let seeds = l.seeds as f64;
+            let episodes = l.episodes as f64;
             let miss = (1.0 + (seeds - 1.0) * CACHE_MISS) / seeds.max(1.0);
-            p.learning = steps(seeds * episodes * EPISODE_S * miss);
-            let per_seed = positions * EPISODE_S * (1.0 + (evaluations - 1.0) * EVALUATION_MISS);
-            p.evaluation = steps(seeds * per_seed * miss);
+            p.learning = count(seeds * episodes * episode * miss);
+            let per_seed = positions * episode * (1.0 + (evaluations - 1.0) * EVALUATION_MISS);
+            p.evaluation = count(seeds * per_seed * miss);
         }
         p
+    }
+
+    /// Steps of `trials` knockdown trials of one model and their run-up (`runner knockdown`).
+    pub fn knockdown_steps(trials: u64, k: &KnockdownParams, c: Clock) -> f64 {
+        run_up_steps(k, c) + trials as f64 * trial_steps(k, c)
+    }
+
+    /// Steps of the settling and `seconds` of gait (`runner gait`).
+    pub fn gait_steps(seconds: f64, c: Clock) -> f64 {
+        c.steps(crate::robot::gait::SETTLE_S) + c.steps(seconds)
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        fn tweaked(change: impl FnOnce(&mut CellSettings)) -> CellSettings {
+            let mut s = CellSettings::default();
+            change(&mut s);
+            s
+        }
+
+        fn flat_cell(s: &CellSettings, dt: f64) -> PhaseSteps {
+            phase_steps(&Inputs {
+                head: Head::Original,
+                flat: true,
+                primitives: 5,
+                dt,
+                settings: s,
+                sharing: 1,
+                logging: true,
+                learning: Some(Learning {
+                    seeds: 2,
+                    episodes: 10,
+                    eval_every: 5,
+                }),
+            })
+        }
+
+        /// At the settings the coefficients were measured with, each phase is the coefficient
+        /// in seconds over the timestep (the model before it counted ticks).
+        #[test]
+        fn the_default_settings_keep_the_measured_coefficients() {
+            let s = CellSettings::default();
+            let p = flat_cell(&s, MJCF_TIMESTEP_S);
+            let steps = |seconds: f64| (seconds / MJCF_TIMESTEP_S).round() as u64;
+            assert_eq!(p.knockdown, steps(40.0 * KNOCKDOWN_TRIAL_S));
+            assert_eq!(p.run_up, steps(0.5 + 2.0));
+            let nodes = nodes(Head::Original, 5, 3) as f64;
+            assert_eq!(p.search, steps(nodes * (0.75 + JUDGED_SHARE * 3.0)));
+            let solutions = nodes * SOLUTIONS_PER_NODE;
+            assert_eq!(p.half_dt, 2 * steps(solutions * REPLAY_S));
+            assert_eq!(p.learning, steps(2.0 * 10.0 * EPISODE_S * 0.625));
+        }
+
+        /// Whole ticks: a control period far longer than a hold makes every stretch a tick.
+        #[test]
+        fn the_clock_counts_whole_ticks() {
+            let c = Clock::new(0.002, 0.01);
+            assert_eq!(
+                (c.steps_per_tick, c.steps(0.75), c.steps(0.0)),
+                (5.0, 375.0, 0.0)
+            );
+            let slow = Clock::new(0.002, 100.0);
+            assert_eq!(slow.steps(0.75), 50_000.0);
+            assert!((Clock::new(1e-300, 0.01).steps(1.0) / 1e300 - 1.0).abs() < 1e-9);
+            assert!(Clock::new(0.0, 0.01).steps(1.0).is_infinite());
+            let s = tweaked(|s| s.servo.control_period_s = 100.0);
+            let base = flat_cell(&CellSettings::default(), 0.002);
+            let long = flat_cell(&s, 0.002);
+            for ((name, a), (_, b)) in base.phases().iter().zip(long.phases()) {
+                assert!(b > 10 * a || a + b == 0, "{name}: {a} → {b}");
+            }
+        }
+
+        /// Every duration and count that lengthens a phase lengthens its estimate; absurd ones
+        /// reach the cap rather than overflowing.
+        #[test]
+        fn each_setting_drives_its_phase() {
+            let base = flat_cell(&CellSettings::default(), 0.002);
+            let s = tweaked(|s| s.knockdown.run_before_push_s = [1e6, 1e6]);
+            assert!(flat_cell(&s, 0.002).knockdown > 1000 * base.knockdown);
+            let s = tweaked(|s| s.knockdown.max_settle_s = 800.0);
+            assert!(flat_cell(&s, 0.002).knockdown > 10 * base.knockdown);
+            let s = tweaked(|s| s.hold_s = 75.0);
+            let p = flat_cell(&s, 0.002);
+            assert!(p.search > 50 * base.search && p.learning > 50 * base.learning);
+            assert!(p.half_dt > 10 * base.half_dt && p.logging > 50 * base.logging);
+            let tiny = flat_cell(&CellSettings::default(), 1e-300);
+            let phases = tiny.phases();
+            assert!(phases.iter().all(|&(_, n)| n == PHASE_CAP || n == 0));
+            assert!(phases.iter().filter(|&&(_, n)| n == PHASE_CAP).count() >= 6);
+            assert!(tiny.total() < u64::MAX / 1000);
+        }
     }
 }
 

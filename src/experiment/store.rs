@@ -10,11 +10,20 @@
 //! ```
 //!
 //! Every file is written to a temporary name in the same folder, synced, renamed and the folder
-//! synced, so a kill at any moment leaves either the old file or the new one. A cell counts as
-//! done only if its record parses, is for this cell and carries this configuration's hash, or,
-//! with no record, if a compact line of its vocabulary's file carries this hash and a final
-//! status ([`Store::load_compact`]; a run never writes compact files, `runner ensemble compact`
-//! does).
+//! synced, so a kill at any moment leaves either the old file or the new one (plots too: drawn
+//! to a temporary name, then renamed). A cell counts as done only if its record parses, is for
+//! this cell and carries this configuration's hash and a digest that matches its content, and
+//! the log it says it wrote is there with the digest it recorded; or, with no record, if a
+//! compact line of its vocabulary's file carries this hash and a final status
+//! ([`Store::load_compact`]; a run never writes compact files, `runner ensemble compact` does).
+//!
+//! A cell record (format 2) carries `digest`, the sha256 of its canonical content
+//! ([`CellRecord::content_digest`]: the record's compact JSON, serde_json's sorted maps, with
+//! `digest` absent), and `log_sha256`, the sha256 of `logs/<key>.mcap` when the cell wrote one.
+//! A flipped digit or an edited seed no longer passes as computed: a run recomputes such a
+//! cell, `runner report`, `runner merge` and `runner compare` refuse it. Format-1 records (no
+//! digest) get one from `runner upgrade DIR` ([`upgrade`]), which trusts their content as
+//! format 1 did.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -30,8 +39,12 @@ use super::compact::{self, CompactCell};
 use super::shard::Shard;
 use crate::robot::{Ground, Head};
 
-/// Version of the cell record layout.
-pub const FORMAT: u32 = 1;
+/// Version of the cell record layout: 2 added `digest` and `log_sha256`.
+pub const FORMAT: u32 = 2;
+/// The cell record layout before digests; `runner upgrade` turns it into [`FORMAT`].
+pub const FORMAT_WITHOUT_DIGEST: u32 = 1;
+/// Version of the `experiment.json` layout (the record digests left it unchanged).
+pub const EXPERIMENT_FORMAT: u32 = 1;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -67,12 +80,150 @@ pub struct CellRecord {
     /// or when the experiment logs nothing).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub log: Option<String>,
+    /// sha256 (hex) of `logs/<key>.mcap` as the cell wrote it; absent when it wrote none. A run
+    /// recomputes a cell whose log is missing or differs, so the log comes back.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub log_sha256: Option<String>,
+    /// sha256 (hex) of the rest of the record ([`CellRecord::content_digest`]), set when the
+    /// record is stored ([`CellRecord::sealed`]); absent in format 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub digest: Option<String>,
 }
 
 impl CellRecord {
     /// Whether a stored record stands: failed cells are redone (their failure may be fixed).
     pub fn is_final(&self) -> bool {
         self.status != Status::Failed
+    }
+
+    /// sha256 (hex) of the record's canonical content: its compact JSON (fields in declaration
+    /// order, maps sorted) with `digest` absent. Reformatting the file keeps it; changing any
+    /// value does not.
+    pub fn content_digest(&self) -> String {
+        let mut content = self.clone();
+        content.digest = None;
+        sha256_hex(&serde_json::to_vec(&content).expect("JSON serialises"))
+    }
+
+    /// The record as stored: format [`FORMAT`], its values as they read back from the file
+    /// (float_roundtrip makes that exact) and the digest of that content.
+    pub fn sealed(&self) -> CellRecord {
+        let mut record = self.clone();
+        record.format = FORMAT;
+        record.digest = None;
+        let mut record: CellRecord =
+            serde_json::from_slice(&record_bytes(&record)).expect("a record reads back");
+        record.digest = Some(record.content_digest());
+        record
+    }
+
+    /// Whether the record carries a digest that matches its content.
+    pub fn digest_matches(&self) -> bool {
+        self.digest.as_deref() == Some(self.content_digest().as_str())
+    }
+}
+
+/// Lower-case hex sha256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Lower-case hex sha256 of a file, read in pieces (logs may be large).
+pub fn file_sha256(path: &Path) -> std::io::Result<String> {
+    use sha2::{Digest, Sha256};
+    use std::io::Read;
+    let mut file = File::open(path)?;
+    let mut hasher = Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    loop {
+        let n = file.read(&mut buf)?;
+        if n == 0 {
+            break;
+        }
+        hasher.update(&buf[..n]);
+    }
+    Ok(hasher
+        .finalize()
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect())
+}
+
+/// What a stored cell file holds, as a run, a report or a merge judge it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stored {
+    /// No file.
+    Absent,
+    /// A record of this cell and configuration whose digest matches its content.
+    Valid(CellRecord),
+    /// A record (digest intact) of another configuration or another cell.
+    Other(CellRecord),
+    /// A format-1 record of this cell and configuration: no digest to check it by.
+    WithoutDigest(CellRecord),
+    /// A record whose digest is missing or does not match its content: edited or damaged.
+    Corrupt,
+    /// Not a cell record this runner reads (truncated, not JSON, another layout): why.
+    Unreadable(String),
+}
+
+impl Stored {
+    /// Judges the bytes of the record file of `cell` for config `hash`.
+    pub fn judge(bytes: &[u8], hash: &str, cell: &CellId) -> Stored {
+        let record: CellRecord = match serde_json::from_slice(bytes) {
+            Ok(r) => r,
+            Err(e) => return Stored::Unreadable(format!("not a complete cell record ({e})")),
+        };
+        let ours = record.config_hash == hash && record.cell == *cell;
+        match record.format {
+            FORMAT if !record.digest_matches() => Stored::Corrupt,
+            FORMAT if ours => Stored::Valid(record),
+            FORMAT => Stored::Other(record),
+            FORMAT_WITHOUT_DIGEST if ours => Stored::WithoutDigest(record),
+            FORMAT_WITHOUT_DIGEST => Stored::Other(record),
+            other => Stored::Unreadable(format!(
+                "record format {other}; this runner reads format {FORMAT} (and {} through \
+                 `runner upgrade`)",
+                FORMAT_WITHOUT_DIGEST
+            )),
+        }
+    }
+
+    /// Reads and judges `path`, the record file of `cell` for config `hash`.
+    pub fn read(path: &Path, hash: &str, cell: &CellId) -> Stored {
+        match std::fs::read(path) {
+            Ok(bytes) => Stored::judge(&bytes, hash, cell),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Stored::Absent,
+            Err(e) => Stored::Unreadable(format!("cannot read: {e}")),
+        }
+    }
+
+    /// Why a report or a merge refuses this file, and what to do (`None`: it does not). `dir`:
+    /// the results folder the file is in.
+    pub fn refusal(&self, dir: &Path) -> Option<String> {
+        let redo = format!(
+            "re-run the experiment on {} to recompute it (`runner <experiment.yaml> --out {}`), \
+             or restore the file",
+            dir.display(),
+            dir.display()
+        );
+        Some(match self {
+            Stored::Absent | Stored::Valid(_) | Stored::Other(_) => return None,
+            Stored::Corrupt => format!(
+                "its digest does not match its content: the file was edited or damaged after \
+                 it was written; {redo}"
+            ),
+            Stored::WithoutDigest(_) => format!(
+                "a record of format {FORMAT_WITHOUT_DIGEST}, which carries no digest to check \
+                 it by; run `runner upgrade {}` to add the digests (it trusts the records' \
+                 content as format {FORMAT_WITHOUT_DIGEST} did)",
+                dir.display()
+            ),
+            Stored::Unreadable(why) => format!("{why}; {redo}"),
+        })
     }
 }
 
@@ -96,6 +247,13 @@ pub enum StoreError {
         path.display()
     )]
     NotResults { path: PathBuf },
+    #[error(
+        "{} has {what} but no experiment.json: it was deleted or never written, so the results \
+         there cannot be checked against a configuration; run again with --fresh to discard \
+         them, or restore {}",
+        path.display(), path.join("experiment.json").display()
+    )]
+    Orphaned { path: PathBuf, what: String },
     #[error("{} is in use by another runner (lock file {}); wait for it or use --out DIR", path.display(), lock.display())]
     Locked { path: PathBuf, lock: PathBuf },
     #[error("{} is in use by {why} (lock file {}); wait for it or use --out DIR", path.display(), lock.display())]
@@ -104,6 +262,9 @@ pub enum StoreError {
         lock: PathBuf,
         why: String,
     },
+    /// `runner upgrade` refused the folder (the message says why and what to do).
+    #[error("{message}")]
+    Upgrade { message: String },
     /// A compact file that cannot be read (the message names the file and line).
     #[error("{0}; fix or remove the file (a run recomputes the cells it held)")]
     Compact(String),
@@ -219,13 +380,50 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     Ok(())
 }
 
-/// A complete record of `cell` for config `hash` under `out`, if there is one.
+/// Writes `path` atomically through `write`, which writes a whole file at the path it is given:
+/// a temporary name in the same folder that keeps `path`'s extension (a writer may pick the
+/// format by it), then fsync, rename, fsync dir. For writers that want a path (the plots' PNG
+/// encoder); [`atomic_write`] for bytes. `RUNNER_FAULT_WRITE_DELAY_MS` pauses before the rename.
+pub fn atomic_write_via(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), StoreError> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+    let tmp = dir.join(format!(".{name}{TEMP_MARK}{}-{n}{ext}", process_token()));
+    let result = write(&tmp).and_then(|()| {
+        let f = File::open(&tmp).map_err(|e| e.to_string())?;
+        f.sync_all().map_err(|e| e.to_string())?;
+        drop(f);
+        let delay = faults().write_delay;
+        if !delay.is_zero() {
+            std::thread::sleep(delay);
+        }
+        std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+    });
+    if let Err(message) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(StoreError::Io {
+            path: path.to_owned(),
+            message,
+        });
+    }
+    sync_dir(dir);
+    Ok(())
+}
+
+/// A complete record of `cell` for config `hash` under `out` whose digest matches, if there is
+/// one.
 fn read_record(out: &Path, hash: &str, cell: &CellId) -> Option<CellRecord> {
-    parse_record(
-        &std::fs::read(out.join(Store::cell_file(cell))).ok()?,
-        hash,
-        cell,
-    )
+    match Stored::read(&out.join(Store::cell_file(cell)), hash, cell) {
+        Stored::Valid(r) => Some(r),
+        _ => None,
+    }
 }
 
 /// A record's file: pretty JSON and a newline.
@@ -235,11 +433,13 @@ fn record_bytes(record: &CellRecord) -> Vec<u8> {
     bytes
 }
 
-/// The record in `bytes` if it is a complete record of `cell` for config `hash`.
+/// The record in `bytes` if it is a complete record of `cell` for config `hash` whose digest
+/// matches its content ([`Stored::judge`] says why not).
 pub fn parse_record(bytes: &[u8], hash: &str, cell: &CellId) -> Option<CellRecord> {
-    let record: CellRecord = serde_json::from_slice(bytes).ok()?;
-    (record.format == FORMAT && record.config_hash == hash && record.cell == *cell)
-        .then_some(record)
+    match Stored::judge(bytes, hash, cell) {
+        Stored::Valid(r) => Some(r),
+        _ => None,
+    }
 }
 
 /// The content of `experiment.json`.
@@ -327,7 +527,10 @@ pub struct Store {
 /// The lock files (empty; only their locks matter). `.lock`: held exclusively by a run of the
 /// whole grid or a merge, shared by shard runs. `.lock-meta`: held by a shard run while it reads
 /// or writes `experiment.json` and the summaries. `.lock-of-<N>`: shared by every shard run of an
-/// N-way partition. `.lock-shard-<I>-of-<N>`: held by the run of shard I/N.
+/// N-way partition. `.lock-shard-<I>-of-<N>`: held by the run of shard I/N. They hold no bytes:
+/// created empty in one open and never written, so no kill can leave one half written, and their
+/// names start with `.lock`, which nothing takes for a result (a folder holding only lock files
+/// is an empty one; compare and merge read `cells/` alone).
 pub const LOCK_PREFIX: &str = ".lock";
 
 fn open_lock(path: &Path) -> Result<File, StoreError> {
@@ -350,8 +553,10 @@ fn held_elsewhere(file: &File) -> bool {
     }
 }
 
-/// Refuses another configuration's results (unless `fresh`) and folders that are not results.
-fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<(), StoreError> {
+/// Refuses another configuration's results (unless `fresh`), folders that are not results, and
+/// results without their experiment.json (unless `fresh`). Ok(true): such orphaned results,
+/// which `fresh` discards.
+fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<bool, StoreError> {
     let meta_path = out.join("experiment.json");
     let compare = |bytes: &[u8]| {
         let stored = serde_json::from_slice::<ExperimentRecord>(bytes)
@@ -364,16 +569,11 @@ fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<()
                 current: record.config_hash.clone(),
             });
         }
-        Ok(())
+        Ok(false)
     };
     match std::fs::read(&meta_path) {
         Ok(bytes) => compare(&bytes),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            let ours = |name: &str| {
-                matches!(name, "cells" | "logs")
-                    || name.starts_with(LOCK_PREFIX)
-                    || (name.starts_with('.') && name.contains(TEMP_MARK))
-            };
             let names: Vec<String> = std::fs::read_dir(out)
                 .map_err(io_err(out))?
                 .filter_map(Result::ok)
@@ -387,15 +587,71 @@ fn check_folder(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<()
                     Err(e) => Err(io_err(&meta_path)(e)),
                 };
             }
-            if names.iter().any(|n| !ours(n)) {
+            if names.iter().any(|n| !runner_written(n)) {
                 return Err(StoreError::NotResults {
                     path: out.to_owned(),
                 });
             }
-            Ok(())
+            // Only the runner's files, but results without their experiment.json: it was
+            // deleted (or the folder copied without it). --fresh discards them.
+            let found = names
+                .iter()
+                .filter(|n| holds_results(&out.join(n)))
+                .min_by_key(|n| (n.as_str() != "cells", n.as_str()));
+            match found {
+                Some(name) if !fresh => Err(StoreError::Orphaned {
+                    path: out.to_owned(),
+                    what: if out.join(name).is_dir() {
+                        format!("{name}/")
+                    } else {
+                        name.clone()
+                    },
+                }),
+                found => Ok(found.is_some()),
+            }
         }
         Err(e) => Err(io_err(&meta_path)(e)),
     }
+}
+
+/// The names the runner writes at the top of a results folder (experiment.json aside): a
+/// folder holding only these is the runner's own.
+fn runner_written(name: &str) -> bool {
+    matches!(
+        name,
+        "cells"
+            | "logs"
+            | "timings"
+            | "plots"
+            | "render"
+            | "compact"
+            | "table2.json"
+            | "table2.md"
+            | "report.md"
+            | "seed_runs.json"
+    ) || SUMMARY_FILES.contains(&name)
+        || name.starts_with(LOCK_PREFIX)
+        || is_temp(name)
+}
+
+/// Whether `path` (a runner-written name at the top of a results folder) holds results: a file
+/// other than a lock or a temporary one, or a folder with any file in it.
+fn holds_results(path: &Path) -> bool {
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    if name.starts_with(LOCK_PREFIX) || is_temp(&name) {
+        return false;
+    }
+    if !path.is_dir() {
+        return true;
+    }
+    std::fs::read_dir(path)
+        .map(|entries| entries.flatten().next().is_some())
+        .unwrap_or(true)
+}
+
+/// A temporary file of [`atomic_write`] (or of [`atomic_write_via`]).
+fn is_temp(name: &str) -> bool {
+    name.starts_with('.') && name.contains(TEMP_MARK)
 }
 
 /// Creates the results folder, with a message that says what to do if it cannot be.
@@ -433,8 +689,8 @@ impl Store {
             shard: None,
             _locks: vec![lock],
         };
-        check_folder(out, record, fresh)?;
-        store.clean(fresh, None)?;
+        let orphaned = check_folder(out, record, fresh)?;
+        store.clean(fresh, orphaned, None)?;
         store.write_meta(record)?;
         Ok(store)
     }
@@ -512,7 +768,7 @@ impl Store {
             store.clean_root_temps()?;
             store.write_meta(record)?;
         }
-        store.clean(false, Some(cells))?;
+        store.clean(false, false, Some(cells))?;
         Ok(store)
     }
 
@@ -536,7 +792,7 @@ impl Store {
 
     /// Removes leftovers of interrupted runs; with `fresh`, every result too. With `own` (a
     /// shard's cells), only those cells' leftovers: other shards may be writing theirs.
-    fn clean(&self, fresh: bool, own: Option<&[CellId]>) -> Result<(), StoreError> {
+    fn clean(&self, fresh: bool, orphaned: bool, own: Option<&[CellId]>) -> Result<(), StoreError> {
         let remove_if = |dir: &Path, pred: &dyn Fn(&str) -> bool| -> Result<(), StoreError> {
             let Ok(entries) = std::fs::read_dir(dir) else {
                 return Ok(());
@@ -549,10 +805,21 @@ impl Store {
             }
             Ok(())
         };
-        let temp = |n: &str| n.starts_with('.') && n.contains(TEMP_MARK);
+        let temp = is_temp;
         let Some(own) = own else {
+            // A folder that lost its experiment.json (`orphaned`) loses, with --fresh, what
+            // described its results too: the report, its plots and the timings.
+            let orphaned = fresh && orphaned;
             remove_if(&self.out, &|n| {
-                temp(n) || (fresh && SUMMARY_FILES.contains(&n))
+                temp(n)
+                    || (fresh && SUMMARY_FILES.contains(&n))
+                    || (orphaned && REPORT_FILES.contains(&n))
+            })?;
+            remove_if(&self.out.join("plots"), &|n| {
+                temp(n) || (orphaned && (n.ends_with(".svg") || n.ends_with(".png")))
+            })?;
+            remove_if(&self.timings_dir(), &|n| {
+                temp(n) || (orphaned && n.ends_with(".json"))
             })?;
             remove_if(&self.cells_dir(), &|n| {
                 temp(n) || (fresh && n.ends_with(".json"))
@@ -672,9 +939,11 @@ impl Store {
 
     /// Writes a cell's record and returns it as a later run will read it back, so dependent
     /// cells see the same input whether their prerequisite ran now or earlier.
+    /// The record is stored [`CellRecord::sealed`]: with its digest.
     pub fn write_cell(&self, record: &CellRecord) -> Result<CellRecord, StoreError> {
         let path = self.cell_path(&record.cell);
-        let bytes = record_bytes(record);
+        let sealed = record.sealed();
+        let bytes = record_bytes(&sealed);
         atomic_write(&path, &bytes)?;
         serde_json::from_slice(&bytes).map_err(|e| StoreError::Io {
             path,
@@ -684,7 +953,42 @@ impl Store {
 
     /// A record as a later run reads it back from the file [`Store::write_cell`] writes.
     pub fn as_stored(record: &CellRecord) -> CellRecord {
-        serde_json::from_slice(&record_bytes(record)).expect("a written record reads back")
+        record.sealed()
+    }
+
+    /// What the record file of `cell` holds ([`Stored`]).
+    pub fn examine(&self, cell: &CellId) -> Stored {
+        match Stored::read(&self.cell_path(cell), &self.hash, cell) {
+            Stored::Valid(r) if r.experiment != self.experiment => Stored::Other(r),
+            other => other,
+        }
+    }
+
+    /// Why the log `record` says its cell wrote is not as written (`None`: it is, or the
+    /// record names none): missing, or its sha256 differs (truncated, damaged). Reads the log
+    /// once (sha256 only; no message is parsed). A folder with no `logs/` at all carries no
+    /// logs (a clone of committed results: logs are never committed), so its records stand.
+    pub fn log_problem(&self, record: &CellRecord) -> Option<String> {
+        let want = record.log_sha256.as_deref()?;
+        if !self.logs_dir().is_dir() {
+            return None;
+        }
+        let path = super::log_path(&self.logs_dir(), &record.cell.key());
+        match file_sha256(&path) {
+            Ok(got) if got == want => None,
+            Ok(_) => Some(format!(
+                "{}: the log differs from the one its record {} names (sha256): truncated or \
+                 damaged",
+                path.display(),
+                self.cell_path(&record.cell).display()
+            )),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Some(format!(
+                "{}: missing, though its record {} says the cell wrote it",
+                path.display(),
+                self.cell_path(&record.cell).display()
+            )),
+            Err(e) => Some(format!("{}: cannot read: {e}", path.display())),
+        }
     }
 
     /// Writes `summary.json` and `summary.csv` for the cells in grid order; `None` = not done;
@@ -752,6 +1056,145 @@ impl Store {
         atomic_write(&self.out.join(LEARNING_EVALUATIONS), evaluations.as_bytes())
     }
 }
+
+/// What [`upgrade`] did to a results folder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Upgrade {
+    /// Records given their digest (format 1 to 2), by file (`cells/<key>.json`).
+    pub upgraded: Vec<String>,
+    /// Records of format 2 already, digest intact: left as they were.
+    pub current: usize,
+    /// Of the upgraded, those whose log (`logs/<key>.mcap`) was there: its sha256 went into
+    /// the record, so a later run regenerates it if it goes missing.
+    pub logs: usize,
+    /// Records of another configuration, left as they were (a run ignores them).
+    pub foreign: Vec<String>,
+}
+
+/// `runner upgrade DIR`: gives every format-1 record of results folder `dir` (which carried no
+/// digest) its digest and, where its log is there, the log's sha256, rewriting it atomically.
+/// The records' content is trusted as format 1 trusted it: a record edited before the upgrade
+/// keeps the edit. Idempotent. Checks everything before writing anything: a folder that is not
+/// a results folder, or holds a record that is not one (unreadable, misnamed, an unknown
+/// format) or one whose digest does not match, is refused and left as it was.
+pub fn upgrade(dir: &Path) -> Result<Upgrade, StoreError> {
+    if !dir.join("experiment.json").is_file() {
+        let why = if dir.is_dir() {
+            "it has no experiment.json"
+        } else {
+            "there is no such folder"
+        };
+        return Err(StoreError::Upgrade {
+            message: format!(
+                "{} is not a results folder ({why}); runner upgrade rewrites the cell records \
+                 of a folder a run wrote (runner <experiment.yaml> --out DIR)",
+                dir.display()
+            ),
+        });
+    }
+    let experiment = ExperimentRecord::read(dir).map_err(|(path, why)| StoreError::Upgrade {
+        message: format!(
+            "{}: {why}; runner upgrade rewrites the cell records of a folder a run wrote",
+            path.display()
+        ),
+    })?;
+    let mut done = Upgrade {
+        upgraded: Vec::new(),
+        current: 0,
+        logs: 0,
+        foreign: Vec::new(),
+    };
+    let cells = dir.join("cells");
+    if !cells.is_dir() {
+        return Ok(done);
+    }
+    let lock_path = dir.join(LOCK_PREFIX);
+    let lock = open_lock(&lock_path)?;
+    if lock.try_lock().is_err() {
+        return Err(StoreError::Locked {
+            path: dir.to_owned(),
+            lock: lock_path,
+        });
+    }
+    let mut names: Vec<String> = std::fs::read_dir(&cells)
+        .map_err(io_err(&cells))?
+        .flatten()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.') && n.ends_with(".json"))
+        .collect();
+    names.sort();
+    let mut problems = Vec::new();
+    let mut rewrite = Vec::new();
+    for name in names {
+        let path = cells.join(&name);
+        let file = format!("cells/{name}");
+        let bytes = std::fs::read(&path).map_err(io_err(&path))?;
+        let record: CellRecord = match serde_json::from_slice(&bytes) {
+            Ok(r) => r,
+            Err(e) => {
+                problems.push(format!(
+                    "  {}: not a complete cell record ({e})",
+                    path.display()
+                ));
+                continue;
+            }
+        };
+        if Store::cell_file(&record.cell) != file {
+            problems.push(format!(
+                "  {}: the record is of cell {}, whose file is {}",
+                path.display(),
+                record.cell.key(),
+                Store::cell_file(&record.cell)
+            ));
+            continue;
+        }
+        match record.format {
+            FORMAT if record.digest_matches() => done.current += 1,
+            FORMAT => problems.push(format!(
+                "  {}: its digest does not match its content (edited or damaged)",
+                path.display()
+            )),
+            FORMAT_WITHOUT_DIGEST
+                if record.config_hash != experiment.config_hash
+                    || record.experiment != experiment.experiment =>
+            {
+                done.foreign.push(file)
+            }
+            FORMAT_WITHOUT_DIGEST => rewrite.push((path, file, record)),
+            other => problems.push(format!(
+                "  {}: record format {other}; this runner reads {FORMAT_WITHOUT_DIGEST} and \
+                 {FORMAT}",
+                path.display()
+            )),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(StoreError::Upgrade {
+            message: format!(
+                "{} holds records runner upgrade cannot vouch for; nothing was rewritten. \
+                 Restore them, or delete them and re-run the experiment on the folder to \
+                 recompute them, then upgrade again:\n{}",
+                dir.display(),
+                problems.join("\n")
+            ),
+        });
+    }
+    for (path, file, mut record) in rewrite {
+        let log = super::log_path(&dir.join("logs"), &record.cell.key());
+        if record.log.is_none() && log.is_file() {
+            record.log_sha256 = Some(file_sha256(&log).map_err(io_err(&log))?);
+            done.logs += 1;
+        }
+        atomic_write(&path, &record_bytes(&record.sealed()))?;
+        done.upgraded.push(file);
+    }
+    drop(lock);
+    Ok(done)
+}
+
+/// The report's files at the top of a results folder (`--fresh` removes them, and the plots).
+const REPORT_FILES: [&str; 3] = ["table2.json", "table2.md", "report.md"];
 
 /// The summaries [`Store::write_summary`] writes (`--fresh` removes them).
 pub const SUMMARY_FILES: [&str; 4] = [

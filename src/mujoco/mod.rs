@@ -48,6 +48,13 @@ pub enum Error {
     /// The simulation became unstable; never silently reset.
     #[error("simulation diverged at t = {time:.4} s: {reason}")]
     Diverged { time: f64, reason: String },
+    /// MuJoCo warned that a step was computed from bad input (controls, arena, inertia): the
+    /// result would be silently wrong, so it is an error, never a divergence to count.
+    #[error("MuJoCo: {reason} at t = {time:.2} s")]
+    Invalid { time: f64, reason: String },
+    /// A tick would pass the step limit of a bounded measurement ([`Data`] users set it).
+    #[error("stopped at the limit of {limit} mj_step calls")]
+    StepLimit { limit: u64 },
     /// The library loaded at run time is not the one the bindings were made for.
     #[error("MuJoCo library version {library} does not match header version {header}")]
     Version { library: i32, header: i32 },
@@ -107,9 +114,34 @@ unsafe extern "C-unwind" fn log_handler(message: *const ffi::mjLogMessage) {
         .into_owned();
     match message.level as u32 {
         ffi::mjLOG_ERROR => resume_unwind(Box::new(MujocoPanic(subject))),
-        ffi::mjLOG_WARNING => log::warn!(target: "mujoco", "{subject}"),
+        ffi::mjLOG_WARNING => {
+            let held = HELD.with(|h| h.borrow_mut().as_mut().map(|w| w.push(subject.clone())));
+            if held.is_none() {
+                log::warn!(target: "mujoco", "{subject}");
+            }
+        }
         _ => log::debug!(target: "mujoco", "{subject}"),
     }
+}
+
+thread_local! {
+    /// The warnings of the model this thread is compiling ([`compiling`]), held back.
+    static HELD: std::cell::RefCell<Option<Vec<String>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs a compile with its warnings held back, then logs them unless the model's options are
+/// out of range: its [`Model::check_options`] error then says what is wrong, and MuJoCo's
+/// warnings about the same value ("XML contains a 'NaN'") would only be noise before it.
+fn compiling(load: impl FnOnce() -> Result<Model>) -> Result<Model> {
+    HELD.with(|h| *h.borrow_mut() = Some(Vec::new()));
+    let result = load();
+    let held = HELD.with(|h| h.borrow_mut().take()).unwrap_or_default();
+    if !matches!(&result, Ok(model) if model.check_options().is_err()) {
+        for warning in held {
+            log::warn!(target: "mujoco", "{warning}");
+        }
+    }
+    result
 }
 
 /// Runs an FFI call, turning a MuJoCo error raised inside it into `Err`. Real Rust panics pass.
@@ -165,6 +197,55 @@ pub enum GeomShape {
     Cylinder,
     Box,
     Other,
+}
+
+/// A compiled `<option>` (or `<size>`) attribute out of the range the runner simulates with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OptionProblem {
+    /// The MJCF element, `option` or `size`.
+    pub element: &'static str,
+    pub attribute: &'static str,
+    /// The value as compiled, written as in MJCF (`0 0 NaN`).
+    pub value: String,
+    /// What would be valid.
+    pub valid: &'static str,
+}
+
+impl std::fmt::Display for OptionProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "<{} {}=\"{}\">: must be {}",
+            self.element, self.attribute, self.value, self.valid
+        )
+    }
+}
+
+/// Most solver iterations of any kind: each step may run them all (with a zero tolerance,
+/// always), so a billion would make every step take minutes.
+const MAX_ITERATIONS: c_int = 10_000;
+/// Largest arena (`<size memory>`) a model may ask each of its simulations to allocate.
+const MAX_ARENA_BYTES: u64 = 1 << 30;
+
+/// The values an `<option>` number may take; every bound also excludes NaN and infinities.
+#[derive(Debug, Clone, Copy)]
+enum Range {
+    /// Above 0, at most this.
+    Positive(f64),
+    /// 0 or more, at most this.
+    NonNegative(f64),
+    /// At most this in size, either sign.
+    Magnitude(f64),
+}
+
+impl Range {
+    fn admits(self, v: f64) -> bool {
+        match self {
+            Range::Positive(max) => v > 0.0 && v <= max,
+            Range::NonNegative(max) => (0.0..=max).contains(&v),
+            Range::Magnitude(max) => v.abs() <= max,
+        }
+    }
 }
 
 /// An owned, compiled MuJoCo model. Immutable once shared; auto-reset is always disabled.
@@ -231,15 +312,17 @@ impl Model {
                 message: "path contains a NUL byte".into(),
             })?;
         let mut error = [0 as c_char; ERROR_BUFFER];
-        let raw = guard(|| unsafe {
-            ffi::mj_loadXML(
-                c_path.as_ptr(),
-                std::ptr::null(),
-                error.as_mut_ptr(),
-                ERROR_BUFFER as c_int,
-            )
-        });
-        Self::finish_load(raw, &error, source_name)
+        compiling(|| {
+            let raw = guard(|| unsafe {
+                ffi::mj_loadXML(
+                    c_path.as_ptr(),
+                    std::ptr::null(),
+                    error.as_mut_ptr(),
+                    ERROR_BUFFER as c_int,
+                )
+            });
+            Self::finish_load(raw, &error, source_name)
+        })
     }
 
     /// Loads a model from in-memory files: `files[main]` is the top-level MJCF, the others are
@@ -251,17 +334,19 @@ impl Model {
             message,
         };
         let mut error = [0 as c_char; ERROR_BUFFER];
-        with_vfs(files, load_error, |vfs| {
-            let c_main = CString::new(main).map_err(|_| load_error("bad file name".into()))?;
-            let raw = guard(|| unsafe {
-                ffi::mj_loadXML(
-                    c_main.as_ptr(),
-                    vfs,
-                    error.as_mut_ptr(),
-                    ERROR_BUFFER as c_int,
-                )
-            });
-            Self::finish_load(raw, &error, main.to_owned())
+        compiling(|| {
+            with_vfs(files, load_error, |vfs| {
+                let c_main = CString::new(main).map_err(|_| load_error("bad file name".into()))?;
+                let raw = guard(|| unsafe {
+                    ffi::mj_loadXML(
+                        c_main.as_ptr(),
+                        vfs,
+                        error.as_mut_ptr(),
+                        ERROR_BUFFER as c_int,
+                    )
+                });
+                Self::finish_load(raw, &error, main.to_owned())
+            })
         })
     }
 
@@ -456,6 +541,180 @@ impl Model {
     pub fn set_gravity(&mut self, gravity: [f64; 3]) {
         self.raw_mut().opt.gravity = gravity;
     }
+    /// The first `<option>` or `<size memory>` value of the compiled model the runner cannot
+    /// simulate with: MuJoCo compiles a zero timestep, a NaN gravity or a billion solver
+    /// iterations without complaint, and then a run loops forever or ends in a divergence
+    /// that is really bad input.
+    pub fn check_options(&self) -> std::result::Result<(), OptionProblem> {
+        let o = &self.raw().opt;
+        let reals: [(&'static str, &[f64], Range, &'static str); 16] = [
+            (
+                "timestep",
+                &[o.timestep],
+                Range::Positive(1.0),
+                "a positive, finite number of seconds, at most 1",
+            ),
+            (
+                "impratio",
+                &[o.impratio],
+                Range::Positive(1e6),
+                "a positive, finite ratio (MuJoCo's default: 1)",
+            ),
+            (
+                "tolerance",
+                &[o.tolerance],
+                Range::NonNegative(1.0),
+                "from 0 to 1 (MuJoCo's default: 1e-8)",
+            ),
+            (
+                "ls_tolerance",
+                &[o.ls_tolerance],
+                Range::NonNegative(1.0),
+                "from 0 to 1 (MuJoCo's default: 0.01)",
+            ),
+            (
+                "noslip_tolerance",
+                &[o.noslip_tolerance],
+                Range::NonNegative(1.0),
+                "from 0 to 1 (MuJoCo's default: 1e-6)",
+            ),
+            (
+                "ccd_tolerance",
+                &[o.ccd_tolerance],
+                Range::NonNegative(1.0),
+                "from 0 to 1 (MuJoCo's default: 1e-6)",
+            ),
+            (
+                "sleep_tolerance",
+                &[o.sleep_tolerance],
+                Range::NonNegative(1e6),
+                "a finite number, 0 or more",
+            ),
+            (
+                "gravity",
+                &o.gravity,
+                Range::Magnitude(1000.0),
+                "three finite numbers, m/s², each at most 1000 in size",
+            ),
+            (
+                "wind",
+                &o.wind,
+                Range::Magnitude(1000.0),
+                "three finite numbers, m/s, each at most 1000 in size",
+            ),
+            (
+                "magnetic",
+                &o.magnetic,
+                Range::Magnitude(1e6),
+                "three finite numbers",
+            ),
+            (
+                "density",
+                &[o.density],
+                Range::NonNegative(1e5),
+                "from 0 to 1e5 kg/m³ (air: 1.2, water: 1000)",
+            ),
+            (
+                "viscosity",
+                &[o.viscosity],
+                Range::NonNegative(1e4),
+                "from 0 to 1e4 Pa·s (air: 1.8e-5, water: 0.0009)",
+            ),
+            (
+                "o_margin",
+                &[o.o_margin],
+                Range::NonNegative(1e3),
+                "a finite distance, 0 or more, m",
+            ),
+            (
+                "o_solref",
+                &o.o_solref,
+                Range::Magnitude(1e10),
+                "two finite numbers",
+            ),
+            (
+                "o_solimp",
+                &o.o_solimp,
+                Range::Magnitude(1e10),
+                "five finite numbers",
+            ),
+            (
+                "o_friction",
+                &o.o_friction,
+                Range::NonNegative(1e10),
+                "five finite numbers, 0 or more",
+            ),
+        ];
+        for (attribute, values, range, valid) in reals {
+            if !values.iter().all(|&v| range.admits(v)) {
+                let value: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
+                return Err(OptionProblem {
+                    element: "option",
+                    attribute,
+                    value: value.join(" "),
+                    valid,
+                });
+            }
+        }
+        let counts: [(&'static str, c_int, c_int, &'static str); 6] = [
+            (
+                "iterations",
+                o.iterations,
+                1,
+                "a whole number from 1 to 10000 (MuJoCo's default: 100)",
+            ),
+            (
+                "ls_iterations",
+                o.ls_iterations,
+                0,
+                "a whole number from 0 to 10000 (MuJoCo's default: 50)",
+            ),
+            (
+                "noslip_iterations",
+                o.noslip_iterations,
+                0,
+                "a whole number from 0 to 10000 (MuJoCo's default: 0)",
+            ),
+            (
+                "ccd_iterations",
+                o.ccd_iterations,
+                1,
+                "a whole number from 1 to 10000 (MuJoCo's default: 35)",
+            ),
+            (
+                "sdf_iterations",
+                o.sdf_iterations,
+                1,
+                "a whole number from 1 to 10000 (MuJoCo's default: 10)",
+            ),
+            (
+                "sdf_initpoints",
+                o.sdf_initpoints,
+                1,
+                "a whole number from 1 to 10000 (MuJoCo's default: 40)",
+            ),
+        ];
+        for (attribute, value, least, valid) in counts {
+            if !(least..=MAX_ITERATIONS).contains(&value) {
+                return Err(OptionProblem {
+                    element: "option",
+                    attribute,
+                    value: value.to_string(),
+                    valid,
+                });
+            }
+        }
+        if self.arena_bytes() > MAX_ARENA_BYTES {
+            return Err(OptionProblem {
+                element: "size",
+                attribute: "memory",
+                value: format!("{}M", self.arena_bytes() >> 20),
+                valid: "at most 1G: every simulation (several per worker) allocates it",
+            });
+        }
+        Ok(())
+    }
+
     /// Scales every geom's sliding friction coefficient (sensitivity studies).
     pub fn scale_friction(&mut self, factor: f64) {
         let n = self.ngeom();
@@ -577,13 +836,48 @@ impl Snapshot {
     }
 }
 
-/// Warning kinds that mean the simulation can no longer be trusted.
-const FATAL_WARNINGS: [(u32, &str); 5] = [
-    (ffi::mjWARN_BADQPOS, "bad number in qpos"),
-    (ffi::mjWARN_BADQVEL, "bad number in qvel"),
-    (ffi::mjWARN_BADQACC, "bad number in qacc"),
-    (ffi::mjWARN_CONTACTFULL, "contact buffer full"),
-    (ffi::mjWARN_CNSTRFULL, "constraint buffer full"),
+/// What a MuJoCo warning means for the simulation that raised it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Warning {
+    /// The state blew up (NaN, infinite or huge qpos, qvel or qacc): a result of the physics
+    /// (a huge timestep, a violent fall), which the analyses count where they count
+    /// divergence (a knockdown trial's own row, a replay that did not survive).
+    Diverged,
+    /// The step was computed from bad input and MuJoCo carried on regardless, so everything
+    /// after it is silently wrong: it zeroed NaN, infinite or huge controls (BADCTRL: a gait or
+    /// servo setting gone wrong, never physics), dropped contacts or constraints for want of
+    /// arena memory (CONTACTFULL, CNSTRFULL: MiniDog6M makes at most about a hundred contacts,
+    /// so only a `<size memory>` or `physics.memory_bytes` far too small does this), or found
+    /// the mass matrix near singular (INERTIA: a model problem). These fail the cell.
+    Invalid,
+}
+
+/// Every warning MuJoCo 3.17 raises (`mjtWarning`), what it means, and its text; the ones
+/// that mean bad input first.
+const WARNINGS: [(u32, Warning, &str); 7] = [
+    (
+        ffi::mjWARN_BADCTRL,
+        Warning::Invalid,
+        "Nan, Inf or huge value in CTRL",
+    ),
+    (
+        ffi::mjWARN_CONTACTFULL,
+        Warning::Invalid,
+        "contact buffer full (the arena, <size memory> or physics.memory_bytes, is too small)",
+    ),
+    (
+        ffi::mjWARN_CNSTRFULL,
+        Warning::Invalid,
+        "constraint buffer full (the arena, <size memory> or physics.memory_bytes, is too small)",
+    ),
+    (
+        ffi::mjWARN_INERTIA,
+        Warning::Invalid,
+        "inertia matrix too close to singular",
+    ),
+    (ffi::mjWARN_BADQPOS, Warning::Diverged, "bad number in qpos"),
+    (ffi::mjWARN_BADQVEL, Warning::Diverged, "bad number in qvel"),
+    (ffi::mjWARN_BADQACC, Warning::Diverged, "bad number in qacc"),
 ];
 
 /// One contact between two geoms.
@@ -598,7 +892,7 @@ pub struct Contact {
 pub struct Data {
     model: Arc<Model>,
     ptr: NonNull<ffi::mjData>,
-    warnings_seen: [c_int; FATAL_WARNINGS.len()],
+    warnings_seen: [c_int; WARNINGS.len()],
 }
 
 // SAFETY: an mjData may move between threads; it is never used by two at once (`&mut self`).
@@ -620,7 +914,7 @@ impl Data {
         let mut data = Data {
             model,
             ptr,
-            warnings_seen: [0; FATAL_WARNINGS.len()],
+            warnings_seen: [0; WARNINGS.len()],
         };
         data.forward()?;
         Ok(data)
@@ -639,7 +933,7 @@ impl Data {
     pub fn reset(&mut self) -> Result<()> {
         let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
         guard(|| unsafe { ffi::mj_resetData(m, d) })?;
-        self.warnings_seen = [0; FATAL_WARNINGS.len()];
+        self.warnings_seen = [0; WARNINGS.len()];
         Ok(())
     }
 
@@ -648,7 +942,7 @@ impl Data {
         if result.is_err() {
             let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
             let _ = guard(|| unsafe { ffi::mj_resetData(m, d) });
-            self.warnings_seen = [0; FATAL_WARNINGS.len()];
+            self.warnings_seen = [0; WARNINGS.len()];
         }
         result
     }
@@ -681,17 +975,32 @@ impl Data {
         self.recover(result)
     }
 
+    /// The step's new warnings, bad input before a blown-up state (the first is often the
+    /// cause of the second), then the state's finiteness.
     fn check_divergence(&mut self) -> Result<()> {
         let time = self.time();
-        for (i, (kind, reason)) in FATAL_WARNINGS.iter().enumerate() {
-            let count = self.raw().warning[*kind as usize].number;
-            if count != self.warnings_seen[i] {
-                self.warnings_seen[i] = count;
-                return Err(Error::Diverged {
-                    time,
-                    reason: (*reason).to_owned(),
-                });
+        let mut found: Option<Error> = None;
+        for (i, (kind, meaning, text)) in WARNINGS.iter().enumerate() {
+            let stat = self.raw().warning[*kind as usize];
+            if stat.number == self.warnings_seen[i] {
+                continue;
             }
+            self.warnings_seen[i] = stat.number;
+            let error = match meaning {
+                Warning::Invalid => Error::Invalid {
+                    time,
+                    reason: self.warning_reason(*kind, text, stat.lastinfo),
+                },
+                Warning::Diverged => Error::Diverged {
+                    time,
+                    reason: (*text).to_owned(),
+                },
+            };
+            // Every counter is updated; the first in `WARNINGS` order is reported.
+            found.get_or_insert(error);
+        }
+        if let Some(error) = found {
+            return Err(error);
         }
         let finite = self.qpos().iter().chain(self.qvel()).all(|v| v.is_finite());
         if !finite {
@@ -701,6 +1010,21 @@ impl Data {
             });
         }
         Ok(())
+    }
+
+    /// A warning's text with the object it names (MuJoCo's `lastinfo`), e.g. the actuator.
+    fn warning_reason(&self, kind: u32, text: &str, info: c_int) -> String {
+        let index = usize::try_from(info).ok();
+        match (kind, index) {
+            (ffi::mjWARN_BADCTRL, Some(a)) if a < self.model.nu() => {
+                let name = self.model.name(ObjType::Actuator, a);
+                format!("{text} (actuator '{name}'; MuJoCo zeroed the controls)")
+            }
+            (ffi::mjWARN_INERTIA, Some(dof)) if dof < self.model.nv() => {
+                format!("{text} (degree of freedom {dof})")
+            }
+            _ => text.to_owned(),
+        }
     }
 
     /// Writes the integration state into `snapshot` (allocation-free after the first call).
@@ -888,6 +1212,70 @@ mod tests {
         data.qpos_mut()[0] = 1.0;
         let result = (0..1000).try_for_each(|_| data.step());
         assert!(matches!(result, Err(Error::Diverged { .. })), "{result:?}");
+    }
+
+    const SERVO: &str = r#"<mujoco><worldbody><body><joint name="j" type="hinge"/>
+        <geom type="capsule" fromto="0 0 0 .1 0 0" size=".01"/></body></worldbody>
+        <actuator><position name="servo" joint="j" kp="1"/></actuator></mujoco>"#;
+
+    /// MuJoCo zeroes a bad control and steps on; the step is an error naming the actuator,
+    /// not a divergence (which the analyses would count as a result), each time it happens.
+    #[test]
+    fn bad_controls_are_an_error_not_a_divergence() {
+        let mut data = Data::new(Arc::new(Model::from_xml_str(SERVO).unwrap())).unwrap();
+        data.step().unwrap();
+        for bad in [f64::NAN, f64::INFINITY, 1e11] {
+            data.ctrl_mut()[0] = bad;
+            let result = data.step();
+            let Err(Error::Invalid { reason, time }) = &result else {
+                panic!("{bad}: {result:?}")
+            };
+            assert!(
+                reason.contains("CTRL") && reason.contains("'servo'"),
+                "{reason}"
+            );
+            assert!(*time > 0.0);
+            let text = result.unwrap_err().to_string();
+            assert!(
+                text.starts_with("MuJoCo: Nan, Inf or huge value in CTRL"),
+                "{text}"
+            );
+            assert!(text.contains(" at t = "), "{text}");
+        }
+        data.ctrl_mut()[0] = 0.5;
+        data.step().unwrap();
+    }
+
+    #[test]
+    fn options_outside_their_range_are_named() {
+        let option = |attrs: &str| {
+            let xml = SERVO.replace("<mujoco>", &format!("<mujoco><option {attrs}/>"));
+            Model::from_xml_str(&xml).unwrap().check_options()
+        };
+        assert_eq!(option(""), Ok(()));
+        assert_eq!(option(r#"timestep="0.002" gravity="0 0 -9.81""#), Ok(()));
+        for (attrs, attribute, value) in [
+            (r#"timestep="0""#, "timestep", "0"),
+            (r#"timestep="-0.001""#, "timestep", "-0.001"),
+            (r#"gravity="0 0 nan""#, "gravity", "0 0 NaN"),
+            (r#"gravity="0 0 1e9""#, "gravity", "0 0 1000000000"),
+            (r#"density="-1""#, "density", "-1"),
+            (r#"iterations="0""#, "iterations", "0"),
+            (r#"iterations="100000""#, "iterations", "100000"),
+            (r#"impratio="0""#, "impratio", "0"),
+        ] {
+            let problem = option(attrs).expect_err(attrs);
+            assert_eq!(
+                (problem.attribute, problem.value.as_str()),
+                (attribute, value)
+            );
+            assert!(
+                problem
+                    .to_string()
+                    .starts_with(&format!("<option {attribute}=\"{value}\">: must be ")),
+                "{problem}"
+            );
+        }
     }
 
     #[test]

@@ -22,7 +22,7 @@ use crate::diversity::Sequence;
 use crate::experiment::CellId;
 use crate::experiment::paper::PaperCellResult;
 use crate::experiment::store::{
-    CellRecord, ExperimentRecord, RecordedAxes, Status, Store, atomic_write,
+    CellRecord, ExperimentRecord, RecordedAxes, Status, Store, Stored, atomic_write,
 };
 use crate::primitives::Vocabularies;
 use crate::robot::{Ground, Head, Posture};
@@ -101,19 +101,22 @@ impl GridResults {
                     let id = CellId::new(v.clone(), head, *ground);
                     let path = dir.join(Store::cell_file(&id));
                     let key = id.key();
-                    let record: CellRecord = match std::fs::read(&path) {
-                        Ok(bytes) => {
-                            serde_json::from_slice(&bytes).map_err(|e| read_error(&path, e))?
+                    // Only records whose digest matches: an edited or damaged one is refused.
+                    let stored = Stored::read(&path, &experiment.config_hash, &id);
+                    if let Some(why) = stored.refusal(dir) {
+                        return Err(read_error(&path, why));
+                    }
+                    let record: CellRecord = match stored {
+                        Stored::Valid(record) => record,
+                        Stored::Other(_) => {
+                            not_ok.push((key, "foreign".into(), "another config's result".into()));
+                            continue;
                         }
-                        Err(_) => {
+                        _ => {
                             not_ok.push((key, "missing".into(), String::new()));
                             continue;
                         }
                     };
-                    if record.config_hash != experiment.config_hash {
-                        not_ok.push((key, "foreign".into(), "another config's result".into()));
-                        continue;
-                    }
                     if record.status != Status::Ok {
                         let reason = record.reason.clone().unwrap_or_default();
                         not_ok.push((key, record.status.name().into(), reason));

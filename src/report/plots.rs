@@ -14,6 +14,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::stats::quantile;
 use super::table2::head_letter;
 use super::{GridResults, ReportDocument, ReportError};
+use crate::experiment::store::{atomic_write, atomic_write_via};
 use crate::learning::LearningResult;
 use crate::robot::{Head, Posture};
 
@@ -73,6 +74,9 @@ pub(crate) trait Plot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
+/// Writes `plot` as `<name>.svg` and `<name>.png` in `dir`, each atomically (as the cells): the
+/// SVG drawn in memory, the PNG encoded to a temporary name in `dir`, then synced and renamed,
+/// so a kill never leaves a half-drawn plot under its final name.
 pub(crate) fn write_plot(
     dir: &Path,
     plot: &impl Plot,
@@ -85,17 +89,20 @@ pub(crate) fn write_plot(
         message,
     };
     let svg = dir.join(format!("{name}.svg"));
+    let mut text = String::new();
     {
-        let root = SVGBackend::new(&svg, plot.size()).into_drawing_area();
+        let root = SVGBackend::with_string(&mut text, plot.size()).into_drawing_area();
         plot.draw(&root).map_err(|m| err(&svg, m))?;
         root.present().map_err(|e| err(&svg, e.to_string()))?;
     }
+    atomic_write(&svg, text.as_bytes()).map_err(|e| err(&svg, e.to_string()))?;
     let png = dir.join(format!("{name}.png"));
-    {
-        let root = BitMapBackend::new(&png, plot.size()).into_drawing_area();
-        plot.draw(&root).map_err(|m| err(&png, m))?;
-        root.present().map_err(|e| err(&png, e.to_string()))?;
-    }
+    atomic_write_via(&png, |tmp| {
+        let root = BitMapBackend::new(tmp, plot.size()).into_drawing_area();
+        plot.draw(&root)?;
+        root.present().map_err(|e| e.to_string())
+    })
+    .map_err(|e| err(&png, e.to_string()))?;
     written.push(format!("{name}.svg"));
     written.push(format!("{name}.png"));
     Ok(())

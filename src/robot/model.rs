@@ -19,6 +19,25 @@ pub enum ModelError {
     },
     #[error("{0}")]
     Mujoco(#[from] mujoco::Error),
+    /// A compiled option the runner cannot simulate with, e.g. a zero timestep.
+    #[error("{file}: {problem}{}", minidog_uses(problem.attribute))]
+    Option {
+        file: String,
+        problem: mujoco::OptionProblem,
+    },
+    /// A motor's joint range the runner cannot drive between: its ends are the primitives'
+    /// − and + positions, and the servos slew across it.
+    #[error(
+        "the MJCF ({origin}): joint '{joint}' has the range {} to {} degrees; a motor's range \
+         must be two finite angles, the first below the second, within -360 to 360 degrees (its \
+         ends are the motor's - and + positions)",
+        degrees(range[0]), degrees(range[1])
+    )]
+    MotorRange {
+        origin: String,
+        joint: &'static str,
+        range: [f64; 2],
+    },
     #[error(
         "the MJCF ({origin}) is incomplete: it has no {kind} named '{name}', which MiniDog6M needs"
     )]
@@ -27,6 +46,27 @@ pub enum ModelError {
         kind: &'static str,
         name: String,
     },
+}
+
+/// An angle in radians as degrees for messages: `-45`, `1.000e12`.
+fn degrees(radians: f64) -> String {
+    let d = radians.to_degrees();
+    let rounded = (d * 1e6).round() / 1e6;
+    if rounded.abs() < 1e6 {
+        format!("{rounded}")
+    } else {
+        format!("{d:.3e}")
+    }
+}
+
+/// MiniDog6M's own value of an option, where mjcf/minidog6m.xml sets one, for messages.
+fn minidog_uses(attribute: &str) -> &'static str {
+    match attribute {
+        "timestep" => " (MiniDog6M uses 0.002)",
+        "gravity" => " (MiniDog6M uses 0 0 -9.81)",
+        "memory" => " (MiniDog6M uses 4M)",
+        _ => "",
+    }
 }
 
 /// The MJCF texts: the robot body file and one file per head.
@@ -161,6 +201,16 @@ impl RobotModel {
                 other => other,
             },
         )?;
+        // The MJCF's own options; the overrides are the experiment file's, checked at load.
+        model
+            .check_options()
+            .map_err(|problem| ModelError::Option {
+                file: Path::new(&source.origin)
+                    .join(MAIN_FILE)
+                    .display()
+                    .to_string(),
+                problem,
+            })?;
         if let Some(dt) = overrides.timestep {
             model.set_timestep(dt);
         }
@@ -215,6 +265,15 @@ impl RobotModel {
             let joint = id(ObjType::Joint, motor.joint_name())?;
             actuator[i] = id(ObjType::Actuator, motor.joint_name())?;
             range[i] = model.jnt_range()[joint];
+            let [lo, hi] = range[i];
+            let turn = std::f64::consts::TAU * (1.0 + 1e-9);
+            if !(lo < hi && lo >= -turn && hi <= turn) {
+                return Err(ModelError::MotorRange {
+                    origin: origin.to_owned(),
+                    joint: motor.joint_name(),
+                    range: range[i],
+                });
+            }
             motor_qpos[i] = model.jnt_qposadr()[joint] as usize;
             motor_dof[i] = model.jnt_dofadr()[joint] as usize;
         }

@@ -26,6 +26,8 @@ pub struct Robot {
     motion: RecentMotion,
     /// mj_step calls made by this robot, for benchmarks and cost estimates.
     steps: u64,
+    /// Most mj_step calls this robot may make ([`Robot::limit_steps`]).
+    step_limit: Option<u64>,
 }
 
 /// Physics and servo state; restores bitwise.
@@ -166,6 +168,7 @@ impl Robot {
             ticks: 0,
             motion: RecentMotion::default(),
             steps: 0,
+            step_limit: None,
         };
         robot.write_ctrl();
         Ok(robot)
@@ -256,8 +259,20 @@ impl Robot {
         }
     }
 
+    /// Bounds this robot's mj_step calls in all: a tick that would pass `limit` fails with
+    /// [`mujoco::Error::StepLimit`] before it steps. Speed measurements use it, so that they
+    /// end whatever the settings (a control tick can be billions of steps).
+    pub fn limit_steps(&mut self, limit: u64) {
+        self.step_limit = Some(limit);
+    }
+
     /// One control tick: servo setpoints advance, then the physics steps.
     pub fn tick(&mut self) -> mujoco::Result<()> {
+        if let Some(limit) = self.step_limit
+            && self.steps.saturating_add(self.steps_per_tick as u64) > limit
+        {
+            return Err(mujoco::Error::StepLimit { limit });
+        }
         self.servos.tick(&self.params);
         self.write_ctrl();
         for _ in 0..self.steps_per_tick {

@@ -31,6 +31,7 @@ use commands::replay::ReplayArgs;
 use commands::report::ReportArgs;
 use commands::run::RunArgs;
 use commands::search::SearchArgs;
+use commands::upgrade::UpgradeArgs;
 
 #[derive(Parser)]
 #[command(
@@ -79,6 +80,9 @@ enum Command {
     /// Compare the cell results (and table2.json/md) of two results folders, e.g. runs on two
     /// machines; prints every differing value. Exit 0 identical, 1 different, 2 unreadable.
     Compare(CompareArgs),
+    /// Add the digests of format 2 to a results folder's format-1 cell records (trusting their
+    /// content as format 1 did); idempotent.
+    Upgrade(UpgradeArgs),
     /// Re-simulate the sequences of a cell's MCAP log from its attached model and logged start
     /// states and check every frame bit for bit. Exit 0 identical, 1 different, 2 unreadable.
     Replay(ReplayArgs),
@@ -139,6 +143,7 @@ fn main() -> ExitCode {
         (Some(Command::Report(args)), _) => done(commands::report::run(args)),
         (Some(Command::Merge(args)), _) => commands::merge::run(args),
         (Some(Command::Compare(args)), _) => commands::compare::run(args),
+        (Some(Command::Upgrade(args)), _) => done(commands::upgrade::run(args)),
         (Some(Command::Replay(args)), _) => commands::replay::run(args),
         (Some(Command::Render(args)), _) => done(commands::render::run(args)),
         (Some(Command::Ensemble(e)), _) => commands::ensemble::run(e),

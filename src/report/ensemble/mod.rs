@@ -23,7 +23,7 @@ use serde::Serialize;
 use super::{ReportError, Written, read_error, write_file};
 use crate::experiment::CellId;
 use crate::experiment::compact::{self, CompactCell};
-use crate::experiment::store::{CellRecord, ExperimentRecord, RecordedAxes, Store};
+use crate::experiment::store::{ExperimentRecord, RecordedAxes, Store, Stored};
 use crate::robot::{Ground, Head};
 
 pub use units::{HeadData, Unit, VocabularyRow};
@@ -68,7 +68,7 @@ impl EnsembleData {
         let mut vocabularies = Vec::new();
         let mut incomplete = Vec::new();
         for name in &vocabulary_names {
-            let cells = vocabulary_cells(dir, name, &heads, &grounds, compact_only)?;
+            let cells = vocabulary_cells(dir, &hash, name, &heads, &grounds, compact_only)?;
             let definition = definitions.get(name).ok_or_else(|| {
                 read_error(
                     &meta,
@@ -95,6 +95,7 @@ impl EnsembleData {
 /// `compact_only`, else from its full records.
 fn vocabulary_cells(
     dir: &Path,
+    hash: &str,
     name: &str,
     heads: &[Head],
     grounds: &[Ground],
@@ -110,11 +111,15 @@ fn vocabulary_cells(
         for ground in grounds {
             let id = CellId::new(name.to_owned(), head, *ground);
             let path = dir.join(Store::cell_file(&id));
-            let Ok(bytes) = std::fs::read(&path) else {
-                continue;
+            // Only records whose digest matches: an edited or damaged one is refused.
+            let record = match Stored::read(&path, hash, &id) {
+                Stored::Absent => continue,
+                Stored::Valid(record) | Stored::Other(record) => record,
+                refused => {
+                    let why = refused.refusal(dir).unwrap_or_default();
+                    return Err(read_error(&path, why));
+                }
             };
-            let record: CellRecord =
-                serde_json::from_slice(&bytes).map_err(|e| read_error(&path, e))?;
             let c = CompactCell::from_record(&record).map_err(|e| read_error(&path, e))?;
             cells.insert(id.key(), c);
         }

@@ -130,11 +130,11 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             .phases
             .iter()
             .filter(|(_, n)| **n > 0)
-            .map(|(p, n)| format!("{p} {:.2} M", *n as f64 / 1e6))
+            .map(|(p, n)| format!("{p} {}", millions(*n, 2)))
             .collect();
         println!(
-            "  steps        about {:.1} M mj_step calls to simulate ({})",
-            r.steps as f64 / 1e6,
+            "  steps        about {} mj_step calls to simulate ({})",
+            millions(r.steps, 1),
             phases.join(", ")
         );
         println!(
@@ -194,4 +194,15 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         r.cells
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// A step count in millions with `decimals`, or as a power of ten once that would be a long
+/// row of digits (a run the long-run guard refuses).
+fn millions(steps: u64, decimals: usize) -> String {
+    let m = steps as f64 / 1e6;
+    if m < 1e5 {
+        format!("{m:.decimals$} M")
+    } else {
+        format!("{:.1e}", steps as f64)
+    }
 }

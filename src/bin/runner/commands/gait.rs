@@ -1,6 +1,8 @@
 //! `runner gait`: run the gait; distance, speed, whether the robot fell.
 
 use clap::Args;
+use minidog::experiment::grid;
+use minidog::experiment::paper::cost::{self, Clock};
 use minidog::robot::Robot;
 use minidog::robot::gait::{self, GaitParams};
 use minidog::robot::servo::ServoParams;
@@ -17,11 +19,21 @@ pub struct GaitArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Start even if the run is estimated to take more than two days.
+    #[arg(long)]
+    allow_long_run: bool,
 }
 
 pub fn run(args: &GaitArgs) -> Result<(), AnyError> {
     let model = load(&args.model)?;
-    let mut robot = Robot::new(model, ServoParams::default())?;
+    let servo = ServoParams::default();
+    if !args.allow_long_run {
+        let c = Clock::new(model.model.timestep(), servo.control_period_s);
+        let advice = format!("Lower --seconds (now {})", grid::value_text(args.seconds));
+        let steps = cost::gait_steps(args.seconds, c);
+        grid::guard_command("gait", steps, 1, &model, &advice)?;
+    }
+    let mut robot = Robot::new(model, servo)?;
     let report = gait::run_gait(&mut robot, &GaitParams::builtin(), args.seconds)?;
     if args.json {
         let out = serde_json::json!({

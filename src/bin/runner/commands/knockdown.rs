@@ -3,6 +3,8 @@
 //! others go on, as in the grid.
 
 use clap::Args;
+use minidog::experiment::grid;
+use minidog::experiment::paper::cost::{self, Clock};
 use minidog::robot::Posture;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::knockdown::{self, KnockdownParams};
@@ -18,8 +20,8 @@ const DIVERGED: &str = "Diverged";
 pub struct KnockdownArgs {
     #[command(flatten)]
     model: ModelArgs,
-    /// Number of knockdown trials.
-    #[arg(long, default_value_t = 300)]
+    /// Number of knockdown trials (a whole number; 1e4 is 10000).
+    #[arg(long, default_value_t = 300, value_parser = whole_number)]
     trials: u64,
     /// Base seed; trial i uses a seed derived from (seed, i).
     #[arg(long, default_value_t = 1)]
@@ -29,17 +31,39 @@ pub struct KnockdownArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// Start even if the trials are estimated to take more than two days.
+    #[arg(long)]
+    allow_long_run: bool,
+}
+
+/// A whole number, also written as `1e4`.
+fn whole_number(text: &str) -> Result<u64, String> {
+    if let Ok(n) = text.parse::<u64>() {
+        return Ok(n);
+    }
+    match text.parse::<f64>() {
+        Ok(x) if x >= 0.0 && x.fract() == 0.0 && x < u64::MAX as f64 => Ok(x as u64),
+        _ => Err(format!("'{text}' is not a whole number, 0 or more")),
+    }
 }
 
 pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
     let model = load(&args.model)?;
+    let params = KnockdownParams::default();
+    if !args.allow_long_run {
+        let servo = ServoParams::default();
+        let c = Clock::new(model.model.timestep(), servo.control_period_s);
+        let steps = cost::knockdown_steps(args.trials, &params, c);
+        let advice = format!("Lower --trials (now {})", args.trials);
+        grid::guard_command("knockdown", steps, args.jobs.jobs as usize, &model, &advice)?;
+    }
     let clock = std::time::Instant::now();
     let hist = args.jobs.install(|| {
         Ok(knockdown::histogram(
             &model,
             ServoParams::default(),
             &GaitParams::builtin(),
-            &KnockdownParams::default(),
+            &params,
             args.trials,
             args.seed,
         )?)

@@ -2,6 +2,8 @@
 
 use clap::Args;
 use minidog::cell::{self, CellSettings, PhaseSteps};
+use minidog::experiment::grid;
+use minidog::experiment::paper::cost;
 use minidog::primitives::Vocabularies;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
@@ -30,6 +32,9 @@ pub struct LearnArgs {
     /// and as defined, and wall seconds.
     #[arg(long)]
     json: bool,
+    /// Start even if the learning is estimated to take more than two days.
+    #[arg(long)]
+    allow_long_run: bool,
 }
 
 pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
@@ -44,6 +49,30 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         args.model.ground,
         false,
     )?;
+    if !args.allow_long_run {
+        let p = cost::phase_steps(&cost::Inputs {
+            head: args.model.head,
+            flat: args.model.ground.is_flat(),
+            primitives: vocabulary.primitives().len() as u64,
+            dt: model.model.timestep(),
+            settings: &settings,
+            sharing: 1,
+            logging: false,
+            learning: Some(cost::Learning {
+                seeds: args.seeds,
+                episodes: args.episodes,
+                eval_every: LearningParams::default().eval_every,
+            }),
+        });
+        let steps = [p.knockdown, p.run_up, p.learning, p.evaluation];
+        let steps = steps.iter().map(|&n| n as f64).sum();
+        let advice = format!(
+            "Lower --episodes (now {}) or --seeds (now {})",
+            args.episodes, args.seeds
+        );
+        let threads = args.jobs.jobs as usize;
+        grid::guard_command("learn", steps, threads, &model, &advice)?;
+    }
     let (knockdowns, (result, steps), walls) = args.jobs.install(|| {
         let clock = std::time::Instant::now();
         let prepared = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;

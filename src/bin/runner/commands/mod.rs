@@ -16,6 +16,7 @@ pub mod replay;
 pub mod report;
 pub mod run;
 pub mod search;
+pub mod upgrade;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -111,8 +112,16 @@ pub fn print_report_written(dir: &Path, written: &minidog::report::Written) {
 /// Writes the report of a results folder of the paper's cells (the last step of a grid run
 /// and of `runner merge`); other cell computers (the test fake) have no report.
 pub fn write_report(dir: &Path) -> Result<(), AnyError> {
-    let meta: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("experiment.json"))?)?;
+    let path = dir.join("experiment.json");
+    let bytes = std::fs::read(&path).map_err(|e| {
+        format!(
+            "{}: cannot read: {e}; it was there when the run started (deleted since?): restore \
+             it, or run again with --fresh to recompute the folder",
+            path.display()
+        )
+    })?;
+    let meta: serde_json::Value = serde_json::from_slice(&bytes)
+        .map_err(|e| format!("{}: not an experiment record: {e}", path.display()))?;
     if !meta["computer"]
         .as_str()
         .is_some_and(|c| c.starts_with("paper-cells"))

@@ -13,6 +13,7 @@ use minidog::cell;
 use minidog::experiment::film::{Film, Shot};
 use minidog::experiment::paper::PaperCells;
 use minidog::experiment::replay::{LoggedCell, Recipe, RecipeStep, SequenceHeader};
+use minidog::experiment::store::Stored;
 use minidog::experiment::{CellId, Experiment, ModelCache};
 use minidog::render::{Image, Renderer};
 use minidog::robot::Posture;
@@ -203,9 +204,9 @@ fn from_cell(args: &RenderArgs, key: &str) -> Result<Shots, AnyError> {
     }
     let record_path = args.results.join("cells").join(format!("{key}.json"));
     let shown = record_path.display();
+    let bytes = std::fs::read(&record_path).map_err(|e| format!("{shown}: {e}"))?;
     let record: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&record_path).map_err(|e| format!("{shown}: {e}"))?)
-            .map_err(|e| format!("{shown}: {e}"))?;
+        serde_json::from_slice(&bytes).map_err(|e| format!("{shown}: {e}"))?;
     let exp = Experiment::load(&args.experiment)?;
     let id: CellId = serde_json::from_value(record["cell"].clone())
         .map_err(|e| format!("{shown}: the record's cell: {e}"))?;
@@ -221,6 +222,10 @@ fn from_cell(args: &RenderArgs, key: &str) -> Result<Shots, AnyError> {
             hash
         )
         .into());
+    }
+    // Only a record whose digest matches its content: an edited one is refused.
+    if let Some(why) = Stored::judge(&bytes, &hash, &id).refusal(&args.results) {
+        return Err(format!("{shown}: {why}").into());
     }
     if !id.ground.is_flat() {
         return Err(format!("{key}: filming from a cell needs a flat cell (its solutions)").into());

@@ -3,7 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::time::Duration;
 
 use clap::Args;
 use minidog::experiment::grid::{self, RunOptions};
@@ -59,6 +60,12 @@ pub struct RunArgs {
     /// grows by whole blocks of 10, docs/ensemble.md). Results never depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
     in_blocks: Option<u64>,
+    /// After the first Ctrl-C or SIGTERM, seconds the running cells get to finish or be
+    /// abandoned before the runner exits anyway (130 or 143; they are recomputed on resume).
+    /// The default stays under Slurm's default KillWait of 30 s (docs/cluster.md).
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_GRACE_S,
+          value_parser = clap::value_parser!(u64).range(1..=86_400))]
+    grace_s: u64,
     /// Test hook: hand out ready cells in an order drawn from this seed (results must not
     /// change).
     #[arg(long, hide = true, value_name = "SEED")]
@@ -105,8 +112,17 @@ fn resume_command(path: &Path, args: &RunArgs, shard: Shard) -> String {
     if let Some(n) = args.in_blocks {
         cmd += &format!(" --in-blocks {n}");
     }
+    if let Some(seed) = args.seed {
+        cmd += &format!(" --seed {seed}");
+    }
+    if args.grace_s != DEFAULT_GRACE_S {
+        cmd += &format!(" --grace-s {}", args.grace_s);
+    }
     cmd
 }
+
+/// `--grace-s` unless given.
+const DEFAULT_GRACE_S: u64 = 20;
 
 /// The shard to run: `--shard`, else the cluster job's environment, else the whole grid.
 fn select_shard(flag: Option<Shard>) -> Result<Shard, AnyError> {
@@ -131,19 +147,11 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     }
     let computer = cell_computer(&exp, args.share_memory)?;
     let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let cancel = cancel.clone();
-        ctrlc::set_handler(move || {
-            if cancel.swap(true, Ordering::SeqCst) {
-                eprintln!("\nsecond interrupt: exiting now (unfinished cells are not counted)");
-                std::process::exit(130);
-            }
-            eprintln!(
-                "\ninterrupt: no new cells start; finishing or abandoning the running ones \
-                 (Ctrl-C again exits at once)"
-            );
-        })?;
-    }
+    let stopped_by = stop_on_signals(
+        cancel.clone(),
+        Duration::from_secs(args.grace_s),
+        resume_command(path, args, shard),
+    )?;
     let opts = RunOptions {
         jobs: args.jobs.map_or(exp.jobs, |j| j as usize),
         out,
@@ -271,7 +279,9 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             report.total,
             resume_command(path, args, report.shard)
         );
-        return Ok(ExitCode::from(130));
+        return Ok(ExitCode::from(exit_code_for(
+            stopped_by.load(Ordering::SeqCst),
+        )));
     }
     Ok(
         if report.problems.is_empty()
@@ -284,4 +294,68 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             ExitCode::from(1)
         },
     )
+}
+
+/// The first SIGINT (Ctrl-C) or SIGTERM (what Slurm and Kubernetes send at a time limit or on
+/// preemption, before SIGKILL) sets `cancel`: no new cells start, running ones finish or are
+/// abandoned at their next phase, summaries are written. If that takes longer than `grace`, or a
+/// second signal of either kind comes, the runner exits at once: every stored record is
+/// complete (records are renamed into place), so the resume loses only the running cells.
+/// Returns the number of the first signal (0 while none came), which decides the exit code.
+fn stop_on_signals(
+    cancel: Arc<AtomicBool>,
+    grace: Duration,
+    resume: String,
+) -> Result<Arc<AtomicI32>, AnyError> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let first = Arc::new(AtomicI32::new(0));
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    let seen = first.clone();
+    std::thread::spawn(move || {
+        for signal in signals.forever() {
+            let name = signal_name(signal);
+            if cancel.swap(true, Ordering::SeqCst) {
+                eprintln!(
+                    "\nsecond {name}: exiting now (unfinished cells are not counted); resume \
+                     with: {resume}"
+                );
+                std::process::exit(exit_code_for(signal).into());
+            }
+            seen.store(signal, Ordering::SeqCst);
+            eprintln!(
+                "\n{name}: no new cells start; finishing or abandoning the running ones within \
+                 {} s (another Ctrl-C or SIGTERM exits at once)",
+                grace.as_secs()
+            );
+            let resume = resume.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(grace);
+                eprintln!(
+                    "{name}: the running cells did not stop within {} s (--grace-s); exiting \
+                     now, they are recomputed on resume; resume with: {resume}",
+                    grace.as_secs()
+                );
+                std::process::exit(exit_code_for(signal).into());
+            });
+        }
+    });
+    Ok(first)
+}
+
+fn signal_name(signal: i32) -> &'static str {
+    if signal == signal_hook::consts::SIGTERM {
+        "SIGTERM"
+    } else {
+        "interrupt"
+    }
+}
+
+/// 128 + the signal's number, as shells report a process a signal ended: 130 for SIGINT, 143
+/// for SIGTERM.
+fn exit_code_for(signal: i32) -> u8 {
+    if signal == signal_hook::consts::SIGTERM {
+        143
+    } else {
+        130
+    }
 }

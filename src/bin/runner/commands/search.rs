@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use clap::Args;
 use minidog::cell::{self, CellSettings, PhaseSteps, Prepared};
+use minidog::experiment::grid;
 use minidog::experiment::initial::InitialExport;
+use minidog::experiment::paper::cost;
 use minidog::primitives::{TransitionStore, Vocabularies};
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::KnockdownSteps;
@@ -44,6 +46,9 @@ pub struct SearchArgs {
     /// as defined, and wall seconds.
     #[arg(long)]
     json: bool,
+    /// Start even if the search is estimated to take more than two days.
+    #[arg(long)]
+    allow_long_run: bool,
 }
 
 pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
@@ -62,6 +67,32 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         args.model.ground,
         settings.sensitivity,
     )?;
+    if !args.allow_long_run {
+        let inputs = |flat| cost::Inputs {
+            head: args.model.head,
+            flat,
+            primitives: vocabulary.primitives().len() as u64,
+            dt: model.model.timestep(),
+            settings: &settings,
+            sharing: 1,
+            logging: false,
+            learning: None,
+        };
+        // The search and its replays as on flat ground; the knockdown's trials on this one.
+        let mut steps = cost::phase_steps(&inputs(true));
+        let trials = cost::phase_steps(&inputs(args.model.ground.is_flat()));
+        (steps.knockdown, steps.run_up) = match args.from {
+            Some(_) => (0, 0),
+            None => (trials.knockdown, trials.run_up),
+        };
+        let advice = format!(
+            "Lower --depth (now {}) or --hold (now {})",
+            args.depth,
+            grid::value_text(args.hold)
+        );
+        let threads = args.jobs.jobs as usize;
+        grid::guard_command("search", steps.total() as f64, threads, &model, &advice)?;
+    }
     let quiet = args.json;
     let (prepared, (doc, searched), walls) = args.jobs.install(|| {
         let clock = std::time::Instant::now();
