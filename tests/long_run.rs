@@ -6,8 +6,7 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use common::{with_line, write_experiment};
 
@@ -15,36 +14,13 @@ use common::{with_line, write_experiment};
 /// few compiled models and at most a bounded probe of the simulation speed.
 const DEADLINE: Duration = Duration::from_secs(20);
 
-/// Runs the runner in `dir` with `args` (the real cell computer), killing it at [`DEADLINE`]:
-/// exit code, stdout, stderr.
+/// Runs the runner in `dir` with `args` (the real cell computer); one still running at
+/// [`DEADLINE`] fails the test.
 fn run(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_runner"))
-        .current_dir(dir)
-        .args(args)
-        .env_remove("RUNNER_FAKE_CELLS")
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > DEADLINE {
-            child.kill().unwrap();
-            let out = child.wait_with_output().unwrap();
-            panic!(
-                "runner {args:?} still running after {DEADLINE:?}: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
+    let (code, stdout, stderr) = common::run_with_deadline(dir, args, DEADLINE);
+    let code = code
+        .unwrap_or_else(|| panic!("runner {args:?} still running after {DEADLINE:?}: {stderr}"));
+    (code, stdout, stderr)
 }
 
 /// A refusal: exit code 2, nothing on stdout, one `error: ` line holding every fragment, no

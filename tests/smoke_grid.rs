@@ -55,10 +55,11 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
             "{file}: {text}"
         );
     }
-    // Any worker count and any order of handing out cells: the same cells, byte for byte.
+    // Any worker count and any order of handing out cells: the same cells, byte for byte
+    // (more workers than cells, and a shuffled hand-out; each run costs about 30 s of CI).
     let smoke = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/smoke.yaml");
     let exp = minidog::experiment::Experiment::load(&smoke).unwrap();
-    for (jobs, shuffle) in [(3, None), (7, None), (2, Some(1)), (3, Some(2))] {
+    for (jobs, shuffle) in [(7, None), (3, Some(2))] {
         let out = dir.path().join(format!("jobs{jobs}-{shuffle:?}"));
         let mut opts = minidog::experiment::RunOptions::new(&out, jobs);
         opts.shuffle = shuffle;

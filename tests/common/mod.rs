@@ -122,6 +122,40 @@ pub fn output(mut cmd: std::process::Command) -> (i32, String, String) {
     )
 }
 
+/// Runs the real binary (the paper's cell computer) in `dir` with `args`, killing it once it
+/// has run for `deadline`, so a bad input that slipped through fails a test instead of hanging
+/// it: the exit code (`None` when killed), stdout, stderr.
+pub fn run_with_deadline(
+    dir: &Path,
+    args: &[&str],
+    deadline: std::time::Duration,
+) -> (Option<i32>, String, String) {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_runner"))
+        .current_dir(dir)
+        .args(args)
+        .env_remove("RUNNER_FAKE_CELLS")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > deadline {
+            child.kill().unwrap();
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
 /// Reads an MCAP file back completely: every chunk's CRC, every message, and the summary's
 /// message count equal to the messages read. Returns the message count.
 pub fn assert_mcap_complete(path: &Path) -> u64 {

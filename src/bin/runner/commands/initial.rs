@@ -64,8 +64,8 @@ pub fn run(args: &InitialArgs) -> Result<(), AnyError> {
     };
     let json = export.to_json();
     if let Some(out) = &args.out {
-        std::fs::write(out, format!("{json}\n"))
-            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        // Atomically, as every output: a kill never leaves half an export under its name.
+        minidog::experiment::store::atomic_write(out, format!("{json}\n").as_bytes())?;
     } else if args.json {
         println!("{json}");
         return Ok(());
