@@ -542,6 +542,19 @@ fn open_lock(path: &Path) -> Result<File, StoreError> {
         .map_err(io_err(path))
 }
 
+/// The whole folder's lock (`.lock`, exclusive): held by a whole run and by `runner upgrade`.
+fn lock_folder(dir: &Path) -> Result<File, StoreError> {
+    let lock_path = dir.join(LOCK_PREFIX);
+    let lock = open_lock(&lock_path)?;
+    if lock.try_lock().is_err() {
+        return Err(StoreError::Locked {
+            path: dir.to_owned(),
+            lock: lock_path,
+        });
+    }
+    Ok(lock)
+}
+
 /// Whether another process holds a lock on `file` (found by trying to take it exclusively).
 fn held_elsewhere(file: &File) -> bool {
     match file.try_lock() {
@@ -674,14 +687,7 @@ impl Store {
             check_folder(out, record, fresh)?;
         }
         create_results_dir(out)?;
-        let lock_path = out.join(LOCK_PREFIX);
-        let lock = open_lock(&lock_path)?;
-        if lock.try_lock().is_err() {
-            return Err(StoreError::Locked {
-                path: out.to_owned(),
-                lock: lock_path,
-            });
-        }
+        let lock = lock_folder(out)?;
         let store = Store {
             out: out.to_owned(),
             experiment: record.experiment.clone(),
@@ -1108,14 +1114,7 @@ pub fn upgrade(dir: &Path) -> Result<Upgrade, StoreError> {
     if !cells.is_dir() {
         return Ok(done);
     }
-    let lock_path = dir.join(LOCK_PREFIX);
-    let lock = open_lock(&lock_path)?;
-    if lock.try_lock().is_err() {
-        return Err(StoreError::Locked {
-            path: dir.to_owned(),
-            lock: lock_path,
-        });
-    }
+    let lock = lock_folder(dir)?;
     let mut names: Vec<String> = std::fs::read_dir(&cells)
         .map_err(io_err(&cells))?
         .flatten()
