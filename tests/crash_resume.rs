@@ -234,11 +234,16 @@ fn sigterm_exits_within_the_grace_period_when_a_cell_does_not_stop() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // The folder is opened before the first cell starts; give the workers a moment to be in it.
-    assert!(wait_for(&mut child, || out
-        .join("experiment.json")
-        .exists()));
-    std::thread::sleep(Duration::from_millis(300));
+    // A stubborn cell opens its log before it sleeps: once a `.partial` exists, a cell is
+    // running (waiting a fixed time instead let a slow machine signal before any had started).
+    assert!(wait_for(&mut child, || std::fs::read_dir(out.join("logs"))
+        .into_iter()
+        .flatten()
+        .any(|e| e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(".partial"))));
     let sent = Instant::now();
     let kill = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])

@@ -92,7 +92,11 @@ impl CellComputer for FakeCells {
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.seed());
         let a: f64 = rng.random();
         let n: u64 = rng.random_range(0..1000);
-        std::thread::sleep(self.stubborn);
+        if !self.stubborn.is_zero() {
+            // The log's `.partial` file tells a test the cell has started before it sleeps.
+            drop(ctx.log(LogKind::Solution)?);
+            std::thread::sleep(self.stubborn);
+        }
         const SLICES: u32 = 10;
         for k in 0..SLICES {
             ctx.check_cancelled()?;
