@@ -321,7 +321,15 @@ pub fn learn(
     let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
     let prepared = cell::initial_states_and_bank(&model, &gait, &settings, 1, true)?;
     let bank = prepared.bank.expect("asked for a bank");
-    let task = cell::learning_task(vocab, &model, &gait, &settings, &bank, &prepared.states);
+    let task = cell::learning_task(
+        vocab,
+        &model,
+        &gait,
+        &settings,
+        &bank,
+        &prepared.states,
+        cell::Stop::NEVER,
+    );
     let params = LearningParams {
         parallel: false,
         ..LearningParams::default()

@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde::{Deserialize, Serialize};
 
@@ -262,13 +263,17 @@ fn replay_from(
     state: &InitialState,
     vocabulary: &Vocabulary,
     sequences: &[Vec<usize>],
-    gait: &GaitParams,
-    settings: &CellSettings,
-    store: &TransitionStore,
+    sim: &Simulation<'_>,
 ) -> mujoco::Result<(Vec<bool>, u64, u64)> {
     use rayon::prelude::*;
+    let Simulation {
+        gait,
+        settings,
+        store,
+        stop,
+    } = *sim;
     let hold = settings.hold_s;
-    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let exec = executor(hold, stop);
     let commands = |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors);
     let mut groups: BTreeMap<Option<usize>, Vec<usize>> = BTreeMap::new();
     for (i, sequence) in sequences.iter().enumerate() {
@@ -310,13 +315,51 @@ fn first_error<T, E>(results: Vec<Result<T, E>>) -> Result<Vec<T>, E> {
     results.into_iter().collect()
 }
 
-/// How a cell simulates: the gait the judge runs, the cell's settings, and the run's store of
-/// decision steps (shared by every cell; results never depend on what it holds).
+/// How a cell simulates: the gait the judge runs, the cell's settings, the run's store of
+/// decision steps (shared by every cell; results never depend on what it holds), and when to
+/// stop.
 #[derive(Clone, Copy)]
 pub struct Simulation<'a> {
     pub gait: &'a GaitParams,
     pub settings: &'a CellSettings,
     pub store: &'a TransitionStore,
+    pub stop: Stop<'a>,
+}
+
+/// A request to stop (the runner's Ctrl-C or SIGTERM), checked before each primitive executes,
+/// so that a cell abandons its search, replays or learning within one hold instead of at the
+/// end of the phase. Stopping is an error ([`mujoco::Error::Stopped`]), never an outcome:
+/// nothing it interrupts is judged, stored as a decision step, or counted.
+#[derive(Clone, Copy, Default)]
+pub struct Stop<'a>(Option<&'a AtomicBool>);
+
+impl<'a> Stop<'a> {
+    /// Never stops (single runs, benchmarks).
+    pub const NEVER: Stop<'static> = Stop(None);
+
+    /// Stops once `flag` is set.
+    pub fn on(flag: &'a AtomicBool) -> Stop<'a> {
+        Stop(Some(flag))
+    }
+
+    fn check(self) -> mujoco::Result<()> {
+        match self.0 {
+            Some(flag) if flag.load(Ordering::Relaxed) => Err(mujoco::Error::Stopped),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The one way cells execute a primitive: [`execute`] with the cell's hold, unless asked to
+/// stop.
+fn executor(
+    hold: f64,
+    stop: Stop<'_>,
+) -> impl Fn(&mut Robot, &NamedPrimitive) -> mujoco::Result<()> + Copy + Sync + '_ {
+    move |r: &mut Robot, p: &NamedPrimitive| {
+        stop.check()?;
+        execute(r, &p.motors, hold)
+    }
 }
 
 /// The flat cell: full search from every reachable initial position, BDI, sensitivity.
@@ -336,10 +379,11 @@ pub fn search_cell(
         gait,
         settings,
         store,
+        stop,
     } = *sim;
     use rayon::prelude::*;
     let hold = settings.hold_s;
-    let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
+    let exec = executor(hold, stop);
     let spec = SearchSpec {
         actions: vocabulary.primitives(),
         execute: exec,
@@ -376,17 +420,10 @@ pub fn search_cell(
             };
             let dt_stable = match half_dt.filter(|_| sensitivity) {
                 Some(half) => {
-                    let (ran, logical, sim) = replay_from(
-                        half,
-                        state,
-                        vocabulary,
-                        &found.solutions,
-                        gait,
-                        settings,
-                        store,
-                    )?;
+                    let (ran, logical, simulated_here) =
+                        replay_from(half, state, vocabulary, &found.solutions, sim)?;
                     defined.half_dt = logical;
-                    simulated.half_dt = sim;
+                    simulated.half_dt = simulated_here;
                     let mut tally = Tally::default();
                     ran.into_iter().for_each(|ok| tally.add(ok));
                     Some(tally)
@@ -448,11 +485,7 @@ pub fn replay_cell(
     sim: &Simulation<'_>,
     mut phase: impl FnMut(&str),
 ) -> Result<(CellDocument, PhaseSteps), CellError> {
-    let Simulation {
-        gait,
-        settings,
-        store,
-    } = *sim;
+    let settings = sim.settings;
     use rayon::prelude::*;
     phase("slope replays");
     let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
@@ -472,9 +505,9 @@ pub fn replay_cell(
                 .iter()
                 .map(|s| indices_of(vocabulary, s))
                 .collect();
-            let (ran, logical, sim) =
-                replay_from(model, state, vocabulary, &sequences, gait, settings, store)?;
-            Ok::<_, mujoco::Error>((posture, state, flat_solutions, ran, logical, sim))
+            let (ran, logical, simulated_here) =
+                replay_from(model, state, vocabulary, &sequences, sim)?;
+            Ok::<_, mujoco::Error>((posture, state, flat_solutions, ran, logical, simulated_here))
         })
         .collect();
     let mut steps = PhaseSteps::default();
@@ -638,6 +671,7 @@ pub fn learning_task<'a>(
     settings: &CellSettings,
     bank: &'a StartBank,
     initial: &'a BTreeMap<Posture, InitialState>,
+    stop: Stop<'a>,
 ) -> LearningTask<
     'a,
     NamedPrimitive,
@@ -650,7 +684,7 @@ pub fn learning_task<'a>(
         gait,
         criteria: settings.criteria,
         actions: vocabulary.primitives(),
-        execute: move |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold),
+        execute: executor(hold, stop),
         commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
         bank,
         evaluation: initial,

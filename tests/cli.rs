@@ -326,3 +326,28 @@ fn bench_search_json_has_the_issue_keys() {
         assert!(phases[side]["knockdown"].as_u64().unwrap() > 0, "{phases}");
     }
 }
+
+/// `runner … | head` closes the pipe early: the runner ends quietly with 141 (as a program
+/// killed by SIGPIPE), not with a panic about a broken pipe. clap prints `--help` itself and
+/// ignores the closed pipe (exit 0).
+#[test]
+fn a_closed_stdout_ends_the_runner_quietly() {
+    let cases: [(&[&str], i32); 4] = [
+        (&["indices"], 141),
+        (&["indices", "--json"], 141),
+        (&[], 141),
+        (&["--help"], 0),
+    ];
+    for (args, expected) in cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_runner"))
+            .args(args)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(expected), "{args:?}: {stderr}");
+        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+    }
+}

@@ -430,3 +430,93 @@ fn depth_zero_tries_nothing() {
     assert_eq!(sequential.unwrap(), empty);
     assert_eq!(parallel.unwrap(), empty);
 }
+
+/// A stop request (the runner's Ctrl-C or SIGTERM) ends a cell's search, its slope replays and
+/// its learning at their next primitive with `Stopped`, which the grid counts as a cancelled
+/// cell (stored nowhere, run again on resume); the same calls without a stop give results.
+/// Here the flag is set by the search's own phase callback, as a signal arriving once the
+/// search has begun.
+#[test]
+fn a_stop_request_ends_search_replays_and_learning_at_the_next_primitive() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    use minidog::cell::{self, CellSettings, Simulation, Stop};
+    use minidog::experiment::CellError;
+    use minidog::learning::{LearningError, LearningParams, StartBank, TransitionStore};
+    use minidog::mujoco::Error;
+    use minidog::primitives::Vocabularies;
+
+    let model = original_flat();
+    let gait = GaitParams::builtin();
+    let settings = CellSettings {
+        depth: 2,
+        sensitivity: false,
+        ..CellSettings::default()
+    };
+    let knockdown = KnockdownParams::default();
+    let initial =
+        canonical_initial_states(&model, settings.servo, &gait, &knockdown, 1, 8).unwrap();
+    let vocabularies = Vocabularies::builtin();
+    let vocabulary = vocabularies.get("V1").unwrap();
+    let flag = AtomicBool::new(false);
+    let stopped = |e: &Error| matches!(e, Error::Stopped);
+    // A store each: a search that finds every decision step stored executes nothing.
+    let stores: [TransitionStore; 3] = Default::default();
+    let sim = |k: usize, stop| Simulation {
+        gait: &gait,
+        settings: &settings,
+        store: &stores[k],
+        stop,
+    };
+    let never = cell::search_cell(
+        vocabulary,
+        &model,
+        None,
+        &initial,
+        &sim(0, Stop::NEVER),
+        |_| {},
+    );
+    let (flat, steps) = never.unwrap();
+    assert!(steps.search > 0);
+
+    let search = cell::search_cell(
+        vocabulary,
+        &model,
+        None,
+        &initial,
+        &sim(1, Stop::on(&flag)),
+        |_| flag.store(true, Ordering::Relaxed),
+    );
+    match search {
+        Err(cell::CellError::Simulation(e)) => assert!(stopped(&e), "{e}"),
+        other => panic!("the search went on: {:?}", other.map(|_| ())),
+    }
+    let replays = cell::replay_cell(
+        vocabulary,
+        &model,
+        &initial,
+        &flat,
+        &sim(2, Stop::on(&flag)),
+        |_| {},
+    );
+    match replays {
+        Err(cell::CellError::Simulation(e)) => assert!(stopped(&e), "{e}"),
+        other => panic!("the replays went on: {:?}", other.map(|_| ())),
+    }
+    let bank = StartBank::build(&model, settings.servo, &gait, &knockdown, 1, 6, &initial).unwrap();
+    let params = LearningParams {
+        seeds: 1,
+        episodes: 4,
+        ..LearningParams::default()
+    };
+    let learn = |stop| {
+        let task = cell::learning_task(vocabulary, &model, &gait, &settings, &bank, &initial, stop);
+        minidog::learning::learn(&task, &params, "V1")
+    };
+    assert!(learn(Stop::NEVER).is_ok());
+    match learn(Stop::on(&flag)) {
+        Err(LearningError::Mujoco(e)) => assert!(stopped(&e), "{e}"),
+        other => panic!("the learning went on: {:?}", other.map(|_| ())),
+    }
+    assert_eq!(CellError::from(Error::Stopped), CellError::Cancelled);
+}

@@ -121,11 +121,20 @@ pub fn ensemble(
                 gait: &exp.gait,
                 settings: &settings,
                 store,
+                stop: cell::Stop::NEVER,
             };
             let (doc, searched) =
                 cell::search_cell(v, &model, half.as_ref(), &prepared.states, &sim, |_| {})?;
             let bank = prepared.bank.as_ref().expect("asked for a bank");
-            let task = cell::learning_task(v, &model, &exp.gait, &settings, bank, &prepared.states);
+            let task = cell::learning_task(
+                v,
+                &model,
+                &exp.gait,
+                &settings,
+                bank,
+                &prepared.states,
+                cell::Stop::NEVER,
+            );
             let id = CellId::new(v.name().to_owned(), head, Ground::FLAT);
             let params = LearningParams {
                 seed: cell_seed(exp.seed, &id),

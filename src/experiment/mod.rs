@@ -41,6 +41,7 @@ pub use grid::{RunError, RunOptions, RunReport, check, compute_cell, plan, run};
 pub use log::{CellLog, FrameScalars, LogError};
 pub use store::{CellRecord, Status};
 
+use crate::cell::Stop;
 use crate::mujoco;
 use crate::robot::model::{MjcfSource, ModelError, PhysicsOverrides};
 use crate::robot::{Ground, Head, RobotModel};
@@ -192,6 +193,8 @@ impl From<mujoco::Error> for CellError {
     fn from(e: mujoco::Error) -> CellError {
         match e {
             mujoco::Error::Diverged { .. } => CellError::Diverged(e.to_string()),
+            // The cell's stop flag, met inside a phase ([`crate::cell::Stop`]).
+            mujoco::Error::Stopped => CellError::Cancelled,
             other => CellError::Failed(other.to_string()),
         }
     }
@@ -448,6 +451,11 @@ impl<'a> CellContext<'a> {
     }
     pub fn is_cancelled(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
+    }
+    /// The cancellation as the simulation layers read it: a search, replay or learning run
+    /// stops before its next primitive ([`Stop`]), and the cell returns `Err(Cancelled)`.
+    pub fn stop(&self) -> Stop<'_> {
+        Stop::on(self.cancel)
     }
     /// `Err(Cancelled)` after Ctrl-C; call it between simulations to stop promptly.
     pub fn check_cancelled(&self) -> Result<(), CellError> {

@@ -134,11 +134,12 @@ impl PaperCells {
         self
     }
 
-    fn simulation<'a>(&'a self, exp: &'a Experiment) -> cell::Simulation<'a> {
+    fn simulation<'a>(&'a self, exp: &'a Experiment, stop: cell::Stop<'a>) -> cell::Simulation<'a> {
         cell::Simulation {
             gait: &exp.gait,
             settings: &self.settings,
             store: &self.transitions,
+            stop,
         }
     }
 
@@ -223,7 +224,15 @@ impl PaperCells {
             .as_ref()
             .ok_or_else(|| CellError::failed("no start bank for a ground learning applies to"))?;
         let states = &starts.states;
-        let task = cell::learning_task(vocabulary, model, &exp.gait, &self.settings, bank, states);
+        let task = cell::learning_task(
+            vocabulary,
+            model,
+            &exp.gait,
+            &self.settings,
+            bank,
+            states,
+            ctx.stop(),
+        );
         ctx.phase(format!(
             "learning: {} seeds × {} episodes",
             self.learning.seeds, self.learning.episodes
@@ -569,7 +578,7 @@ impl CellComputer for PaperCells {
                     &model,
                     half.as_ref(),
                     states,
-                    &self.simulation(exp),
+                    &self.simulation(exp, ctx.stop()),
                     phase,
                 )
             })
@@ -587,7 +596,7 @@ impl CellComputer for PaperCells {
                     &model,
                     states,
                     &flat.cell,
-                    &self.simulation(exp),
+                    &self.simulation(exp, ctx.stop()),
                     phase,
                 )
             })

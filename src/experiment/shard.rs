@@ -454,28 +454,33 @@ pub fn shard_steps(plan: &Plan, cells: &[usize]) -> u64 {
             .phases
             .iter()
             .filter(|(p, _)| SHARED_PHASES.contains(p))
-            .map(|(_, n)| n)
-            .sum()
+            .fold(0, |sum, (_, n)| sum.saturating_add(*n))
     };
     let mut key_shared: HashMap<&str, u64> = HashMap::new();
     for c in &plan.cells {
         if let Some(k) = &c.shared_work {
-            *key_shared.entry(k.as_str()).or_default() += shared(c);
+            let sum = key_shared.entry(k.as_str()).or_default();
+            *sum = sum.saturating_add(shared(c));
         }
     }
     let mut touched: HashSet<&str> = HashSet::new();
-    let mut steps = 0;
+    // Saturating: each phase is capped (at 2^50 steps), but thousands of cells of capped
+    // phases would still overflow a plain sum.
+    let mut steps: u64 = 0;
     for &i in cells {
         let c = &plan.cells[i];
-        match &c.shared_work {
+        let own = match &c.shared_work {
             Some(k) => {
-                steps += c.estimate.steps() - shared(c);
-                if touched.insert(k.as_str()) {
-                    steps += key_shared[k.as_str()];
-                }
+                let first = touched.insert(k.as_str());
+                (c.estimate.steps().saturating_sub(shared(c))).saturating_add(if first {
+                    key_shared[k.as_str()]
+                } else {
+                    0
+                })
             }
-            None => steps += c.estimate.steps(),
-        }
+            None => c.estimate.steps(),
+        };
+        steps = steps.saturating_add(own);
     }
     steps
 }
@@ -512,11 +517,13 @@ impl ClusterEstimate {
         let max_f = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
         let mut stage_steps = [0; 2];
         let mut stage_sim_seconds = [0.0; 2];
-        let mut stage_total_steps = 0;
+        let mut stage_total_steps: u64 = 0;
         for (k, stage) in Stage::BOTH.into_iter().enumerate() {
             let parts = partition_stage(plan, stage, cores);
             let steps: Vec<u64> = parts.iter().map(|p| shard_steps(plan, p)).collect();
-            stage_total_steps += steps.iter().sum::<u64>();
+            stage_total_steps = steps
+                .iter()
+                .fold(stage_total_steps, |a, &n| a.saturating_add(n));
             stage_steps[k] = max_u(&steps);
             stage_sim_seconds[k] = max_f(&parts.iter().map(|p| sim(p)).collect::<Vec<_>>());
         }
@@ -527,7 +534,7 @@ impl ClusterEstimate {
             stage_steps,
             group_steps: max_u(&steps),
             stage_total_steps,
-            group_total_steps: steps.iter().sum(),
+            group_total_steps: steps.iter().fold(0, |a, &n| a.saturating_add(n)),
             stage_sim_seconds,
             group_sim_seconds: max_f(&parts.iter().map(|p| sim(p)).collect::<Vec<_>>()),
         }
@@ -535,7 +542,7 @@ impl ClusterEstimate {
 
     /// The two-stage run's steps on its critical path: stage 1's costliest shard, then stage 2's.
     pub fn two_stage_steps(&self) -> u64 {
-        self.stage_steps.iter().sum()
+        self.stage_steps[0].saturating_add(self.stage_steps[1])
     }
 }
 
@@ -550,6 +557,40 @@ mod tests {
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect();
         move |k| map.get(k).cloned()
+    }
+
+    /// 3,000 cells of eight capped phases (2^50 steps each) sum past u64::MAX: the estimates
+    /// saturate instead of wrapping (release) or panicking (debug).
+    #[test]
+    fn step_sums_saturate_instead_of_overflowing() {
+        use crate::experiment::{CellEstimate, CellId};
+        use crate::robot::{Ground, Head};
+        let capped = CellEstimate {
+            phases: [("search", 1 << 50); 8],
+            ..CellEstimate::default()
+        };
+        let cells = (0..3000)
+            .map(|i| PlannedCell {
+                id: CellId::new(format!("V{i}"), Head::Original, Ground::FLAT),
+                seed: 0,
+                prerequisite: None,
+                estimate: capped,
+                priority: 0.0,
+                shared_work: (i % 2 == 0).then(|| format!("k{}", i % 10)),
+            })
+            .collect();
+        let plan = Plan { cells };
+        let all: Vec<usize> = (0..3000).collect();
+        assert_eq!(shard_steps(&plan, &all), u64::MAX);
+        let estimate = ClusterEstimate::new(&plan, 1);
+        assert_eq!(estimate.group_total_steps, u64::MAX);
+        assert_eq!(estimate.group_steps, u64::MAX);
+        assert_eq!(estimate.two_stage_steps(), u64::MAX);
+        // Far from the cap, the sum is exact: 10 cells, of which 5 share work.
+        let few = Plan {
+            cells: plan.cells[..10].to_vec(),
+        };
+        assert_eq!(shard_steps(&few, &all[..10]), 10 * 8 * (1 << 50));
     }
 
     #[test]

@@ -55,6 +55,10 @@ pub enum Error {
     /// A tick would pass the step limit of a bounded measurement ([`Data`] users set it).
     #[error("stopped at the limit of {limit} mj_step calls")]
     StepLimit { limit: u64 },
+    /// The caller asked the simulation to stop (the runner's Ctrl-C or SIGTERM); what it
+    /// interrupted has no result.
+    #[error("stopped on request")]
+    Stopped,
     /// The library loaded at run time is not the one the bindings were made for.
     #[error("MuJoCo library version {library} does not match header version {header}")]
     Version { library: i32, header: i32 },

@@ -284,7 +284,9 @@ impl RunUp {
         let [lo, hi] = params.run_before_push_s;
         let first = (robot.ticks_for(lo) as usize).saturating_sub(1);
         let last = robot.ticks_for(hi.max(lo)) as usize;
-        let mut states = Vec::with_capacity(last.saturating_sub(first));
+        // Reserve at most a few thousand: a window of 1e6 s (allowed with --allow-long-run)
+        // would otherwise ask for about 1e8 snapshots up front.
+        let mut states = Vec::with_capacity(last.saturating_sub(first).min(4096));
         for tick in 0..last {
             if detect_fall(robot, params) {
                 break;

@@ -7,6 +7,23 @@
 //! by clap with its "similar subcommand" tip ([`unknown_subcommand`]). Without arguments the
 //! runner prints its help to stdout and exits 0.
 
+/// `println!` for everything the runner writes to stdout, through [`write_stdout`].
+macro_rules! outln {
+    () => {
+        $crate::write_stdout(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `print!` for the runner's stdout, through [`write_stdout`].
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::write_stdout(format_args!($($arg)*))
+    };
+}
+
 mod commands;
 
 use std::ffi::OsString;
@@ -123,7 +140,7 @@ fn main() -> ExitCode {
     });
     let args: Vec<OsString> = std::env::args_os().collect();
     if args.len() == 1 {
-        print!("{}", Cli::command().render_help());
+        out!("{}", Cli::command().render_help());
         return ExitCode::SUCCESS;
     }
     if let Some(err) = unknown_subcommand(&args) {
@@ -156,6 +173,22 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Writes to stdout; when the reader has gone (`runner indices | head -3`) the process ends
+/// quietly with 141, as a program killed by SIGPIPE does in a shell. Rust ignores SIGPIPE, so
+/// `println!` would panic on the broken pipe instead. Any other write error (a full disk under
+/// `> file`) is an error: exit 2, saying so. Records and logs are written atomically, so
+/// ending here loses nothing that was stored.
+fn write_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    if let Err(e) = std::io::stdout().lock().write_fmt(args) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(141);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(2);
     }
 }
 

@@ -123,15 +123,19 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
         BenchCommand::All { full_grid, json } => {
             let b = bench::all(full_grid.as_deref())?;
             if *json {
-                println!("{}", serde_json::to_string(&b)?);
+                outln!("{}", serde_json::to_string(&b)?);
             } else {
-                println!("bench all: each figure against its own baseline, measured in this run");
-                println!(
+                outln!("bench all: each figure against its own baseline, measured in this run");
+                outln!(
                     "  {:<10} {:<52} {:>14} {:>16} {:>4}",
-                    "benchmark", "figure", "value", "target", "met"
+                    "benchmark",
+                    "figure",
+                    "value",
+                    "target",
+                    "met"
                 );
                 for t in &b.targets {
-                    println!(
+                    outln!(
                         "  {:<10} {:<52} {:>14.3} {:>16} {:>4}",
                         t.benchmark,
                         t.figure,
@@ -141,7 +145,7 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                     );
                 }
                 if let Some(f) = &b.full_grid {
-                    println!(
+                    outln!(
                         "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls as defined \
                          ({:.0}/s per core), {} simulated ({:.0}/s per core), efficiency {:.3} \
                          against a bare loop at {:.0} steps/s",
@@ -166,13 +170,15 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
         } => {
             let b = bench::logging(experiment, *rounds)?;
             if *json {
-                println!("{}", serde_json::to_string(&b)?);
+                outln!("{}", serde_json::to_string(&b)?);
             } else {
-                println!(
+                outln!(
                     "bench logging: {} ({} cells), {} alternating rounds, fastest of each",
-                    b.experiment, b.cells, b.rounds
+                    b.experiment,
+                    b.cells,
+                    b.rounds
                 );
-                println!(
+                outln!(
                     "  logging none {:.1} s, {} {:.1} s: {:+.1}% (target <= +10%), {} bytes of logs; \
                      identical results: {}",
                     b.none_s,
@@ -200,19 +206,30 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
             };
             let b = bench::ensemble(experiment, *count, *head, seeds, episodes)?;
             if *json {
-                println!("{}", serde_json::to_string(&b)?);
+                outln!("{}", serde_json::to_string(&b)?);
             } else {
-                println!(
+                outln!(
                     "bench ensemble: {} vocabularies of {} on {} flat ({} seeds x {} episodes, \
                      {} jobs)",
-                    b.count, b.experiment, b.head, b.learning_seeds, b.learning_episodes, b.jobs
+                    b.count,
+                    b.experiment,
+                    b.head,
+                    b.learning_seeds,
+                    b.learning_episodes,
+                    b.jobs
                 );
-                println!(
+                outln!(
                     "  {:<8} {:>12} {:>12} {:>7} {:>9} {:>9} {:>7}",
-                    "vocab", "shared", "alone", "ratio", "shared s", "alone s", "ratio"
+                    "vocab",
+                    "shared",
+                    "alone",
+                    "ratio",
+                    "shared s",
+                    "alone s",
+                    "ratio"
                 );
                 for c in &b.vocabularies {
-                    println!(
+                    outln!(
                         "  {:<8} {:>12} {:>12} {:>7.3} {:>9.2} {:>9.2} {:>7.3}{}",
                         c.vocabulary,
                         c.shared_steps,
@@ -224,12 +241,14 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                         if c.identical { "" } else { "  RESULTS DIFFER" }
                     );
                 }
-                println!(
+                outln!(
                     "  whole run: shared / sum of lone runs {:.3} (mj_step calls), {:.3} (wall); \
                      knockdowns {} steps once",
-                    b.step_ratio, b.wall_ratio, b.knockdown_steps
+                    b.step_ratio,
+                    b.wall_ratio,
+                    b.knockdown_steps
                 );
-                println!(
+                outln!(
                     "  marginal cost of vocabulary {} / alone: {:.3} (steps), {:.3} (wall); \
                      last tenth {:.3} / {:.3}; target <= {} at K = 50: {}",
                     b.count,
@@ -240,7 +259,7 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                     b.target,
                     if b.met { "met" } else { "not met" }
                 );
-                println!(
+                outln!(
                     "  store: {} hits, {} misses, {} records, peak {:.0} MiB; identical \
                      results: {}; peak RSS {}",
                     b.store.hits,
@@ -258,22 +277,27 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
         BenchCommand::Grid { experiment, json } => {
             let b = bench::grid(experiment)?;
             if *json {
-                println!("{}", serde_json::to_string(&b)?);
+                outln!("{}", serde_json::to_string(&b)?);
             } else {
-                println!("bench grid: {} ({} cells)", b.experiment, b.cells);
-                println!(
+                outln!("bench grid: {} ({} cells)", b.experiment, b.cells);
+                outln!(
                     "  raw mj_step loop   1 thread {:.0} steps/s, 2 threads {:.0} steps/s: \
                      scaling {:.3}",
-                    b.raw_1_steps_per_s, b.raw_2_steps_per_s, b.raw_scaling
+                    b.raw_1_steps_per_s,
+                    b.raw_2_steps_per_s,
+                    b.raw_scaling
                 );
-                println!(
+                outln!(
                     "  grid               --jobs 1 {:.1} s, --jobs 2 {:.1} s: scaling {:.3}",
-                    b.grid_1_s, b.grid_2_s, b.grid_scaling
+                    b.grid_1_s,
+                    b.grid_2_s,
+                    b.grid_scaling
                 );
-                println!(
+                outln!(
                     "  ratio              {:.3} of the raw scaling (target >= 0.95); \
                      identical results: {}",
-                    b.ratio, b.identical
+                    b.ratio,
+                    b.identical
                 );
             }
         }
@@ -294,24 +318,29 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
             )?;
             let b = &r.speed;
             if *json {
-                println!("{}", serde_json::to_string(&r)?);
+                outln!("{}", serde_json::to_string(&r)?);
             } else {
-                println!(
+                outln!(
                     "bench learn: {vocabulary} on the {head} head, flat, {} episodes",
                     b.episodes
                 );
-                println!("  episodes per second     {:.2}", b.episodes_per_s);
-                println!(
+                outln!("  episodes per second     {:.2}", b.episodes_per_s);
+                outln!(
                     "  share outside mj_step   {:.3} (target <= 0.05)",
                     b.share_outside_mj_step
                 );
-                println!("  learner share           {:.3}", b.share_learner);
-                println!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
+                outln!("  learner share           {:.3}", b.share_learner);
+                outln!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
                 let c = &r.cache;
-                println!(
+                outln!(
                     "  transition cache ({} seeds x {} episodes): mj_step calls {:.3}, wall {:.3} \
                      of uncached, identical results: {}, {} entries",
-                    c.seeds, c.episodes, c.step_ratio, c.wall_ratio, c.identical, c.entries
+                    c.seeds,
+                    c.episodes,
+                    c.step_ratio,
+                    c.wall_ratio,
+                    c.identical,
+                    c.entries
                 );
             }
         }
@@ -327,13 +356,14 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                 bench::search(vocabulary, *head, *depth as usize)?
             };
             if *json {
-                println!("{}", serde_json::to_string(&b)?);
+                outln!("{}", serde_json::to_string(&b)?);
             } else {
-                println!(
+                outln!(
                     "bench search: tree search vs naive replay, {} head, flat, depth {}",
-                    b.head, b.depth
+                    b.head,
+                    b.depth
                 );
-                println!(
+                outln!(
                     "  {:<10} {:>10} {:>10} {:>11} {:>10} {:>12} {:>9}",
                     "vocabulary",
                     "tree",
@@ -349,7 +379,7 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                     &b.per_vocabulary[..]
                 };
                 let row = |r: &bench::SearchBench| {
-                    println!(
+                    outln!(
                         "  {:<10} {:>10} {:>10} {:>11.3} {:>10.3} {:>12.3} {:>9}",
                         r.vocabulary,
                         r.tree_steps,
@@ -364,7 +394,7 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
                 if !b.per_vocabulary.is_empty() {
                     row(&b);
                 }
-                println!(
+                outln!(
                     "  (mj_step calls; target: step ratio <= 0.4 with identical solutions; \
                      \"vs pruned\": against a naive replay that also skips extensions of solutions)"
                 );
@@ -377,23 +407,24 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
         } => {
             let b = bench::step(blocks.max(1), ticks.max(1))?;
             if json {
-                println!("{}", serde_json::to_string(&b)?);
+                outln!("{}", serde_json::to_string(&b)?);
             } else {
-                println!(
+                outln!(
                     "bench step: {} rounds of {} steps, best round each",
-                    b.blocks, b.steps_per_block
+                    b.blocks,
+                    b.steps_per_block
                 );
-                println!("  raw mj_step loop   {:>10.0} steps/s", b.raw_steps_per_s);
-                println!(
+                outln!("  raw mj_step loop   {:>10.0} steps/s", b.raw_steps_per_s);
+                outln!(
                     "  our wrapper        {:>10.0} steps/s",
                     b.wrapper_steps_per_s
                 );
-                println!("  ratio              {:>10.3}   (target >= 0.97)", b.ratio);
-                println!(
+                outln!("  ratio              {:>10.3}   (target >= 0.97)", b.ratio);
+                outln!(
                     "  snapshot+restore   {:>10.3}   of one step",
                     b.snapshot_restore_over_step
                 );
-                println!("  same trajectory    {:>10}", b.identical_trajectories);
+                outln!("  same trajectory    {:>10}", b.identical_trajectories);
             }
         }
     }

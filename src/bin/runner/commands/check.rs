@@ -85,17 +85,17 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
                 "whole_group_total_steps": e.group_total_steps,
             })).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!("{}: valid", args.experiment.display());
-    println!(
+    outln!("{}: valid", args.experiment.display());
+    outln!(
         "  experiment   {}, seed {}, config hash {}",
         exp.name,
         exp.seed,
         &r.config_hash[..12]
     );
-    println!(
+    outln!(
         "  cells        {} = {} vocabularies x {} heads x {} grounds",
         r.cells,
         g.vocabularies.len(),
@@ -110,7 +110,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             (true, Some(s)) => format!("stage        {s}"),
             (true, None) => unreachable!(),
         };
-        println!(
+        outln!(
             "  {what}: {} cells: {}",
             keys.len(),
             if keys.is_empty() {
@@ -124,7 +124,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             }
         );
     }
-    println!("  models       {} compiled", r.models);
+    outln!("  models       {} compiled", r.models);
     if r.steps > 0 {
         let phases: Vec<String> = r
             .phases
@@ -132,12 +132,12 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             .filter(|(_, n)| **n > 0)
             .map(|(p, n)| format!("{p} {}", millions(*n, 2)))
             .collect();
-        println!(
+        outln!(
             "  steps        about {} mj_step calls to simulate ({})",
             millions(r.steps, 1),
             phases.join(", ")
         );
-        println!(
+        outln!(
             "  time         about {} with {} jobs (at {:.0} steps/s on {} threads, measured here \
              on knockdown trials)",
             grid::human_duration(r.wall_seconds),
@@ -146,23 +146,24 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             r.jobs
         );
     } else if r.sim_seconds > 0.0 {
-        println!(
+        outln!(
             "  simulations  {} ({:.0} s simulated, as estimated by the cell computer)",
-            r.simulations, r.sim_seconds
+            r.simulations,
+            r.sim_seconds
         );
-        println!(
+        outln!(
             "  time         about {} with {} jobs (simulation runs {:.0}x real time per thread here)",
             grid::human_duration(r.wall_seconds),
             r.jobs,
             r.speed
         );
     } else {
-        println!("  simulations  not estimated by this build's cell computer");
+        outln!("  simulations  not estimated by this build's cell computer");
     }
     for (e, wall) in &r.cluster {
         let m = |n: u64| n as f64 / 1e6;
         if per_core > 0.0 {
-            println!(
+            outln!(
                 "  cluster      {} cores: about {} in two stages (costliest shard {:.1} M mj_step \
                  calls in stage 1 + {:.1} M in stage 2, at {:.0} steps/s per core; {:.1} M \
                  simulated in all); whole groups: about {} (costliest shard {:.1} M; {:.1} M in all)",
@@ -177,7 +178,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
                 m(e.group_total_steps),
             );
         } else {
-            println!(
+            outln!(
                 "  cluster      {} cores: about {} in two stages ({:.0} s + {:.0} s simulated on \
                  the costliest shards)",
                 e.cores,
@@ -187,7 +188,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             );
         }
     }
-    println!(
+    outln!(
         "  results      {} ({} of {} cells complete for this configuration)",
         out.display(),
         r.done,

@@ -42,9 +42,9 @@ pub struct CompareArgs {
 pub fn run(args: &CompareArgs) -> Result<ExitCode, AnyError> {
     let c = compare::compare_folders(&args.a, &args.b)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&c.to_json())?);
+        outln!("{}", serde_json::to_string_pretty(&c.to_json())?);
     } else {
-        println!("{}", c.text());
+        outln!("{}", c.text());
     }
     Ok(if c.identical() {
         ExitCode::SUCCESS

@@ -136,10 +136,10 @@ fn ensemble_report(args: &EnsembleReportArgs) -> Result<ExitCode, AnyError> {
         Ok(written) => {
             let verb = if args.check { "checked" } else { "wrote" };
             for f in &written.files {
-                println!("{verb} {}", args.dir.join(f).display());
+                outln!("{verb} {}", args.dir.join(f).display());
             }
             if let Some(why) = written.plots_skipped {
-                println!("plots skipped: {why}");
+                outln!("plots skipped: {why}");
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -179,7 +179,7 @@ fn compact_folder(args: &CompactArgs) -> Result<(), AnyError> {
     let c = compact::compact_folder(&args.dir)?;
     let names: Vec<&str> = c.files.iter().map(|f| f.vocabulary.as_str()).collect();
     let written = c.files.iter().filter(|f| f.written).count();
-    println!(
+    outln!(
         "compact: {}: {} vocabularies ({}{}K = {} sampled), {} cells, {} bytes; {} files \
          written, {} unchanged",
         compact::compact_dir(&args.dir).display(),
@@ -193,7 +193,7 @@ fn compact_folder(args: &CompactArgs) -> Result<(), AnyError> {
         c.files.len() - written
     );
     for f in c.files.iter().filter(|f| f.written) {
-        println!(
+        outln!(
             "  wrote {} ({} cells, {} bytes; {} lines from full records, {} from the compact \
              file)",
             f.path.display(),
@@ -204,7 +204,7 @@ fn compact_folder(args: &CompactArgs) -> Result<(), AnyError> {
         );
     }
     for f in c.files.iter().filter(|f| !f.replaced.is_empty()) {
-        println!(
+        outln!(
             "  warning: {}: the full records of {} give other lines than the file held \
              (rewritten from the records): {}",
             f.path.display(),
@@ -213,13 +213,13 @@ fn compact_folder(args: &CompactArgs) -> Result<(), AnyError> {
         );
     }
     for (v, why) in &c.left_out {
-        println!("  not written: {v}: {why}");
+        outln!("  not written: {v}: {why}");
     }
     for (path, why) in &c.kept {
-        println!("  kept: {}: {why}", path.display());
+        outln!("  kept: {}: {why}", path.display());
     }
     for (path, why) in &c.removed {
-        println!("  removed: {}: {why}", path.display());
+        outln!("  removed: {}: {why}", path.display());
     }
     Ok(())
 }
@@ -260,7 +260,7 @@ fn verify(args: &VerifyArgs) -> Result<ExitCode, AnyError> {
         &key,
     )?;
     let cells = plan.chosen.len() + plan.chosen.iter().filter(|c| c.slope.is_some()).count();
-    println!(
+    outln!(
         "verify: {} (experiment {}, config hash {}): {} of {} (vocabulary, head) pairs of {}, \
          key {key}: {cells} cells",
         args.dir.display(),
@@ -279,12 +279,13 @@ fn verify(args: &VerifyArgs) -> Result<ExitCode, AnyError> {
         .iter()
         .flat_map(|c| std::iter::once(c.flat.key()).chain(c.slope.iter().map(|s| s.0.key())))
         .collect();
-    println!("  cells: {}", keys.join(", "));
+    outln!("  cells: {}", keys.join(", "));
     if let Some(d) = plan.hash_difference() {
-        println!(
+        outln!(
             "  config hash differs for the same configuration: committed {}, here {}; every \
              line would differ, nothing simulated",
-            d.committed, d.fresh
+            d.committed,
+            d.fresh
         );
         return Ok(ExitCode::from(1));
     }
@@ -292,10 +293,14 @@ fn verify(args: &VerifyArgs) -> Result<ExitCode, AnyError> {
     let checked = args.jobs.install(|| {
         let mut print = |c: &verify::Checked| {
             match &c.difference {
-                None => println!("  {}: identical ({:.1} s)", c.cell, c.seconds),
-                Some(d) => println!(
+                None => outln!("  {}: identical ({:.1} s)", c.cell, c.seconds),
+                Some(d) => outln!(
                     "  {}: differs at {}: committed {}, fresh {} ({:.1} s)",
-                    c.cell, d.path, d.committed, d.fresh, c.seconds
+                    c.cell,
+                    d.path,
+                    d.committed,
+                    d.fresh,
+                    c.seconds
                 ),
             }
             let _ = std::io::stdout().flush();
@@ -303,7 +308,7 @@ fn verify(args: &VerifyArgs) -> Result<ExitCode, AnyError> {
         Ok(plan.run(&exp, computer.as_ref(), &mut print))
     })?;
     let differ = checked.iter().filter(|c| c.difference.is_some()).count();
-    println!(
+    outln!(
         "verify: {} cells identical, {differ} differ ({:.1} s on {} threads)",
         checked.len() - differ,
         t0.elapsed().as_secs_f64(),
@@ -321,10 +326,10 @@ fn pilot(args: &PilotArgs) -> Result<(), AnyError> {
     let outcome =
         pilot::seeds_pilot(&results).map_err(|e| format!("{}: {e}", args.results.display()))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&outcome)?);
+        outln!("{}", serde_json::to_string_pretty(&outcome)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "seeds pilot on {} (rule: docs/ensemble.md §3; 5 seeds if rho >= {} for every head)",
         args.results.display(),
         pilot::THRESHOLD
@@ -337,7 +342,7 @@ fn pilot(args: &PilotArgs) -> Result<(), AnyError> {
     };
     for h in &outcome.heads {
         let rho = h.rho.map_or("undefined".to_owned(), |r| format!("{r:.3}"));
-        println!(
+        outln!(
             "  {:<8} ranks of {} over seeds 0-4: {}; over 0-9: {}; rho {rho}",
             h.head.to_string(),
             pilot::VOCABULARIES.join(" "),
@@ -345,7 +350,7 @@ fn pilot(args: &PilotArgs) -> Result<(), AnyError> {
             list(&h.ranks_10)
         );
     }
-    println!("learning seeds for the ensemble: {}", outcome.seeds);
+    outln!("learning seeds for the ensemble: {}", outcome.seeds);
     Ok(())
 }
 
@@ -362,7 +367,7 @@ fn sample(args: &SampleArgs) -> Result<(), AnyError> {
     }
     let yaml = grammar::sample_yaml(args.count, args.seed, args.include_paper)?;
     match &args.out {
-        None => print!("{yaml}"),
+        None => out!("{yaml}"),
         Some(out) => {
             atomic_write(out, yaml.as_bytes())?;
             let paper = if args.include_paper {
@@ -370,7 +375,7 @@ fn sample(args: &SampleArgs) -> Result<(), AnyError> {
             } else {
                 ""
             };
-            println!(
+            outln!(
                 "ensemble: {} vocabularies{paper} from seed {} ({}) written to {}",
                 args.count,
                 args.seed,

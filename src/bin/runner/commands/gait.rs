@@ -46,20 +46,23 @@ pub fn run(args: &GaitArgs) -> Result<(), AnyError> {
             "fell": report.fell,
             "fell_at_s": report.fell_at_s,
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
-        println!(
+        outln!(
             "gait: head {}, ground {}, {} s",
-            args.model.head, args.model.ground, args.seconds
+            args.model.head,
+            args.model.ground,
+            args.seconds
         );
-        println!("  distance  {:.3} m", report.distance_m);
-        println!(
+        outln!("  distance  {:.3} m", report.distance_m);
+        outln!(
             "  speed     {:.3} m/s = {:.2} body lengths/s",
-            report.speed_mps, report.body_lengths_per_s
+            report.speed_mps,
+            report.body_lengths_per_s
         );
         match report.fell_at_s {
-            Some(t) => println!("  fell      yes, at {t:.2} s"),
-            None => println!("  fell      no"),
+            Some(t) => outln!("  fell      yes, at {t:.2} s"),
+            None => outln!("  fell      no"),
         }
     }
     Ok(())

@@ -15,9 +15,9 @@ pub struct IndicesArgs {
 pub fn run(args: &IndicesArgs) -> Result<(), AnyError> {
     let table = indices::table(&Vocabularies::builtin());
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&table)?);
+        outln!("{}", serde_json::to_string_pretty(&table)?);
     } else {
-        print!("{table}");
+        out!("{table}");
     }
     Ok(())
 }

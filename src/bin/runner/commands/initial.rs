@@ -67,24 +67,28 @@ pub fn run(args: &InitialArgs) -> Result<(), AnyError> {
         // Atomically, as every output: a kill never leaves half an export under its name.
         minidog::experiment::store::atomic_write(out, format!("{json}\n").as_bytes())?;
     } else if args.json {
-        println!("{json}");
+        outln!("{json}");
         return Ok(());
     }
     print_table(&export);
     if let Some(out) = &args.out {
-        println!("  wrote {} ({} bytes)", out.display(), json.len() + 1);
+        outln!("  wrote {} ({} bytes)", out.display(), json.len() + 1);
     }
     Ok(())
 }
 
 fn print_table(export: &InitialExport) {
-    println!(
+    outln!(
         "initial states: head {}, ground {}, seed {} ({} of at most {} trials scanned)",
-        export.head, export.ground, export.seed, export.trials_scanned, export.initial_trials
+        export.head,
+        export.ground,
+        export.seed,
+        export.trials_scanned,
+        export.initial_trials
     );
-    println!("  {:<6} {:>5} {:>7}  sha256", "class", "trial", "pushes");
+    outln!("  {:<6} {:>5} {:>7}  sha256", "class", "trial", "pushes");
     for (class, c) in &export.classes {
-        println!(
+        outln!(
             "  {:<6} {:>5} {:>7}  {}…",
             class.name(),
             c.trial,
@@ -93,6 +97,6 @@ fn print_table(export: &InitialExport) {
         );
     }
     for class in &export.unreached {
-        println!("  {:<6} not reached (no initial state)", class.name());
+        outln!("  {:<6} not reached (no initial state)", class.name());
     }
 }

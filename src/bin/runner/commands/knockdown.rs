@@ -97,11 +97,14 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
             "unsettled": hist.unsettled,
             "timings": timings.json(),
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
-        println!(
+        outln!(
             "knockdown: head {}, ground {}, {} trials, seed {}",
-            args.model.head, args.model.ground, args.trials, args.seed
+            args.model.head,
+            args.model.ground,
+            args.trials,
+            args.seed
         );
         let toppled = hist.toppled().max(1) as f64;
         for p in Posture::ALL {
@@ -111,15 +114,15 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
             } else {
                 format!("  {:5.1}% of toppled", 100.0 * n as f64 / toppled)
             };
-            println!("  {:<8} {:>5}{share}", p.name(), n);
+            outln!("  {:<8} {:>5}{share}", p.name(), n);
         }
-        println!(
+        outln!(
             "  {DIVERGED:<8} {:>5}  (simulation diverged: never came to rest, not classified)",
             hist.diverged
         );
-        println!("{}", timings.line());
+        outln!("{}", timings.line());
         if hist.unsettled > 0 {
-            println!(
+            outln!(
                 "  ({} trials had not come to rest when classified)",
                 hist.unsettled
             );

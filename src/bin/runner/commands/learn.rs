@@ -78,8 +78,15 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         let prepared = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;
         let knockdown_s = clock.elapsed().as_secs_f64();
         let bank = prepared.bank.as_ref().expect("asked for a bank");
-        let task =
-            cell::learning_task(vocabulary, &model, &gait, &settings, bank, &prepared.states);
+        let task = cell::learning_task(
+            vocabulary,
+            &model,
+            &gait,
+            &settings,
+            bank,
+            &prepared.states,
+            cell::Stop::NEVER,
+        );
         let params = LearningParams {
             seeds: args.seeds as usize,
             episodes: args.episodes as usize,
@@ -106,10 +113,10 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
     if args.json {
         let mut value = serde_json::to_value(&result)?;
         value["timings"] = timings.json();
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "learn: vocabulary {}, head {}, ground {}, {} seeds × {} episodes",
         vocabulary.name(),
         args.model.head,
@@ -122,15 +129,15 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         .iter()
         .map(|e| e.map_or("never".into(), |n| n.to_string()))
         .collect();
-    println!(
+    outln!(
         "  episodes to 100% greedy success, per seed: {}",
         reached.join(", ")
     );
-    println!(
+    outln!(
         "  mean (never counts as episodes + 1): {:.1}",
         result.mean_episodes_to_full_success
     );
-    println!("  area under the success curve: {:.3}", result.auc);
-    println!("{}", timings.line());
+    outln!("  area under the success curve: {:.3}", result.auc);
+    outln!("{}", timings.line());
     Ok(())
 }

@@ -23,7 +23,7 @@ pub fn run(args: &MergeArgs) -> Result<ExitCode, AnyError> {
     for (path, why) in &r.ignored {
         eprintln!("warning: ignored {}: {why}", path.display());
     }
-    println!(
+    outln!(
         "{}: {} of {} cells ok, {} failed, {} diverged, {} missing ({} records copied from {} \
          folders); results in {}",
         r.experiment,
@@ -38,7 +38,7 @@ pub fn run(args: &MergeArgs) -> Result<ExitCode, AnyError> {
     );
     if !r.missing.is_empty() {
         let keys: Vec<String> = r.missing.iter().map(|c| c.key()).collect();
-        println!("\n  missing cells: {}", keys.join(", "));
+        outln!("\n  missing cells: {}", keys.join(", "));
     }
     write_report(&r.out)?;
     Ok(

@@ -99,13 +99,13 @@ pub fn default_out(exp: &Experiment, out: &Option<PathBuf>) -> PathBuf {
 }
 
 pub fn print_report_written(dir: &Path, written: &minidog::report::Written) {
-    println!(
+    outln!(
         "report: {} ({} files)",
         dir.join("report.md").display(),
         written.files.len()
     );
     if let Some(why) = &written.plots_skipped {
-        println!("report: plots skipped: {why}");
+        outln!("report: plots skipped: {why}");
     }
 }
 

@@ -153,7 +153,7 @@ pub fn run(args: &RenderArgs) -> Result<(), AnyError> {
         Format::Mp4 => write_mp4(&args.out, &frames, args.fps)?,
     }
     let bytes = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
-    println!(
+    outln!(
         "{}: {} frames of {}×{} at {} frames/s ({:.1} s of film), {:.0} kB; rendered at {:.1} \
          frames/s",
         args.out.display(),

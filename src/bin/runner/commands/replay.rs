@@ -78,15 +78,17 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
         if !args.json {
             match &verdict {
                 Verdict::Identical { frames } => {
-                    println!("sequence {}: {frames} frames identical ({})", s.id, s.label)
+                    outln!("sequence {}: {frames} frames identical ({})", s.id, s.label)
                 }
-                Verdict::Differs { frame, what } => println!(
+                Verdict::Differs { frame, what } => outln!(
                     "sequence {}: frame {frame} differs: {what} ({})",
-                    s.id, s.label
+                    s.id,
+                    s.label
                 ),
-                Verdict::Length { logged, replayed } => println!(
+                Verdict::Length { logged, replayed } => outln!(
                     "sequence {}: {logged} frames logged, {replayed} replayed ({})",
-                    s.id, s.label
+                    s.id,
+                    s.label
                 ),
             }
         }
@@ -105,10 +107,10 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
             "sequences": rows,
             "identical": identical,
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         let frames: usize = chosen.iter().map(|s| s.frames.len()).sum();
-        println!(
+        outln!(
             "{}: {} of {} sequences replayed ({frames} frames, {:.1} s): {}",
             path,
             chosen.len(),
@@ -122,7 +124,7 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
         );
         let missing = cell.missing_attachments();
         if !missing.is_empty() {
-            println!(
+            outln!(
                 "note: the log lacks the attachment(s) {}",
                 missing.join(", ")
             );

@@ -60,8 +60,9 @@ pub struct RunArgs {
     /// grows by whole blocks of 10, docs/ensemble.md). Results never depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
     in_blocks: Option<u64>,
-    /// After the first Ctrl-C or SIGTERM, seconds the running cells get to finish or be
-    /// abandoned before the runner exits anyway (130 or 143; they are recomputed on resume).
+    /// After the first Ctrl-C or SIGTERM, seconds the running cells get to stop (a cell stops
+    /// before its next primitive; a shared knockdown or a log write runs to its end) before the
+    /// runner exits anyway (130 or 143; they are recomputed on resume).
     /// The default stays under Slurm's default KillWait of 30 s (docs/cluster.md).
     #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_GRACE_S,
           value_parser = clap::value_parser!(u64).range(1..=86_400))]
@@ -211,7 +212,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     } else {
         ""
     };
-    println!(
+    outln!(
         "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier \
          runs{compact}, {} computed now{work}); results in {}{resimulate}",
         name,
@@ -232,7 +233,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             .max()
             .unwrap_or(4)
             .max(4);
-        println!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
+        outln!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
         for p in &report.problems {
             // One row per cell: a multi-line reason (MuJoCo's) is joined.
             let reason: Vec<&str> = p
@@ -241,7 +242,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
                 .map(str::trim)
                 .filter(|l| !l.is_empty())
                 .collect();
-            println!(
+            outln!(
                 "  {:<w$}  {:<8}  {}, {}",
                 p.cell.key(),
                 p.status.name(),
@@ -297,8 +298,8 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
 }
 
 /// The first SIGINT (Ctrl-C) or SIGTERM (what Slurm and Kubernetes send at a time limit or on
-/// preemption, before SIGKILL) sets `cancel`: no new cells start, running ones finish or are
-/// abandoned at their next phase, summaries are written. If that takes longer than `grace`, or a
+/// preemption, before SIGKILL) sets `cancel`: no new cells start, running ones are abandoned
+/// before their next primitive ([`minidog::cell::Stop`]), summaries are written. If that takes longer than `grace`, or a
 /// second signal of either kind comes, the runner exits at once: every stored record is
 /// complete (records are renamed into place), so the resume loses only the running cells.
 /// Returns the number of the first signal (0 while none came), which decides the exit code.
@@ -323,8 +324,8 @@ fn stop_on_signals(
             }
             seen.store(signal, Ordering::SeqCst);
             eprintln!(
-                "\n{name}: no new cells start; finishing or abandoning the running ones within \
-                 {} s (another Ctrl-C or SIGTERM exits at once)",
+                "\n{name}: no new cells start; the running ones stop before their next \
+                 primitive, within {} s (another Ctrl-C or SIGTERM exits at once)",
                 grace.as_secs()
             );
             let resume = resume.clone();

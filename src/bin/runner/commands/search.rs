@@ -110,6 +110,7 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
                 gait: &gait,
                 settings: &settings,
                 store: &TransitionStore::default(),
+                stop: cell::Stop::NEVER,
             },
             |phase| {
                 if !quiet {
@@ -136,36 +137,40 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         let mut value = serde_json::to_value(&doc)?;
         value["steps"] = serde_json::to_value(timings.as_defined)?;
         value["timings"] = timings.json();
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "search: vocabulary {}, head {}, ground {}, depth {}, hold {} s",
-        doc.vocabulary, doc.head, doc.ground, args.depth, args.hold
+        doc.vocabulary,
+        doc.head,
+        doc.ground,
+        args.depth,
+        args.hold
     );
-    println!("  Flx {:.3}  Co {:.3}  BDI {:.2}", doc.flx, doc.co, doc.bdi);
+    outln!("  Flx {:.3}  Co {:.3}  BDI {:.2}", doc.flx, doc.co, doc.bdi);
     for (posture, p) in &doc.initial_positions {
         if !p.reachable {
-            println!("  {posture:<6} not reachable by this head on this ground (no initial state)");
+            outln!("  {posture:<6} not reachable by this head on this ground (no initial state)");
             continue;
         }
         let dt = p
             .dt_stable
             .map(|t| format!(", {}/{} keep it at half dt", t.succeeded, t.tried))
             .unwrap_or_default();
-        println!(
+        outln!(
             "  {posture:<6} {} solutions of {} sequences tried{dt}",
             p.solutions.len(),
             p.tried
         );
         for s in &p.solutions {
-            println!("           {}", s.join(" → "));
+            outln!("           {}", s.join(" → "));
         }
     }
     if let Some(share) = doc.dt_stable_share {
-        println!("  dt_stable_share {share:.3}");
+        outln!("  dt_stable_share {share:.3}");
     }
-    println!("{}", timings.line());
+    outln!("{}", timings.line());
     Ok(())
 }
 

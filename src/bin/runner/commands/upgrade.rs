@@ -29,7 +29,7 @@ pub struct UpgradeArgs {
 
 pub fn run(args: &UpgradeArgs) -> Result<(), AnyError> {
     let u = store::upgrade(&args.dir)?;
-    println!(
+    outln!(
         "{}: {} records upgraded from format {FORMAT_WITHOUT_DIGEST} to {FORMAT} (digests \
          added, {} of them with their log's; content trusted as format {FORMAT_WITHOUT_DIGEST} \
          trusted it), {} already of format {FORMAT}",
@@ -39,7 +39,7 @@ pub fn run(args: &UpgradeArgs) -> Result<(), AnyError> {
         u.current
     );
     if !u.foreign.is_empty() {
-        println!(
+        outln!(
             "  left as they were: {} records of another configuration ({} first), which runs \
              of this folder ignore",
             u.foreign.len(),
