@@ -266,14 +266,8 @@ fn replay_from(
     sim: &Simulation<'_>,
 ) -> mujoco::Result<(Vec<bool>, u64, u64)> {
     use rayon::prelude::*;
-    let Simulation {
-        gait,
-        settings,
-        store,
-        stop,
-    } = *sim;
-    let hold = settings.hold_s;
-    let exec = executor(hold, stop);
+    let settings = sim.settings;
+    let exec = executor(settings.hold_s, sim.stop);
     let commands = |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors);
     let mut groups: BTreeMap<Option<usize>, Vec<usize>> = BTreeMap::new();
     for (i, sequence) in sequences.iter().enumerate() {
@@ -292,8 +286,8 @@ fn replay_from(
                 &commands,
                 &group,
                 &settings.criteria,
-                gait,
-                Some(store),
+                sim.gait,
+                Some(sim.store),
             )
         })
         .collect();
