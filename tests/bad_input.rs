@@ -118,7 +118,10 @@ fn cases() -> Vec<Case> {
         case(
             "unknown key at the top",
             exp(14, "loging: none"),
-            &["exp.yaml:14:1", "loging", "logging", "expected one of"],
+            &[
+                "exp.yaml:14:1",
+                "unknown key 'loging'; did you mean 'logging'? valid keys:",
+            ],
         ),
         case(
             "unknown key in grid",
@@ -128,7 +131,10 @@ fn cases() -> Vec<Case> {
         case(
             "unknown key in search",
             exp(8, "  deph: 2"),
-            &["exp.yaml:8:3", "deph", "depth"],
+            &[
+                "exp.yaml:8:3",
+                "unknown key 'deph' in search; did you mean 'depth'?",
+            ],
         ),
         case(
             "unknown key in learning",
@@ -138,7 +144,10 @@ fn cases() -> Vec<Case> {
         case(
             "unknown field in a parameter override",
             exp(15, "knockdown:\n  force: 3"),
-            &["exp.yaml:16:", "force", "valid fields", "force_n"],
+            &[
+                "exp.yaml:16:",
+                "unknown key 'force' in knockdown; did you mean 'force_n'?",
+            ],
         ),
         case(
             "unknown key in physics",
@@ -159,7 +168,7 @@ fn cases() -> Vec<Case> {
                 ("exp.yaml", with_line(15, "gait: gait.yaml")),
                 ("gait.yaml", format!("{}stride: 3\n", gait())),
             ],
-            &["gait.yaml:", "stride", "expected one of"],
+            &["gait.yaml:", "unknown key 'stride';", "valid keys:"],
         ),
         case(
             "unknown key in a vocabulary",
@@ -782,6 +791,8 @@ const LIBRARY_PHRASES: &[&str] = &[
     "mapping start",
     "configured policy",
     "unknown variant",
+    "unknown field",
+    "expected one of",
 ];
 
 /// Every entry under `dir`: folders (as `None`) and files with their bytes.

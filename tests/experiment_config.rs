@@ -139,7 +139,10 @@ const BAD: &[(usize, &str, &str, &[&str])] = &[
         15,
         "knockdown:\n  force: 3",
         "exp.yaml:16:",
-        &["force", "valid fields", "force_n"],
+        &[
+            "unknown key 'force' in knockdown; did you mean 'force_n'?",
+            "valid keys",
+        ],
     ),
     (
         15,

@@ -363,6 +363,15 @@ fn reworded(err: &serde_saphyr::Error, text: &str, at: Location) -> Option<Strin
             shown(variant),
             expected.join(", ")
         ),
+        E::SerdeUnknownField {
+            field, expected, ..
+        } => {
+            let mut parents = keys_to(text, at);
+            if parents.last().is_some_and(|k| k == field) {
+                parents.pop();
+            }
+            unknown_key(&parents.join("."), field, expected)
+        }
         E::SerdeMissingField { field, .. } => {
             let parents = keys_to(text, at);
             if parents.is_empty() {
@@ -390,6 +399,31 @@ fn reworded(err: &serde_saphyr::Error, text: &str, at: Location) -> Option<Strin
         ),
         _ => return None,
     })
+}
+
+/// "unknown key 'deph' in search; did you mean 'depth'? valid keys: depth, hold_s, …": the
+/// closest valid key when one is close (Jaro-Winkler similarity 0.8 or more), then all of
+/// them. `section` is the dotted path of the mapping ("" at the top of a file).
+fn unknown_key(section: &str, key: &str, valid: &[&str]) -> String {
+    let place = if section.is_empty() {
+        String::new()
+    } else {
+        format!(" in {section}")
+    };
+    let closest = valid
+        .iter()
+        .map(|v| (strsim::jaro_winkler(key, v), *v))
+        .filter(|(similarity, _)| *similarity >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let hint = match closest {
+        Some((_, v)) => format!("; did you mean '{v}'?"),
+        None => ";".to_owned(),
+    };
+    format!(
+        "unknown key '{}'{place}{hint} valid keys: {}",
+        shown(key),
+        valid.join(", ")
+    )
 }
 
 /// How deep serde-saphyr lets lists and mappings nest (its default budget).
@@ -1783,11 +1817,7 @@ where
     for (key, value) in overrides {
         let at = |message: String| ConfigError::at(path, value.referenced, message);
         if !fields.contains_key(key) {
-            return Err(at(format!(
-                "{section}: unknown field '{}'; valid fields: {}",
-                shown(key),
-                valid.join(", ")
-            )));
+            return Err(at(unknown_key(section, key, &valid)));
         }
         let name = format!("{section}.{key}");
         if let Some(field) = ranges::rule(&name) {
@@ -1996,6 +2026,32 @@ fn check_texts(path: &Path, text: &str) -> Result<(), ConfigError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unknown_keys_name_the_closest_valid_one() {
+        let search = ["depth", "hold_s", "sensitivity"];
+        for (section, key, message) in [
+            (
+                "search",
+                "deph",
+                "unknown key 'deph' in search; did you mean 'depth'? valid keys: depth, hold_s, \
+                 sensitivity",
+            ),
+            (
+                "search",
+                "hold",
+                "unknown key 'hold' in search; did you mean 'hold_s'? valid keys: depth, hold_s, \
+                 sensitivity",
+            ),
+            (
+                "",
+                "colour",
+                "unknown key 'colour'; valid keys: depth, hold_s, sensitivity",
+            ),
+        ] {
+            assert_eq!(unknown_key(section, key, &search), message);
+        }
+    }
 
     #[test]
     fn locations_are_cut_out_of_messages() {
