@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use common::{output, runner, tree, write_experiment};
+use minidog::experiment::compact::seal;
 
 const EXPERIMENT: &str = "\
 name: t
@@ -92,6 +93,14 @@ fn cells(dir: &Path) -> Vec<String> {
     common::complete_records(&dir.join("out"))
 }
 
+/// Seals `<dir>/out/compact` as it now is (a new manifest): what `runner ensemble compact`
+/// does after writing, here to set up a folder whose files the test changed on purpose.
+fn reseal(dir: &Path) {
+    let out = dir.join("out");
+    let (record, _, _) = minidog::experiment::compact::folder_grid(&out).unwrap();
+    minidog::experiment::compact::write_manifest(&out, &record).unwrap();
+}
+
 fn remove(path: PathBuf) {
     if path.is_dir() {
         std::fs::remove_dir_all(path).unwrap();
@@ -107,9 +116,9 @@ fn runs_resume_from_compact_lines_and_recompute_only_what_they_lack() {
     let committed = compact_files(d);
     assert_eq!(
         committed.keys().collect::<Vec<_>>(),
-        ["V1.jsonl", "V2.jsonl"]
+        ["V1.jsonl", "V2.jsonl", "manifest.json"]
     );
-    for (name, bytes) in &committed {
+    for (name, bytes) in committed.iter().filter(|(n, _)| n.ends_with(".jsonl")) {
         let text = String::from_utf8(bytes.clone()).unwrap();
         let keys: Vec<String> = text
             .lines()
@@ -158,8 +167,14 @@ fn runs_resume_from_compact_lines_and_recompute_only_what_they_lack() {
     assert!(stdout.contains("0 files written, 2 unchanged"), "{stdout}");
     assert_eq!(compact_files(d), committed);
 
-    // One vocabulary's file gone: only its cells are computed, and compact to the same bytes.
+    // One vocabulary's file gone: refused, since the manifest seals it (docs/ensemble-results.md,
+    // "The seal"); resealed without it, only its cells are computed, and compact to the same
+    // bytes.
     remove(d.join("out/compact/V2.jsonl"));
+    let (code, _, stderr) = run(d);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("V2.jsonl: missing"), "{stderr}");
+    reseal(d);
     let (code, stdout, stderr) = run(d);
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert!(
@@ -179,6 +194,7 @@ fn runs_resume_from_compact_lines_and_recompute_only_what_they_lack() {
     let text = std::fs::read_to_string(&v1).unwrap();
     let flat_only: String = text.lines().take(1).map(|l| format!("{l}\n")).collect();
     std::fs::write(&v1, flat_only).unwrap();
+    reseal(d);
     let (code, stdout, stderr) = run(d);
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert!(
@@ -194,6 +210,7 @@ fn runs_resume_from_compact_lines_and_recompute_only_what_they_lack() {
     // replay, though its own cells are all known by their lines.
     remove(d.join("out/cells"));
     std::fs::write(&v1, text.lines().next().unwrap().to_owned() + "\n").unwrap();
+    reseal(d);
     for stage in ["1", "2"] {
         let (code, stdout, stderr) = output(runner(
             d,
@@ -254,12 +271,18 @@ fn verify_resimulates_a_sample_byte_for_byte_and_writes_nothing() {
         let at = text.find("\"tried\":").unwrap() + "\"tried\":".len();
         let end = at + text[at..].find(|c: char| !c.is_ascii_digit()).unwrap();
         let n: u64 = text[at..end].parse().unwrap();
-        std::fs::write(
-            &path,
-            format!("{}{}{}", &text[..at], n + 1000, &text[end..]),
-        )
-        .unwrap();
+        // Resealed line by line and file by file: a changed computation, not a damaged file.
+        let tampered = format!("{}{}{}", &text[..at], n + 1000, &text[end..]);
+        let resealed: String = tampered
+            .lines()
+            .map(|l| {
+                let body = l[..l.rfind(",\"sha256\":").unwrap()].to_owned() + "}";
+                seal::seal(&body) + "\n"
+            })
+            .collect();
+        std::fs::write(&path, resealed).unwrap();
     }
+    reseal(d);
     let (code, stdout, stderr) = verify(&[
         "out",
         "--sample",
@@ -318,4 +341,182 @@ fn verify_resimulates_a_sample_byte_for_byte_and_writes_nothing() {
             && stderr.contains("config.seed"),
         "{stderr}"
     );
+}
+
+/// A damage done to a copy of the sealed folder, and what the refusal must name.
+struct Damage {
+    what: &'static str,
+    apply: fn(&Path),
+    names: &'static [&'static str],
+}
+
+fn edit(path: &Path, f: impl FnOnce(String) -> String) {
+    let text = std::fs::read_to_string(path).unwrap();
+    std::fs::write(path, f(text)).unwrap();
+}
+
+const DAMAGES: &[Damage] = &[
+    Damage {
+        what: "a deleted line",
+        apply: |out| {
+            edit(&out.join("compact/V1.jsonl"), |t| {
+                t.lines().skip(1).map(|l| format!("{l}\n")).collect()
+            })
+        },
+        names: &[
+            "V1.jsonl: 1 lines, sealed with 2",
+            "line 1 holds V1_original_up22 where grid order puts V1_original_flat",
+        ],
+    },
+    Damage {
+        what: "an emptied file",
+        apply: |out| std::fs::write(out.join("compact/V2.jsonl"), "").unwrap(),
+        names: &["V2.jsonl: empty, sealed with 2 lines"],
+    },
+    Damage {
+        what: "an edited value",
+        apply: |out| {
+            edit(&out.join("compact/V1.jsonl"), |t| {
+                t.replacen("\"reachable\":true", "\"reachable\":false", 1)
+            })
+        },
+        names: &["V1.jsonl:1: its sha256 does not match its content"],
+    },
+    Damage {
+        what: "an edited config hash",
+        apply: |out| {
+            edit(&out.join("compact/V2.jsonl"), |t| {
+                let at = t.rfind("\"config_hash\":\"").unwrap() + "\"config_hash\":\"".len();
+                let flipped = if &t[at..at + 1] == "0" { "1" } else { "0" };
+                format!("{}{flipped}{}", &t[..at], &t[at + 1..])
+            })
+        },
+        names: &["V2.jsonl:2: its sha256 does not match its content"],
+    },
+    Damage {
+        what: "a deleted file",
+        apply: |out| std::fs::remove_file(out.join("compact/V1.jsonl")).unwrap(),
+        names: &["V1.jsonl: missing (", "manifest.json lists it with 2 lines"],
+    },
+    Damage {
+        what: "a file the seal does not cover",
+        apply: |out| {
+            std::fs::copy(out.join("compact/V1.jsonl"), out.join("compact/V3.jsonl")).unwrap();
+        },
+        names: &["V3.jsonl: not in", "manifest.json"],
+    },
+    Damage {
+        what: "an edited manifest",
+        apply: |out| {
+            edit(&out.join("compact/manifest.json"), |t| {
+                t.replacen("\"lines\": 2", "\"lines\": 1", 1)
+            })
+        },
+        names: &["manifest.json: its sha256 does not match its content"],
+    },
+    Damage {
+        what: "a deleted manifest",
+        apply: |out| std::fs::remove_file(out.join("compact/manifest.json")).unwrap(),
+        names: &["manifest.json: missing"],
+    },
+];
+
+/// Every reader of compact lines (the report, its check, compaction, verify and a resumed run)
+/// refuses each damage with exit 2, naming the file (and the line where there is one) and what
+/// to do, and writes nothing.
+#[test]
+fn damaged_compact_lines_are_refused_by_every_reader_and_nothing_is_written() {
+    let verify = [
+        "ensemble",
+        "verify",
+        "out",
+        "--sample",
+        "1",
+        "--key",
+        "k",
+        "--experiment",
+        "exp.yaml",
+    ];
+    let readers: [(&str, &[&str]); 5] = [
+        ("report", &["ensemble", "report", "out"]),
+        ("report --check", &["ensemble", "report", "out", "--check"]),
+        ("compact", &["ensemble", "compact", "out"]),
+        ("verify", &verify),
+        ("resume", &["exp.yaml", "--out", "out", "--quiet"]),
+    ];
+    // The sealed folder is read by each of them.
+    let dir = copy_of_base();
+    let (code, stdout, stderr) = output(runner(dir.path(), &["ensemble", "report", "out"], None));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    for damage in DAMAGES {
+        let dir = copy_of_base();
+        let d = dir.path();
+        (damage.apply)(&d.join("out"));
+        let before = tree(d);
+        for (reader, args) in readers {
+            let (code, stdout, stderr) = output(runner(d, args, None));
+            let at = format!("{} / {reader}", damage.what);
+            assert_eq!(code, 2, "{at}: {stdout}{stderr}");
+            for name in damage.names {
+                assert!(stderr.contains(name), "{at}: {name:?} not in {stderr}");
+            }
+            assert!(
+                stderr.contains("git checkout -- out/compact")
+                    || stderr.contains("runner upgrade out"),
+                "{at}: no remedy in {stderr}"
+            );
+            assert!(tree(d) == before, "{at}: the folder changed");
+        }
+    }
+}
+
+/// `runner upgrade` seals compact/1 files (lines without seal, no manifest) into exactly the
+/// bytes `runner ensemble compact` writes; every reader refuses the unsealed folder until then;
+/// a second upgrade changes nothing, and the report rebuilt from the sealed lines is the same.
+#[test]
+fn upgrade_seals_compact_1_files_into_the_bytes_compact_writes() {
+    let dir = copy_of_base();
+    let d = dir.path();
+    let (code, stdout, stderr) = output(runner(d, &["ensemble", "report", "out"], None));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let sealed = tree(d);
+    remove(d.join("out/cells"));
+    remove(d.join("out/compact/manifest.json"));
+    for v in ["V1", "V2"] {
+        edit(&d.join(format!("out/compact/{v}.jsonl")), |t| {
+            t.lines()
+                .map(|l| {
+                    let body = l[..l.rfind(",\"sha256\":").unwrap()].to_owned() + "}";
+                    body.replace("\"format\":\"compact/2\"", "\"format\":\"compact/1\"") + "\n"
+                })
+                .collect()
+        });
+    }
+    let (code, _, stderr) = output(runner(d, &["ensemble", "report", "out"], None));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("format compact/1, which carry no seal; `runner upgrade out`"),
+        "{stderr}"
+    );
+    let (code, stdout, stderr) = output(runner(d, &["upgrade", "out"], None));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains("compact lines: 4 lines in 2 files sealed"),
+        "{stdout}"
+    );
+    let (code, stdout, _) = output(runner(d, &["upgrade", "out"], None));
+    assert_eq!(code, 0);
+    assert!(stdout.contains("sealed already (checked)"), "{stdout}");
+    let (code, stdout, stderr) = output(runner(d, &["ensemble", "report", "out", "--check"], None));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let now = tree(d);
+    for (name, bytes) in &sealed {
+        if name.starts_with("out/cells/") || name.starts_with("out/plots/") {
+            continue;
+        }
+        assert!(
+            now.get(name) == Some(bytes),
+            "{name} differs after the upgrade"
+        );
+    }
 }

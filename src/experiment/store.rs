@@ -266,7 +266,7 @@ pub enum StoreError {
     #[error("{message}")]
     Upgrade { message: String },
     /// A compact file that cannot be read (the message names the file and line).
-    #[error("{0}; fix or remove the file (a run recomputes the cells it held)")]
+    #[error("{0}")]
     Compact(String),
 }
 

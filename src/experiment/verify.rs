@@ -183,15 +183,12 @@ pub fn draw(key: &str, n: usize, slopes: &[usize]) -> Vec<(usize, Option<usize>)
 type Candidate = (CellId, String, Vec<(CellId, String)>);
 
 /// A compact file's lines by cell key, as written (for a byte comparison).
-fn raw_lines(path: &Path) -> Result<BTreeMap<String, String>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let parsed = compact::read_file(path)?;
-    let lines = text.lines().filter(|l| !l.trim().is_empty());
-    Ok(parsed
+fn raw_lines(file: &compact::seal::CheckedFile) -> BTreeMap<String, String> {
+    file.cells
         .iter()
-        .zip(lines)
-        .map(|(c, l)| (c.cell.key(), l.to_owned()))
-        .collect())
+        .zip(&file.lines)
+        .map(|(c, l)| (c.cell.key(), l.clone()))
+        .collect()
 }
 
 /// Checks the folder and the experiment and chooses the cells (no simulation). Errors are bad
@@ -224,9 +221,11 @@ pub fn plan(
     }
     let models = ModelCache::for_experiment(exp);
     let hash = config_hash(exp, &models, computer);
+    // Every compact file checked against its seal: a damaged one is refused, not sampled.
+    let sealed = compact::seal::read_folder(dir)?.unwrap_or_default();
     let with_file: Vec<&String> = vocabularies
         .iter()
-        .filter(|v| compact::vocabulary_file(dir, v).is_file())
+        .filter(|v| sealed.files.contains_key(*v))
         .collect();
     if with_file.is_empty() {
         return Err(format!(
@@ -263,8 +262,7 @@ pub fn plan(
     // Candidates: (vocabulary, head) with a flat line, and the slope cells replaying it.
     let mut candidates: Vec<Candidate> = Vec::new();
     for v in pool {
-        let path = compact::vocabulary_file(dir, v);
-        let lines = raw_lines(&path)?;
+        let lines = raw_lines(&sealed.files[v.as_str()]);
         for &h in &heads {
             let Some(flat) = grounds
                 .iter()

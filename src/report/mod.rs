@@ -34,6 +34,9 @@ pub use table2::Table2;
 pub enum ReportError {
     #[error("{path}: {message}")]
     Read { path: PathBuf, message: String },
+    /// Compact files refused by their seal (the message names the file and line).
+    #[error("{0}")]
+    Compact(String),
     #[error("{path}: cannot write: {source}")]
     Write {
         path: PathBuf,

@@ -64,11 +64,22 @@ impl EnsembleData {
             definitions,
         ) = super::read_experiment(dir)?;
         let hash = experiment.config_hash.clone();
-        let compact_only = compact::compact_dir(dir).is_dir();
+        // The committed form, every file checked against its seal (damage is refused).
+        let sealed = compact::seal::read_folder(dir).map_err(ReportError::Compact)?;
+        let compact_only = sealed.is_some();
         let mut vocabularies = Vec::new();
         let mut incomplete = Vec::new();
         for name in &vocabulary_names {
-            let cells = vocabulary_cells(dir, &hash, name, &heads, &grounds, compact_only)?;
+            let cells = match &sealed {
+                Some(folder) => folder
+                    .files
+                    .get(name)
+                    .into_iter()
+                    .flat_map(|f| &f.cells)
+                    .map(|c| (c.cell.key(), c.clone()))
+                    .collect(),
+                None => record_cells(dir, &hash, name, &heads, &grounds)?,
+            };
             let definition = definitions.get(name).ok_or_else(|| {
                 read_error(
                     &meta,
@@ -91,21 +102,14 @@ impl EnsembleData {
     }
 }
 
-/// A vocabulary's cells by key: from its compact file (none if it has none) when
-/// `compact_only`, else from its full records.
-fn vocabulary_cells(
+/// A vocabulary's cells by key, from its full records in `cells/` made compact.
+fn record_cells(
     dir: &Path,
     hash: &str,
     name: &str,
     heads: &[Head],
     grounds: &[Ground],
-    compact_only: bool,
 ) -> Result<BTreeMap<String, CompactCell>, ReportError> {
-    if compact_only {
-        let file = compact::vocabulary_file(dir, name);
-        return compact::read_vocabularies(dir, &[name.to_owned()])
-            .map_err(|e| read_error(&file, e));
-    }
     let mut cells = BTreeMap::new();
     for &head in heads {
         for ground in grounds {

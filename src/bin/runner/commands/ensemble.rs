@@ -143,7 +143,8 @@ fn ensemble_report(args: &EnsembleReportArgs) -> Result<ExitCode, AnyError> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Err(e) if args.check => {
+        // A damaged compact file is bad input (2) in either mode; a difference is 1.
+        Err(e) if args.check && !matches!(e, minidog::report::ReportError::Compact(_)) => {
             eprintln!("error: {e}");
             Ok(ExitCode::from(1))
         }

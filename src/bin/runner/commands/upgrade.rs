@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use minidog::experiment::compact;
 use minidog::experiment::store::{self, FORMAT, FORMAT_WITHOUT_DIGEST};
 
 use super::AnyError;
@@ -17,7 +18,10 @@ digest: a run recomputes them, and report and merge refuse them until they are u
 
 This command adds the digests to the format-1 records of DIR and the sha256 of each log found \
 in DIR/logs, rewriting each record atomically; their content is trusted as format 1 trusted it \
-(a record edited before the upgrade keeps the edit). Nothing else changes. Records of format 2 \
+(a record edited before the upgrade keeps the edit). The compact files of DIR/compact \
+(docs/ensemble-results.md) are sealed the same way: lines of format compact/1 become compact/2, \
+each with the sha256 of its content, and compact/manifest.json seals the files. Nothing else \
+changes. Records of format 2 \
 are left as they are, so running it again changes nothing. A folder that is not a results \
 folder (no experiment.json), or that holds a record that does not parse or whose digest does \
 not match, is refused and left as it was (exit 2).")]
@@ -38,6 +42,17 @@ pub fn run(args: &UpgradeArgs) -> Result<(), AnyError> {
         u.logs,
         u.current
     );
+    let c = compact::seal_folder(&args.dir)?;
+    if c.already {
+        outln!("  compact lines: sealed already (checked)");
+    } else if c.files > 0 {
+        outln!(
+            "  compact lines: {} lines in {} files sealed (compact/1 to compact/2, with \
+             compact/manifest.json)",
+            c.lines,
+            c.files
+        );
+    }
     if !u.foreign.is_empty() {
         outln!(
             "  left as they were: {} records of another configuration ({} first), which runs \

@@ -8,8 +8,11 @@
 //! ```
 //!
 //! A compact line is a pure function of the full record ([`CompactCell::from_record`]), written
-//! by [`CompactCell::to_line`] with a fixed field order, so a re-simulated cell can be compared
-//! with a committed one byte for byte.
+//! by [`CompactCell::to_line`] with a fixed field order and sealed with its own sha256, and
+//! `compact/manifest.json` seals the files ([`seal`]), so a re-simulated cell can be compared
+//! with a committed one byte for byte and a damaged line is never read as a result.
+
+pub mod seal;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -25,8 +28,10 @@ use super::store::{
 use crate::robot::Posture;
 use crate::robustness::Tally;
 
-/// Version of the compact line layout.
-pub const COMPACT_FORMAT: &str = "compact/1";
+/// Version of the compact line layout: 2 is 1 with the line's sha256 at its end ([`seal`]).
+pub const COMPACT_FORMAT: &str = "compact/2";
+/// The layout before the seal, read only by `runner upgrade`.
+pub const UNSEALED_FORMAT: &str = "compact/1";
 
 /// One cell, compact.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -145,9 +150,9 @@ impl CompactCell {
         })
     }
 
-    /// The line as committed (no trailing newline).
+    /// The line as committed, sealed (no trailing newline).
     pub fn to_line(&self) -> String {
-        serde_json::to_string(self).expect("a compact cell serialises")
+        seal::seal(&serde_json::to_string(self).expect("a compact cell serialises"))
     }
 
     /// Whether it stands as a result of `hash` (failed cells are redone, as full records are).
@@ -176,47 +181,20 @@ pub fn vocabulary_text(cells: &[CompactCell]) -> String {
     text
 }
 
-/// Reads one compact file; errors name the file and line.
-pub fn read_file(path: &Path) -> Result<Vec<CompactCell>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            serde_json::from_str::<CompactCell>(l).map_err(|e| {
-                format!(
-                    "{}:{}:{}: not a compact cell line ({COMPACT_FORMAT}): {e}",
-                    path.display(),
-                    i + 1,
-                    e.column()
-                )
-            })
-        })
-        .collect()
-}
-
-/// Every compact cell under `<out>/compact` of the given vocabularies (absent files: none), by
-/// cell key.
+/// Every compact line of `vocabularies` under `<out>/compact` (a vocabulary without a file:
+/// none), by cell key, each checked against its seal and the folder's manifest
+/// ([`seal::read_folder`]): damaged files are refused, naming the file and line.
 pub fn read_vocabularies(
     out: &Path,
     vocabularies: &[String],
 ) -> Result<BTreeMap<String, CompactCell>, String> {
+    let Some(folder) = seal::read_folder(out)? else {
+        return Ok(BTreeMap::new());
+    };
     let mut cells = BTreeMap::new();
     for v in vocabularies {
-        let path = vocabulary_file(out, v);
-        if !path.exists() {
-            continue;
-        }
-        for c in read_file(&path)? {
-            if c.cell.vocabulary != *v {
-                return Err(format!(
-                    "{}: holds a cell of vocabulary {} ({}); each file holds its own vocabulary's",
-                    path.display(),
-                    c.cell.vocabulary,
-                    c.cell.key()
-                ));
-            }
-            cells.insert(c.cell.key(), c);
+        for c in folder.files.get(v).into_iter().flat_map(|f| &f.cells) {
+            cells.insert(c.cell.key(), c.clone());
         }
     }
     Ok(cells)
@@ -348,6 +326,9 @@ pub fn folder_grid(dir: &Path) -> Result<(ExperimentRecord, Vec<String>, Vec<Cel
 pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
     let (record, vocabularies, cells) = folder_grid(dir)?;
     let hash = record.config_hash.as_str();
+    // Every existing file checked against its seal first: damage is refused, never rebuilt on.
+    let sealed = seal::read_folder(dir)?.unwrap_or_default();
+    let existing_cells = |v: &str| sealed.files.get(v).map(|f| f.cells.clone());
     let per_vocabulary = cells.len() / vocabularies.len().max(1);
     // Per vocabulary: its lines in grid order (None: no final cell) and where they came from.
     struct Gathered {
@@ -357,20 +338,7 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
         existing: Option<Vec<CompactCell>>,
     }
     let gather = |v: &str, ids: &[CellId]| -> Result<Gathered, String> {
-        let path = vocabulary_file(dir, v);
-        let existing = if path.exists() {
-            Some(read_file(&path)?)
-        } else {
-            None
-        };
-        if let Some(c) = existing.iter().flatten().find(|c| c.cell.vocabulary != v) {
-            return Err(format!(
-                "{}: holds a cell of vocabulary {} ({}); each file holds its own vocabulary's",
-                path.display(),
-                c.cell.vocabulary,
-                c.cell.key()
-            ));
-        }
+        let existing = existing_cells(v);
         let by_key: BTreeMap<String, &CompactCell> = existing
             .iter()
             .flatten()
@@ -520,35 +488,12 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
         });
     }
     // Existing files of vocabularies not committed now.
-    let mut existing: Vec<PathBuf> = match std::fs::read_dir(compact_dir(dir)) {
-        Ok(entries) => entries
-            .filter_map(Result::ok)
-            .map(|e| e.path())
-            .filter(|p| {
-                p.extension().is_some_and(|x| x == "jsonl")
-                    && !p
-                        .file_name()
-                        .is_some_and(|n| n.to_string_lossy().starts_with('.'))
-            })
-            .collect(),
-        Err(_) => Vec::new(),
-    };
-    existing.sort();
-    for path in existing {
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        if out.files.iter().any(|f| f.vocabulary == name) {
+    for (name, file) in &sealed.files {
+        let path = file.path.clone();
+        if out.files.iter().any(|f| f.vocabulary == *name) {
             continue;
         }
-        let lines = match vocabularies.iter().position(|v| *v == name) {
-            Some(k) => match &gathered[k] {
-                Some(g) => g.existing.clone().unwrap_or_default(),
-                None => read_file(&path)?,
-            },
-            None => read_file(&path)?,
-        };
+        let lines = &file.cells;
         let current = lines.iter().filter(|c| c.config_hash == hash).count();
         if current == 0 && !lines.is_empty() {
             std::fs::remove_file(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -567,7 +512,7 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
                 ),
             ));
         } else {
-            let why = if vocabularies.contains(&name) {
+            let why = if vocabularies.contains(name) {
                 "its vocabulary is not committed now (above); kept as it is".to_owned()
             } else {
                 "not a vocabulary of the folder's grid; kept as it is".to_owned()
@@ -578,7 +523,97 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
     if !out.removed.is_empty() {
         sync_dir(&compact_dir(dir));
     }
+    write_manifest(dir, &record)?;
     Ok(out)
+}
+
+/// Seals the compact files now in `dir/compact` with a new manifest, written atomically (and
+/// only if its bytes change).
+pub fn write_manifest(dir: &Path, record: &ExperimentRecord) -> Result<(), String> {
+    let names = seal::compact_files(dir)?;
+    if names.is_empty() && !compact_dir(dir).join(seal::MANIFEST).exists() {
+        return Ok(());
+    }
+    let mut files = Vec::with_capacity(names.len());
+    for name in names {
+        let path = compact_dir(dir).join(&name);
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        files.push((name, bytes));
+    }
+    let text = seal::Manifest::of(&record.experiment, &record.config_hash, &files).to_text();
+    let path = compact_dir(dir).join(seal::MANIFEST);
+    if std::fs::read(&path).is_ok_and(|b| b == text.as_bytes()) {
+        return Ok(());
+    }
+    atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())
+}
+
+/// What [`seal_folder`] did.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SealedNow {
+    /// Files rewritten with their lines sealed (compact/1 lines made compact/2).
+    pub files: usize,
+    pub lines: usize,
+    /// Whether the folder was sealed already (then nothing was written).
+    pub already: bool,
+}
+
+/// `runner upgrade DIR` for the compact form: seals a folder's unsealed compact files (lines of
+/// format compact/1 become compact/2 with their sha256; their content is trusted as compact/1
+/// trusted it) and writes the manifest. A folder already sealed is checked and left as it is; a
+/// line that is neither compact/1 nor intact compact/2 is refused (file and line named) and
+/// nothing is written. No `compact/`: nothing to do.
+pub fn seal_folder(dir: &Path) -> Result<SealedNow, String> {
+    if !compact_dir(dir).is_dir() {
+        return Ok(SealedNow::default());
+    }
+    let (record, _, _) = folder_grid(dir)?;
+    if compact_dir(dir).join(seal::MANIFEST).exists() {
+        seal::read_folder(dir)?;
+        return Ok(SealedNow {
+            already: true,
+            ..SealedNow::default()
+        });
+    }
+    let mut rewritten = Vec::new();
+    let mut done = SealedNow::default();
+    for name in seal::compact_files(dir)? {
+        let path = compact_dir(dir).join(&name);
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut out = String::with_capacity(text.len() + 100 * text.lines().count());
+        for (i, line) in text.split_terminator('\n').enumerate() {
+            let cell = unsealed_or_sealed(line)
+                .map_err(|why| format!("{}:{}: {why}", path.display(), i + 1))?;
+            out += &cell.to_line();
+            out.push('\n');
+            done.lines += 1;
+        }
+        rewritten.push((path, out));
+    }
+    for (path, text) in &rewritten {
+        atomic_write(path, text.as_bytes()).map_err(|e| e.to_string())?;
+    }
+    done.files = rewritten.len();
+    write_manifest(dir, &record)?;
+    Ok(done)
+}
+
+/// A compact/1 line as the cell it holds (made compact/2), or an intact sealed line's cell.
+fn unsealed_or_sealed(line: &str) -> Result<CompactCell, String> {
+    if let Ok(body) = seal::open(line) {
+        return seal::parse_body(&body);
+    }
+    let mut c: CompactCell = serde_json::from_str(line)
+        .map_err(|e| format!("neither a compact/1 line nor an intact sealed one: {e}"))?;
+    if c.format != UNSEALED_FORMAT {
+        return Err(format!(
+            "format {} without an intact seal: neither a compact/1 line nor an intact sealed one",
+            c.format
+        ));
+    }
+    c.format = COMPACT_FORMAT.to_owned();
+    Ok(c)
 }
 
 #[cfg(test)]
