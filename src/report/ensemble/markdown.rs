@@ -45,23 +45,29 @@ pub fn table2_sentence(doc: &EnsembleDocument) -> String {
     let n = &doc.null_distribution;
     match n.verdict {
         "typical" => format!(
-            "**typical**: the median mean ρ of the {} vocabulary sets with the paper's Co and Flx \
+            "**typical** at K = {}{}: the median mean ρ of the {} vocabulary sets with the paper's Co and Flx \
              ranks is {} (≥ 0.5): most such sets reproduce Table 2.",
+            doc.units,
+            power_clause(n),
             n.sets,
             num(n.mean_rho.median, 3)
         ),
         "unreachable" => format!(
-            "**unreachable**: not one of the {} {} sets with the paper's Co and Flx ranks reaches \
-             a mean ρ of 0.5 (the best: {}). With vocabularies of this grammar on this robot, \
-             Table 2's emergent columns do not follow from its Co and Flx ranks.",
+            "**unreachable** at K = {}{}: not one of the {} {} sets with the paper's Co and Flx \
+             ranks reaches a mean ρ of 0.5 (the best: {}).{}",
+            doc.units,
+            power_clause(n),
             n.sets,
             n.method,
-            num(n.mean_rho.max, 3)
+            num(n.mean_rho.max, 3),
+            unreachable_reading(n)
         ),
         "lucky" => format!(
-            "**lucky**: {} of the {} sets with the paper's Co and Flx ranks reach a mean ρ of 0.5 \
+            "**lucky** at K = {}{}: {} of the {} sets with the paper's Co and Flx ranks reach a mean ρ of 0.5 \
              (1 in {}); the median set has {}. Table 2 is reachable with vocabularies of this \
              grammar, but only by a minority of the sets its own Co and Flx allow.",
+            doc.units,
+            power_clause(n),
             percent(n.share_mean_rho_ge_0_5),
             n.sets,
             num(n.one_in, 0),
@@ -70,6 +76,223 @@ pub fn table2_sentence(doc: &EnsembleDocument) -> String {
         _ => {
             "**undetermined**: no set of the ensemble has the paper's Co and Flx ranks.".to_owned()
         }
+    }
+}
+
+/// " (P(max ≥ 0.5) under chance = …)": the verdict's power, where the report computed it.
+fn power_clause(n: &super::null::NullDistribution) -> String {
+    n.max_under_permutation
+        .as_ref()
+        .map_or_else(String::new, |m| {
+            format!(
+                " (P(max ≥ 0.5) under chance = {:.3}, {} unit-level permutations)",
+                m.p_max_ge_0_5, m.replicates
+            )
+        })
+}
+
+/// What "unreachable" can carry at this power: the pre-registered reading where chance alone
+/// would rarely give the verdict, else a sentence saying how often it would, and where the
+/// observed maximum and median fall under shuffling.
+fn unreachable_reading(n: &super::null::NullDistribution) -> String {
+    let claim = " With vocabularies of this grammar on this robot, Table 2's emergent columns do \
+                 not follow from its Co and Flx ranks";
+    let Some(m) = &n.max_under_permutation else {
+        return format!("{claim}.");
+    };
+    let chance = 1.0 - m.p_max_ge_0_5;
+    let place = format!(
+        "the observed maximum is at percentile {} of the maximum under shuffling, the observed \
+         median at percentile {} of the median",
+        percent(m.units.max_percentile),
+        percent(m.units.median_percentile)
+    );
+    if chance >= 0.2 {
+        format!(
+            " A weak verdict at this K: with no relation at all between Co, Flx and the \
+             outcomes, no set would reach 0.5 in {} of the shuffled ensembles, so \
+             \"unreachable\" alone says little; {place}.",
+            percent(Some(chance))
+        )
+    } else {
+        format!(
+            "{claim}: chance alone would give this verdict in {} of the shuffled ensembles; \
+             {place}.",
+            percent(Some(chance))
+        )
+    }
+}
+
+/// Section 1's power table (amendment 2026-12-24).
+fn table2_power(md: &mut String, n: &super::null::NullDistribution) {
+    let Some(m) = &n.max_under_permutation else {
+        return;
+    };
+    let _ = writeln!(
+        md,
+        "
+**How much the verdict can tell** (amendment 2026-12-24, reporting only): the \
+         maximum and the median mean ρ over the consistent sets when the units' emergent \
+         values are shuffled across the units ({} replicates; {} sets, {}). \"units\": each \
+         unit's nine values move together (the outcomes keep their correlations; the \
+         reading the verdict uses); \"columns\": each column shuffled on its own (the other \
+         reading, docs/ensemble.md).\n",
+        m.replicates,
+        m.sets,
+        if m.method == "all" {
+            "all of them"
+        } else {
+            "one seeded sample of the consistent sets"
+        }
+    );
+    let _ = writeln!(
+        md,
+        "| | observed | units: under shuffling | columns: under shuffling |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| P(max ≥ 0.5) | {} | {} | {} |",
+        if m.observed_max.is_some_and(|x| x >= 0.5) {
+            "yes"
+        } else {
+            "no"
+        },
+        num(Some(m.units.p_max_ge_0_5), 3),
+        num(Some(m.columns.p_max_ge_0_5), 3)
+    );
+    let _ = writeln!(
+        md,
+        "| maximum: observed; median and 95th percentile under shuffling | {} | {}, {} | {}, {} |",
+        num(m.observed_max, 3),
+        num(m.units.median_max, 3),
+        num(m.units.p95_max, 3),
+        num(m.columns.median_max, 3),
+        num(m.columns.p95_max, 3)
+    );
+    let _ = writeln!(
+        md,
+        "| percentile of the observed maximum | | {} | {} |",
+        percent(m.units.max_percentile),
+        percent(m.columns.max_percentile)
+    );
+    let _ = writeln!(
+        md,
+        "| median: observed; 5% and 95% under shuffling | {} | [{}, {}] | [{}, {}] |",
+        num(m.observed_median, 3),
+        num(m.units.p05_median, 3),
+        num(m.units.p95_median, 3),
+        num(m.columns.p05_median, 3),
+        num(m.columns.p95_median, 3)
+    );
+    let _ = writeln!(
+        md,
+        "| percentile of the observed median | | {} | {} |",
+        percent(m.units.median_percentile),
+        percent(m.columns.median_percentile)
+    );
+}
+
+/// Section 2's power table (amendment 2026-12-24).
+fn rules_power(md: &mut String, doc: &EnsembleDocument) {
+    let _ = writeln!(
+        md,
+        "
+**Power** (amendment 2026-12-24, reporting only): se is the standard deviation of \
+         the bootstrap replicates; the minimum detectable effect (mde) at 80% power in a \
+         two-sided 95% test is 2.80 se; power at δ is Φ(δ/se − 1.96), the chance of telling an \
+         effect of the minimum size δ from none, and equally the chance that a rule with no \
+         effect comes out contradicted. \"underpowered\" (mde > δ): at this K an effect of \
+         exactly δ would be missed more than one time in five; a supported or contradicted \
+         verdict still stands on its interval, an inconclusive one says little.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| rule | verdict | se | mde | δ | power at δ | reading |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    for r in &doc.rules {
+        let d = digits(r);
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} | {} | {} | {} |",
+            r.id,
+            verdict(r),
+            num(r.power.se, d),
+            num(r.mde, d),
+            r.min_effect,
+            percent(r.power.power_at_min_effect),
+            r.power.reading
+        );
+    }
+}
+
+/// Section 5: every verdict at the nested prefixes (amendment 2026-12-24).
+fn verdicts_by_k(md: &mut String, doc: &EnsembleDocument) {
+    let _ = writeln!(
+        md,
+        "
+## 5. The verdicts as K grows
+"
+    );
+    let _ = writeln!(
+        md,
+        "Every verdict on the first k sampled vocabularies (the blocks are nested prefixes), \
+         with the same rules, thresholds and bootstrap as above (amendment 2026-12-24). S \
+         supported, C contradicted, I inconclusive.\n"
+    );
+    let ks: Vec<String> = doc.by_k.iter().map(|r| r.k.to_string()).collect();
+    let _ = writeln!(md, "| k | {} |", ks.join(" | "));
+    let _ = writeln!(md, "|---|{}", "---|".repeat(ks.len()));
+    let row = |label: &str, cells: Vec<String>| format!("| {label} | {} |", cells.join(" | "));
+    let _ = writeln!(
+        md,
+        "{}",
+        row(
+            "consistent sets",
+            doc.by_k.iter().map(|r| r.sets.to_string()).collect()
+        )
+    );
+    let _ = writeln!(
+        md,
+        "{}",
+        row(
+            "mean ρ: median",
+            doc.by_k.iter().map(|r| num(r.median, 3)).collect()
+        )
+    );
+    let _ = writeln!(
+        md,
+        "{}",
+        row(
+            "mean ρ: max",
+            doc.by_k.iter().map(|r| num(r.max, 3)).collect()
+        )
+    );
+    let _ = writeln!(
+        md,
+        "{}",
+        row(
+            "Table 2",
+            doc.by_k
+                .iter()
+                .map(|r| r.table2_verdict.to_owned())
+                .collect()
+        )
+    );
+    let letter = |v: Option<&&str>| match v.copied() {
+        Some("supported") => "S",
+        Some("contradicted") => "C",
+        Some("inconclusive") => "I",
+        _ => "–",
+    };
+    for rule in &doc.rules {
+        let cells = doc
+            .by_k
+            .iter()
+            .map(|r| letter(r.verdicts.get(rule.id)).to_owned())
+            .collect();
+        let _ = writeln!(md, "{}", row(&format!("`{}`", rule.id), cells));
     }
 }
 
@@ -201,6 +424,8 @@ pub fn ensemble(
             .join(" | ")
     );
 
+    table2_power(&mut md, n);
+
     let _ = writeln!(md, "\n## 2. The paper's design rules\n");
     let _ = writeln!(
         md,
@@ -257,6 +482,7 @@ pub fn ensemble(
             cell("R")
         );
     }
+    rules_power(&mut md, doc);
     let s = &doc.side_results;
     let _ = writeln!(md, "\nReported without verdict:\n");
     let marginal = |m: &std::collections::BTreeMap<String, Estimate>| {
@@ -404,6 +630,8 @@ pub fn ensemble(
         }
     }
 
+    verdicts_by_k(&mut md, doc);
+
     let _ = writeln!(md, "\n## Plots\n");
     match plots_skipped {
         Some(why) => {
@@ -420,6 +648,10 @@ pub fn ensemble(
                 (
                     "ensemble_rules_forest",
                     "the rules' estimates in units of their minimum effect",
+                ),
+                (
+                    "ensemble_by_k",
+                    "the null distribution's median and maximum and every verdict as K grows",
                 ),
             ] {
                 let _ = writeln!(md, "- [{what}](plots/{file}.svg)");

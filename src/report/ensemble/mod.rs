@@ -12,6 +12,7 @@
 pub mod markdown;
 pub mod null;
 pub mod plots;
+pub mod power;
 pub mod rules;
 pub mod units;
 
@@ -29,7 +30,9 @@ use crate::robot::{Ground, Head};
 pub use units::{HeadData, Unit, VocabularyRow};
 
 /// Version of ensemble.json's layout.
-pub const ENSEMBLE_FORMAT: &str = "ensemble-report/1";
+/// 2: 1 with the power figures of the amendment of 2026-12-24 (`max_under_permutation`, each
+/// rule's `mde` and `power`, `by_k`).
+pub const ENSEMBLE_FORMAT: &str = "ensemble-report/2";
 
 /// The loaded ensemble: every vocabulary of the grid with all its cells ok, in file order.
 #[derive(Debug, Clone)]
@@ -151,8 +154,18 @@ pub struct EnsembleDocument {
     pub rules: Vec<rules::RuleResult>,
     pub side_results: rules::SideResults,
     pub regression: Vec<rules::Fit>,
+    /// Every verdict at K = 80, 100, … and the committed K (nested prefixes of the units).
+    pub by_k: Vec<power::AtK>,
     pub amendments: Vec<String>,
 }
+
+/// The amendments to docs/ensemble.md, as the report lists them.
+pub const AMENDMENTS: [&str; 1] = [
+    "2026-12-24: power figures added, reporting only (docs/ensemble.md, Amendments): the \
+     maximum and median mean rho under a unit-level permutation null, each rule's minimum \
+     detectable effect at 80% power, every verdict at K = 80, 100, ... and the committed K; \
+     the pre-registered rules, thresholds and verdicts are unchanged",
+];
 
 /// Builds the document (no I/O).
 pub fn build(data: &EnsembleData) -> EnsembleDocument {
@@ -162,11 +175,17 @@ pub fn build(data: &EnsembleData) -> EnsembleDocument {
         .map(|u| VocabularyRow::of(u, &data.heads))
         .collect();
     let units = data.units();
-    let null_distribution = null::null_distribution(data);
+    let mut null_distribution = null::null_distribution(data);
+    null_distribution.max_under_permutation = Some(power::max_under_permutation(
+        &units,
+        power::PERMUTATION_REPLICATES,
+    ));
     let permutation_baseline = null::permutation_baseline(null::PERMUTATION_DRAWS);
     let bootstrap = rules::Bootstrap::new(&units, rules::REPLICATES);
     let (rules, side_results) = rules::all_rules(&units, &bootstrap);
     let regression = rules::regression(&units, &bootstrap);
+    drop(bootstrap);
+    let by_k = power::by_k(&units, &null_distribution, &rules);
     EnsembleDocument {
         format: ENSEMBLE_FORMAT,
         experiment: data.experiment.experiment.clone(),
@@ -185,7 +204,8 @@ pub fn build(data: &EnsembleData) -> EnsembleDocument {
         rules,
         side_results,
         regression,
-        amendments: Vec::new(),
+        by_k,
+        amendments: AMENDMENTS.iter().map(|a| (*a).to_owned()).collect(),
     }
 }
 

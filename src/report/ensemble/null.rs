@@ -106,6 +106,9 @@ pub struct NullDistribution {
     pub verdict: &'static str,
     /// For "lucky": 1 / share.
     pub one_in: Option<f64>,
+    /// The maximum and median under the unit-level permutation null (amendment 2026-12-24);
+    /// filled in by the report for the committed K ([`super::power::max_under_permutation`]).
+    pub max_under_permutation: Option<super::power::MaxUnderPermutation>,
 }
 
 /// The permutation baseline.
@@ -417,6 +420,7 @@ pub fn null_distribution_of(units: &[&Unit], ours: Option<[&Unit; 6]>) -> NullDi
             .filter(|s| verdict == "lucky" && *s > 0.0)
             .map(|s| 1.0 / s),
         mean_rho: summary,
+        max_under_permutation: None,
     }
 }
 

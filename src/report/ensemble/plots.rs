@@ -11,6 +11,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::null::{Histogram, NullDistribution, PermutationBaseline, REPRODUCES};
+use super::power::AtK;
 use super::rules::RuleResult;
 use super::units::VocabularyRow;
 use super::{EnsembleData, EnsembleDocument};
@@ -44,6 +45,7 @@ pub fn write_all(
             null: &doc.null_distribution,
             baseline: &doc.permutation_baseline,
             rules: &doc.rules,
+            by_k: &doc.by_k,
         },
         dir,
     )
@@ -55,6 +57,7 @@ struct Parts<'a> {
     null: &'a NullDistribution,
     baseline: &'a PermutationBaseline,
     rules: &'a [RuleResult],
+    by_k: &'a [AtK],
 }
 
 fn write_parts(parts: &Parts, dir: &Path) -> Result<Vec<String>, ReportError> {
@@ -68,6 +71,14 @@ fn write_parts(parts: &Parts, dir: &Path) -> Result<Vec<String>, ReportError> {
     write_plot(dir, &Scatter::bdi_lp(parts.rows), &mut written)?;
     write_plot(dir, &Scatter::flx_bdi(parts.rows), &mut written)?;
     write_plot(dir, &Forest { rules: parts.rules }, &mut written)?;
+    write_plot(
+        dir,
+        &ByK {
+            rows: parts.by_k,
+            rules: parts.rules,
+        },
+        &mut written,
+    )?;
     Ok(written)
 }
 
@@ -556,6 +567,133 @@ impl Plot for Forest<'_> {
     }
 }
 
+/// The verdicts as K grows: the null distribution's median and maximum mean ρ against k
+/// (top), and every verdict at every k as a coloured cell (bottom).
+struct ByK<'a> {
+    rows: &'a [AtK],
+    rules: &'a [RuleResult],
+}
+
+/// Table 2's verdicts, coloured as the rules' (typical: the paper reproduced).
+fn table2_colour(verdict: &str) -> RGBColor {
+    match verdict {
+        "typical" => VERDICTS[0].1,
+        "unreachable" => VERDICTS[1].1,
+        "lucky" => RGBColor(230, 159, 0),
+        _ => LIGHT,
+    }
+}
+
+impl Plot for ByK<'_> {
+    fn name(&self) -> String {
+        "ensemble_by_k".into()
+    }
+    fn size(&self) -> (u32, u32) {
+        (1000, 420 + 26 * (self.rules.len() as u32 + 1))
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        t!(root.fill(&WHITE));
+        let (top, bottom) = root.split_vertically(340);
+        let ks: Vec<f64> = self.rows.iter().map(|r| r.k as f64).collect();
+        let (k0, k1) = match (ks.first(), ks.last()) {
+            (Some(a), Some(b)) if b > a => (a - 10.0, b + 10.0),
+            (Some(a), _) => (a - 10.0, a + 10.0),
+            _ => (0.0, 1.0),
+        };
+        let mut chart = t!(ChartBuilder::on(&top)
+            .caption(
+                "Table 2 agreement as K grows: mean ρ over the consistent six-sets",
+                (FONT, 17),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(230)
+            .build_cartesian_2d(k0..k1, -0.6..0.8));
+        t!(chart
+            .configure_mesh()
+            .x_desc("K, sampled vocabularies (nested prefixes E0001…)")
+            .y_desc("mean ρ")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .label_style((FONT, 13))
+            .draw());
+        t!(chart.draw_series(DashedLineSeries::new(
+            vec![(k0, REPRODUCES), (k1, REPRODUCES)],
+            6,
+            4,
+            GREY.stroke_width(2)
+        )))
+        .label(format!("{REPRODUCES}: \"reproduces Table 2\""))
+        .legend(legend_line(GREY));
+        for (i, (label, pick)) in [
+            ("maximum", (|r: &AtK| r.max) as fn(&AtK) -> Option<f64>),
+            ("median", |r: &AtK| r.median),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let c = colour(if i == 0 { 2 } else { 0 });
+            let points: Vec<(f64, f64)> = self
+                .rows
+                .iter()
+                .filter_map(|r| Some((r.k as f64, pick(r)?)))
+                .collect();
+            t!(chart.draw_series(LineSeries::new(points.clone(), c.stroke_width(2))))
+                .label(label)
+                .legend(legend_line(c));
+            t!(chart.draw_series(points.iter().map(|p| Circle::new(*p, 4, c.filled()))));
+        }
+        framed_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+
+        // The verdict grid: row 0 is Table 2, then the rules in the document's order.
+        let n_rows = self.rules.len() + 1;
+        let n_cols = self.rows.len().max(1);
+        let mut grid = t!(ChartBuilder::on(&bottom)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(230)
+            .build_cartesian_2d(0.0..n_cols as f64, 0.0..n_rows as f64));
+        t!(grid
+            .configure_mesh()
+            .disable_mesh()
+            .y_labels(0)
+            .x_labels(0)
+            .x_desc("K; green: supported (Table 2: typical), orange: contradicted (Table 2: unreachable), yellow: lucky, grey: inconclusive")
+            .label_style((FONT, 13))
+            .draw());
+        let y_of = |row: usize| (n_rows - row) as f64 - 0.5;
+        let font = |h: HPos| {
+            (FONT, 13)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(h, VPos::Center))
+        };
+        let labels = std::iter::once("Table 2 (null distribution)".to_owned())
+            .chain(self.rules.iter().map(|r| r.id.to_owned()));
+        t!(grid.draw_series(labels.enumerate().map(|(row, l)| {
+            EmptyElement::at((0.0, y_of(row))) + Text::new(l, (-8, 0), font(HPos::Right))
+        })));
+        for (col, at) in self.rows.iter().enumerate() {
+            let x = col as f64;
+            t!(grid.draw_series(std::iter::once(
+                EmptyElement::at((x + 0.5, 0.0))
+                    + Text::new(at.k.to_string(), (0, 14), font(HPos::Center))
+            )));
+            let cells = std::iter::once(table2_colour(at.table2_verdict)).chain(
+                self.rules.iter().map(|r| {
+                    at.verdicts
+                        .get(r.id)
+                        .map_or(LIGHT, |v| VERDICTS[verdict_index(v)].1)
+                }),
+            );
+            t!(grid.draw_series(cells.enumerate().map(|(row, c)| {
+                let y = y_of(row);
+                Rectangle::new([(x + 0.04, y - 0.44), (x + 0.96, y + 0.44)], c.filled())
+            })));
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::collections::BTreeMap;
@@ -564,7 +702,7 @@ mod tests {
     use crate::report::ensemble::null::{Summary, null_distribution_of, permutation_baseline};
     use crate::report::ensemble::units::StabilityClass;
 
-    const FILES: [&str; 8] = [
+    const FILES: [&str; 10] = [
         "ensemble_null_rho.svg",
         "ensemble_null_rho.png",
         "ensemble_bdi_lp.svg",
@@ -573,6 +711,8 @@ mod tests {
         "ensemble_flx_bdi.png",
         "ensemble_rules_forest.svg",
         "ensemble_rules_forest.png",
+        "ensemble_by_k.svg",
+        "ensemble_by_k.png",
     ];
 
     fn class() -> StabilityClass {
@@ -631,6 +771,8 @@ mod tests {
             precondition_met: true,
             bonferroni_interval: interval,
             bonferroni_verdict: verdict,
+            mde: Some(0.15),
+            power: crate::report::ensemble::power::Power::of(&[0.0, 0.1], 0.2),
         }
     }
 
@@ -667,6 +809,7 @@ mod tests {
             ours_percentile: Some(0.6),
             verdict: "lucky",
             one_in: Some(5.0),
+            max_under_permutation: None,
         }
     }
 
@@ -729,13 +872,24 @@ mod tests {
     }
 
     #[test]
-    fn writes_the_eight_files_deterministically() {
+    fn writes_the_ten_files_deterministically() {
         let (rows, null, baseline, rules) = (rows(), null(), permutation_baseline(500), rules());
+        let by_k: Vec<AtK> = [80, 100]
+            .map(|k| AtK {
+                k,
+                sets: 10,
+                median: Some(0.1),
+                max: Some(0.4),
+                table2_verdict: "unreachable",
+                verdicts: rules.iter().map(|r| (r.id.to_owned(), r.verdict)).collect(),
+            })
+            .to_vec();
         let parts = Parts {
             rows: &rows,
             null: &null,
             baseline: &baseline,
             rules: &rules,
+            by_k: &by_k,
         };
         let (a, files) = write(&parts);
         assert_eq!(files, FILES);
@@ -765,6 +919,10 @@ mod tests {
         ] {
             assert!(forest.contains(id), "forest lacks {id}");
         }
+        let by_k_svg = text("ensemble_by_k.svg");
+        for label in ["Table 2 (null distribution)", "flx_raises_bdi", "\n100\n"] {
+            assert!(by_k_svg.contains(label), "by_k lacks {label:?}");
+        }
     }
 
     #[test]
@@ -776,6 +934,7 @@ mod tests {
             null: &null,
             baseline: &baseline,
             rules: &[],
+            by_k: &[],
         };
         let (dir, files) = write(&parts);
         assert_eq!(files, FILES);

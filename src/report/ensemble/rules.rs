@@ -265,6 +265,16 @@ impl Evaluated {
         Evaluated { names, values }
     }
 
+    /// The defined values of a statistic over the replicates (not the observed sample).
+    fn replicates(&self, name: &str) -> Vec<f64> {
+        let i = self
+            .names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("statistic {name} registered"));
+        self.values[i][1..].iter().flatten().copied().collect()
+    }
+
     fn estimate(&self, name: &str, level: f64) -> Estimate {
         let i = self
             .names
@@ -355,6 +365,9 @@ pub struct RuleResult {
     /// Under Bonferroni intervals (quantiles 0.025/14 and 1 − 0.025/14).
     pub bonferroni_interval: Option<[f64; 2]>,
     pub bonferroni_verdict: &'static str,
+    /// Minimum detectable effect at 80% power (amendment 2026-12-24; reported, no verdict).
+    pub mde: Option<f64>,
+    pub power: super::power::Power,
 }
 
 /// Reported beside the rules, without verdict.
@@ -1008,6 +1021,7 @@ pub fn all_rules(units: &[&Unit], bootstrap: &Bootstrap) -> (Vec<RuleResult>, Si
             };
             let v = verdict_of(e.interval);
             let vb = verdict_of(b.interval);
+            let power = super::power::Power::of(&ev.replicates(d.id), d.min_effect);
             RuleResult {
                 id: d.id,
                 claim: d.claim,
@@ -1029,6 +1043,8 @@ pub fn all_rules(units: &[&Unit], bootstrap: &Bootstrap) -> (Vec<RuleResult>, Si
                 precondition_met: met,
                 bonferroni_interval: b.interval,
                 bonferroni_verdict: vb.verdict,
+                mde: power.mde,
+                power,
             }
         })
         .collect();
