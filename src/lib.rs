@@ -11,6 +11,7 @@ pub mod bench;
 pub mod cell;
 pub mod diversity;
 pub mod experiment;
+pub mod files;
 pub mod learning;
 pub mod mujoco;
 pub mod primitives;

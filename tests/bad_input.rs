@@ -756,7 +756,110 @@ fn cases() -> Vec<Case> {
             args: vec!["exp.yaml", "--out", "out", "--jobs", "0"],
             ..case("zero jobs on the command line", vec![], &["--jobs", "0"])
         },
+        // ---- inputs that never end, or are too large (refused before reading) ----
+        Case {
+            args: vec!["fifo.yaml", "--out", "out"],
+            setup: Some(|d| fifo(d, "fifo.yaml")),
+            ..case(
+                "a FIFO as the experiment file",
+                vec![],
+                &["fifo.yaml", "not a regular file (a FIFO)"],
+            )
+        },
+        Case {
+            args: vec!["check", "/dev/urandom"],
+            ..case(
+                "a device as the experiment file (check)",
+                vec![],
+                &["/dev/urandom", "not a regular file (a character device)"],
+            )
+        },
+        Case {
+            args: vec!["adir.yaml", "--out", "out"],
+            setup: Some(|d| std::fs::create_dir(d.join("adir.yaml")).unwrap()),
+            ..case(
+                "a directory as the experiment file",
+                vec![],
+                &["adir.yaml", "not a regular file (a directory)"],
+            )
+        },
+        case(
+            "/dev/zero as the gait file",
+            exp(15, "gait: /dev/zero"),
+            &[
+                "exp.yaml:15:",
+                "/dev/zero",
+                "not a regular file (a character device)",
+            ],
+        ),
+        Case {
+            setup: Some(|d| fifo(d, "voc.fifo")),
+            ..case(
+                "a FIFO as the vocabularies file",
+                exp(10, "vocabularies: voc.fifo"),
+                &["exp.yaml:10:", "voc.fifo", "not a regular file (a FIFO)"],
+            )
+        },
+        Case {
+            setup: Some(|d| {
+                let f = std::fs::File::create(d.join("vocabularies.yaml")).unwrap();
+                f.set_len(65 << 20).unwrap();
+            }),
+            ..case(
+                "a vocabularies file over 64 MiB",
+                vec![],
+                &["vocabularies.yaml", "larger than 64 MiB"],
+            )
+        },
+        Case {
+            setup: Some(|d| {
+                std::fs::write(d.join("exp.yaml"), b"name: t\nseed: 3 # caf\xe9\n").unwrap()
+            }),
+            ..case(
+                "an experiment file that is not UTF-8",
+                vec![],
+                &["exp.yaml", "2:14: not UTF-8", "offset 21"],
+            )
+        },
+        Case {
+            setup: Some(|d| {
+                std::fs::create_dir_all(d.join("mjcf/heads")).unwrap();
+                fifo(d, "mjcf/heads/round.xml");
+            }),
+            ..case(
+                "a FIFO in the MJCF folder",
+                mjcf("<actuator>", "<actuator>")
+                    .into_iter()
+                    .filter(|(p, _)| *p != "mjcf/heads/round.xml")
+                    .collect(),
+                &["heads/round.xml", "not a regular file (a FIFO)"],
+            )
+        },
+        Case {
+            args: vec!["replay", "log.mcap"],
+            setup: Some(|d| fifo(d, "log.mcap")),
+            ..case(
+                "a FIFO as the replayed log",
+                vec![],
+                &["log.mcap", "not a regular file (a FIFO)"],
+            )
+        },
+        Case {
+            args: vec!["search", "--vocabulary", "V1", "--from", "states.json"],
+            setup: Some(|d| fifo(d, "states.json")),
+            ..case(
+                "a FIFO as the exported initial states",
+                vec![],
+                &["states.json", "not a regular file (a FIFO)"],
+            )
+        },
     ]
+}
+
+/// Makes a FIFO at `dir/rel` (reading it would wait for a writer forever).
+fn fifo(dir: &Path, rel: &str) {
+    let status = Command::new("mkfifo").arg(dir.join(rel)).status().unwrap();
+    assert!(status.success(), "mkfifo {rel}");
 }
 
 /// Leaves results of the default experiment (fake computer, fast) in `out/`.
@@ -801,11 +904,15 @@ fn snapshot(dir: &Path) -> BTreeMap<String, Option<Vec<u8>>> {
         for e in std::fs::read_dir(dir).unwrap() {
             let p = e.unwrap().path();
             let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
-            if p.is_dir() {
+            let t = std::fs::symlink_metadata(&p).unwrap().file_type();
+            if t.is_dir() {
                 out.insert(rel, None);
                 walk(root, &p, out);
-            } else {
+            } else if t.is_file() {
                 out.insert(rel, Some(std::fs::read(&p).unwrap()));
+            } else {
+                // A FIFO or other special file of a case: never read (it would block).
+                out.insert(rel, Some(b"<special file>".to_vec()));
             }
         }
     }

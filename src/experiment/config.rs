@@ -1293,9 +1293,11 @@ pub const DEFAULT_JOBS: usize = 2;
 impl Experiment {
     /// Reads and validates an experiment file and the files it names.
     pub fn load(path: &Path) -> Result<Experiment, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::File {
-            path: path.to_owned(),
-            message: format!("cannot read the experiment file: {e}"),
+        let text = crate::files::read_text(path, crate::files::TEXT_LIMIT).map_err(|e| {
+            ConfigError::File {
+                path: path.to_owned(),
+                message: format!("cannot read the experiment file: {e}"),
+            }
         })?;
         Experiment::from_yaml(path, &text)
     }
@@ -1343,13 +1345,14 @@ impl Experiment {
             None => GaitParams::builtin(),
             Some(p) => {
                 let gait_path = base.join(&p.value);
-                let text = std::fs::read_to_string(&gait_path).map_err(|e| {
-                    ConfigError::at(
-                        path,
-                        p.referenced,
-                        format!("gait: cannot read '{}': {e}", gait_path.display()),
-                    )
-                })?;
+                let text =
+                    crate::files::read_text(&gait_path, crate::files::TEXT_LIMIT).map_err(|e| {
+                        ConfigError::at(
+                            path,
+                            p.referenced,
+                            format!("gait: cannot read '{}': {e}", gait_path.display()),
+                        )
+                    })?;
                 parse_gait(&gait_path, &text)?
             }
         };
@@ -1602,7 +1605,7 @@ fn resolve_vocabularies(
     match &value.value {
         serde_json::Value::String(include) => {
             let file = base.join(include);
-            let yaml = std::fs::read_to_string(&file).map_err(|e| {
+            let yaml = crate::files::read_text(&file, crate::files::TEXT_LIMIT).map_err(|e| {
                 ConfigError::at(
                     path,
                     value.referenced,

@@ -15,7 +15,7 @@ pub enum ModelError {
     #[error("cannot read MJCF file {path}: {source}")]
     Read {
         path: PathBuf,
-        source: std::io::Error,
+        source: crate::files::ReadError,
     },
     #[error("{0}")]
     Mujoco(#[from] mujoco::Error),
@@ -95,7 +95,8 @@ impl MjcfSource {
     pub fn from_dir(dir: &Path) -> Result<MjcfSource, ModelError> {
         let read = |rel: &str| {
             let path = dir.join(rel);
-            std::fs::read_to_string(&path).map_err(|source| ModelError::Read { path, source })
+            crate::files::read_text(&path, crate::files::TEXT_LIMIT)
+                .map_err(|source| ModelError::Read { path, source })
         };
         Ok(MjcfSource {
             origin: dir.display().to_string(),

@@ -172,7 +172,8 @@ type Shots = (Arc<minidog::robot::RobotModel>, Vec<SequenceHeader>);
 
 fn from_log(path: &Path, sequence: Option<u64>) -> Result<Shots, AnyError> {
     let shown = path.display();
-    let bytes = std::fs::read(path).map_err(|e| format!("{shown}: {e}"))?;
+    let bytes = minidog::files::read_bytes(path, minidog::files::LOG_LIMIT)
+        .map_err(|e| format!("{shown}: {e}"))?;
     let cell = LoggedCell::parse(&bytes).map_err(|e| format!("{shown}: {e}"))?;
     let model = cell.model().map_err(|e| format!("{shown}: {e}"))?;
     let chosen = match sequence {
@@ -204,7 +205,8 @@ fn from_cell(args: &RenderArgs, key: &str) -> Result<Shots, AnyError> {
     }
     let record_path = args.results.join("cells").join(format!("{key}.json"));
     let shown = record_path.display();
-    let bytes = std::fs::read(&record_path).map_err(|e| format!("{shown}: {e}"))?;
+    let bytes = minidog::files::read_bytes(&record_path, minidog::files::TEXT_LIMIT)
+        .map_err(|e| format!("{shown}: {e}"))?;
     let record: serde_json::Value =
         serde_json::from_slice(&bytes).map_err(|e| format!("{shown}: {e}"))?;
     let exp = Experiment::load(&args.experiment)?;

@@ -38,7 +38,8 @@ pub struct ReplayArgs {
 
 pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
     let path = args.log.display();
-    let bytes = std::fs::read(&args.log).map_err(|e| format!("{path}: {e}"))?;
+    let bytes = minidog::files::read_bytes(&args.log, minidog::files::LOG_LIMIT)
+        .map_err(|e| format!("{path}: {e}"))?;
     let cell = LoggedCell::parse(&bytes).map_err(|e| format!("{path}: {e}"))?;
     let model = cell.model().map_err(|e| format!("{path}: {e}"))?;
     let chosen: Vec<_> = match args.sequence {

@@ -184,7 +184,8 @@ fn from_export(
     settings: &CellSettings,
 ) -> Result<Prepared, super::SendError> {
     let named = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let text = std::fs::read_to_string(path).map_err(|e| named(&e))?;
+    let text =
+        minidog::files::read_text(path, minidog::files::TEXT_LIMIT).map_err(|e| named(&e))?;
     let export = InitialExport::from_json(&text).map_err(|e| named(&e))?;
     export
         .check_for(model, &settings.servo, gait)
