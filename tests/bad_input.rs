@@ -262,8 +262,31 @@ fn cases() -> Vec<Case> {
             ],
         ),
         case(
-            "duplicate cell: the same ground spelled two ways",
+            "a ground not written in its one name",
             exp(6, "  grounds: [flat, up22, up22.5]"),
+            &[
+                "exp.yaml:6:",
+                "ground 'up22.5' is written 'up22'",
+                "22 means 22.5°",
+            ],
+        ),
+        case(
+            "a ground written with leading zeros",
+            exp(6, "  grounds: [flat, up022]"),
+            &["exp.yaml:6:", "ground 'up022' is written 'up22.0'"],
+        ),
+        case(
+            "a ground whose angle is a subnormal number",
+            exp(6, "  grounds: [flat, up1e-320]"),
+            &[
+                "exp.yaml:6:",
+                "unknown ground 'up1e-320'",
+                "at most three decimals",
+            ],
+        ),
+        case(
+            "duplicate cell: the same ground twice",
+            exp(6, "  grounds: [flat, up22, up22]"),
             &["exp.yaml:6:", "up22", "listed twice"],
         ),
         // ---- numbers out of range ----

@@ -69,7 +69,7 @@ const BAD: &[(usize, &str, &str, &[&str])] = &[
     ),
     (
         6,
-        "  grounds: [flat, up22, up22.5]",
+        "  grounds: [flat, up22, up22]",
         "exp.yaml:6:",
         &["up22", "listed twice"],
     ),

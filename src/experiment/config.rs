@@ -1538,7 +1538,7 @@ fn resolve_grid(path: &Path, grid: &GridFile) -> Result<GridAxes, ConfigError> {
         .into_iter()
         .map(|h| h.0)
         .collect(),
-        // Ground names are canonical, so "up22" and "up22.5" are the same ground.
+        // Only canonical ground names parse ("up22.5" is refused: it is written "up22").
         grounds: axis(
             path,
             "grounds",

@@ -100,21 +100,26 @@ impl Ground {
     }
 
     /// Canonical name: `flat`, or direction and angle, e.g. `up22` (22.5°), `left30`, `down15`.
+    /// The canonical name: `flat`, or the direction and the angle in degrees, `22` meaning
+    /// 22.5° (the paper's slopes) and so a 22° slope written `22.0`; other whole degrees without
+    /// a decimal point, others with their shortest decimals (`up12.5`). Distinct grounds have
+    /// distinct names, and every name parses back to its ground ([`Ground::from_str`] accepts
+    /// canonical names only).
     pub fn name(&self) -> String {
         if self.is_flat() {
             return "flat".into();
         }
-        let angle = if self.slope_deg == 22.5 {
-            "22".to_owned()
-        } else {
-            format_angle(self.slope_deg)
-        };
-        format!("{}{}", self.direction.name(), angle)
+        format!("{}{}", self.direction.name(), angle_name(self.slope_deg))
     }
 }
 
-fn format_angle(deg: f64) -> String {
-    if deg.fract() == 0.0 {
+/// The angle part of a canonical ground name.
+fn angle_name(deg: f64) -> String {
+    if deg == 22.5 {
+        "22".to_owned()
+    } else if deg == 22.0 {
+        "22.0".to_owned()
+    } else if deg.fract() == 0.0 {
         format!("{deg:.0}")
     } else {
         format!("{deg}")
@@ -122,10 +127,18 @@ fn format_angle(deg: f64) -> String {
 }
 
 pub const GROUND_HELP: &str = "valid grounds: flat, up22, down22, left22, right22, up30, down30, left30, right30 \
-     (22 means 22.5°; any <up|down|left|right><degrees below 60> is accepted, e.g. up15 or left12.5)";
+     (22 means 22.5°); any <up|down|left|right><degrees> with degrees above 0 and below 60, at \
+     most three decimals, written without a sign, exponent, leading or trailing zeros (e.g. \
+     up15 or left12.5; a 22° slope is up22.0)";
+
+/// Decimals a ground's angle may have.
+const ANGLE_DECIMALS: usize = 3;
 
 impl FromStr for Ground {
     type Err = String;
+    /// Canonical names only ([`Ground::name`]), so that a cell's key and record name exactly
+    /// the ground simulated: `up22.5` (which would be stored as `up22`), `up022`, `up+5` or
+    /// `up1e-320` are refused with the canonical form where there is one.
     fn from_str(s: &str) -> Result<Ground, String> {
         if s == "flat" {
             return Ok(Ground::FLAT);
@@ -136,6 +149,16 @@ impl FromStr for Ground {
             .find(|d| s.starts_with(d.name()))
             .ok_or_else(err)?;
         let angle = &s[direction.name().len()..];
+        let plain = {
+            let (whole, decimals) = angle.split_once('.').unwrap_or((angle, ""));
+            !whole.is_empty()
+                && whole.bytes().all(|b| b.is_ascii_digit())
+                && decimals.bytes().all(|b| b.is_ascii_digit())
+                && decimals.len() <= ANGLE_DECIMALS
+        };
+        if !plain {
+            return Err(err());
+        }
         let slope_deg = match angle {
             "22" => 22.5,
             other => other.parse::<f64>().map_err(|_| err())?,
@@ -143,10 +166,23 @@ impl FromStr for Ground {
         if !(slope_deg.is_finite() && slope_deg > 0.0 && slope_deg < 60.0) {
             return Err(err());
         }
-        Ok(Ground {
+        let ground = Ground {
             slope_deg,
             direction,
-        })
+        };
+        let canonical = ground.name();
+        if canonical != s {
+            return Err(format!(
+                "ground '{s}' is written '{canonical}' (one name per ground, so that the cell's \
+                 key names exactly the slope simulated{}); {GROUND_HELP}",
+                if slope_deg == 22.5 {
+                    ": 22 means 22.5°"
+                } else {
+                    ""
+                }
+            ));
+        }
+        Ok(ground)
     }
 }
 
@@ -193,6 +229,56 @@ mod tests {
                 .contains("valid grounds")
         );
         assert!("up90".parse::<Ground>().is_err());
+    }
+
+    #[test]
+    fn only_canonical_names_parse_and_distinct_grounds_have_distinct_names() {
+        for (name, deg) in [
+            ("up22", 22.5),
+            ("up22.0", 22.0),
+            ("left12.5", 12.5),
+            ("down15", 15.0),
+            ("right0.125", 0.125),
+            ("up59.999", 59.999),
+        ] {
+            let g: Ground = name.parse().unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(g.slope_deg, deg, "{name}");
+            assert_eq!(g.name(), name);
+        }
+        for (name, canonical) in [
+            ("up22.5", Some("up22")),
+            ("up022", Some("up22.0")),
+            ("up15.0", Some("up15")),
+            ("left12.50", Some("left12.5")),
+            ("up+5", None),
+            ("up1e-320", None),
+            ("up0", None),
+            ("up0.0001", None),
+            ("up60", None),
+            ("up", None),
+            ("up.5", None),
+            ("up5.", Some("up5")),
+            ("upinf", None),
+            ("up NaN", None),
+        ] {
+            let e = name.parse::<Ground>().unwrap_err();
+            match canonical {
+                Some(c) => assert!(e.contains(&format!("is written '{c}'")), "{name}: {e}"),
+                None => assert!(e.contains("unknown ground"), "{name}: {e}"),
+            }
+        }
+        assert_ne!(
+            Ground {
+                slope_deg: 22.0,
+                direction: SlopeDirection::Up
+            }
+            .name(),
+            Ground {
+                slope_deg: 22.5,
+                direction: SlopeDirection::Up
+            }
+            .name()
+        );
     }
 
     #[test]
