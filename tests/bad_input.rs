@@ -371,6 +371,25 @@ fn cases() -> Vec<Case> {
             &["exp.yaml:16:13", "not positive"],
         ),
         case(
+            "a timestep override beyond <option timestep>'s range",
+            exp(15, "physics:\n  timestep: 1e308"),
+            &[
+                "exp.yaml:16:13",
+                "timestep 1e308 s is too long",
+                "at most 1, as for <option timestep>",
+            ],
+        ),
+        case(
+            "a per-head timestep override beyond <option timestep>'s range",
+            exp(15, "physics:\n  heads:\n    round: { timestep: 2 }"),
+            &["exp.yaml:17:24", "timestep 2 s is too long", "at most 1"],
+        ),
+        case(
+            "a memory override beyond <size memory>'s range",
+            exp(15, "physics:\n  memory_bytes: 2147483648"),
+            &["exp.yaml:16:", "memory_bytes", "2147483648"],
+        ),
+        case(
             "depth out of range",
             exp(8, "  depth: 13"),
             &["exp.yaml:8:10", "13", "from 1 to 12"],

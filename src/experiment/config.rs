@@ -546,6 +546,35 @@ impl<'de> Deserialize<'de> for Seconds {
     }
 }
 
+/// `physics.timestep`: the range of `<option timestep>` ([`crate::mujoco::MAX_TIMESTEP_S`]), so
+/// one quantity has one range whichever file sets it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+struct Timestep(f64);
+
+impl<'de> Deserialize<'de> for Timestep {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let max = crate::mujoco::MAX_TIMESTEP_S;
+        let what = format!(
+            "valid: a positive number of seconds, at most {max}, as for <option timestep> \
+             (MiniDog6M uses 0.002)"
+        );
+        let v = finite_number(d, &what)?;
+        if !(v > 0.0 && v <= max) {
+            let why = if v <= 0.0 {
+                "is not positive"
+            } else {
+                "is too long"
+            };
+            return Err(D::Error::custom(format!(
+                "timestep {} s {why}; {what}",
+                ranges::num(v)
+            )));
+        }
+        Ok(Timestep(v))
+    }
+}
+
 /// A probability or rate in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
@@ -621,7 +650,14 @@ bounded_int!(Depth, "search.depth", 1, 12, "primitives per sequence");
 // days long before these ends.
 bounded_int!(Seeds, "learning.seeds", 1, 10_000, "learning runs");
 bounded_int!(Episodes, "learning.episodes", 1, 1_000_000_000, "episodes");
-bounded_int!(MemoryBytes, "memory_bytes", 1024, 1 << 36, "bytes");
+// At most what `<size memory>` may ask (one range for one quantity).
+bounded_int!(
+    MemoryBytes,
+    "memory_bytes",
+    1024,
+    crate::mujoco::MAX_ARENA_BYTES,
+    "bytes"
+);
 
 /// A random seed: any whole number from 0 to 2^64 − 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -964,7 +1000,7 @@ struct ExperimentFile {
 #[serde(deny_unknown_fields)]
 struct PhysicsFile {
     #[serde(default)]
-    timestep: Option<Seconds>,
+    timestep: Option<Timestep>,
     #[serde(default)]
     memory_bytes: Option<MemoryBytes>,
     #[serde(default)]
@@ -975,7 +1011,7 @@ struct PhysicsFile {
 #[serde(deny_unknown_fields)]
 struct PhysicsHeadFile {
     #[serde(default)]
-    timestep: Option<Seconds>,
+    timestep: Option<Timestep>,
     #[serde(default)]
     memory_bytes: Option<MemoryBytes>,
 }
@@ -1373,7 +1409,7 @@ impl Experiment {
         };
         let physics = file.physics.map_or_else(PhysicsConfig::default, |p| {
             let settings =
-                |timestep: Option<Seconds>, memory: Option<MemoryBytes>| PhysicsSettings {
+                |timestep: Option<Timestep>, memory: Option<MemoryBytes>| PhysicsSettings {
                     timestep: timestep.map(|s| s.0),
                     memory_bytes: memory.map(|m| m.0),
                 };

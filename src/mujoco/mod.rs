@@ -228,8 +228,9 @@ impl std::fmt::Display for OptionProblem {
 /// Most solver iterations of any kind: each step may run them all (with a zero tolerance,
 /// always), so a billion would make every step take minutes.
 const MAX_ITERATIONS: c_int = 10_000;
-/// Largest arena (`<size memory>`) a model may ask each of its simulations to allocate.
-const MAX_ARENA_BYTES: u64 = 1 << 30;
+/// Largest arena (`<size memory>`, and an experiment's `physics.memory_bytes`) a model may ask
+/// each of its simulations to allocate.
+pub const MAX_ARENA_BYTES: u64 = 1 << 30;
 
 /// The values an `<option>` number may take; every bound also excludes NaN and infinities.
 #[derive(Debug, Clone, Copy)]
@@ -251,6 +252,11 @@ impl Range {
         }
     }
 }
+
+/// The largest integration timestep the runner accepts, in `<option timestep>` and in an
+/// experiment's `physics.timestep` alike: one second, far above any stable step of MiniDog6M
+/// (0.002 s), and small enough that a step never runs unbounded.
+pub const MAX_TIMESTEP_S: f64 = 1.0;
 
 /// An owned, compiled MuJoCo model. Immutable once shared; auto-reset is always disabled.
 pub struct Model {
@@ -549,13 +555,15 @@ impl Model {
     /// simulate with: MuJoCo compiles a zero timestep, a NaN gravity or a billion solver
     /// iterations without complaint, and then a run loops forever or ends in a divergence
     /// that is really bad input.
+    /// Options the runner can simulate with (the timestep's bound, [`MAX_TIMESTEP_S`], is
+    /// shared with the experiment file's `physics.timestep`).
     pub fn check_options(&self) -> std::result::Result<(), OptionProblem> {
         let o = &self.raw().opt;
         let reals: [(&'static str, &[f64], Range, &'static str); 16] = [
             (
                 "timestep",
                 &[o.timestep],
-                Range::Positive(1.0),
+                Range::Positive(MAX_TIMESTEP_S),
                 "a positive, finite number of seconds, at most 1",
             ),
             (

@@ -224,6 +224,14 @@ impl RobotModel {
         if overrides.friction_scale != 1.0 {
             model.scale_friction(overrides.friction_scale);
         }
+        // The overrides within the same ranges as the MJCF's own options (checked at load
+        // too, with the file's line; this holds for every way of setting them).
+        model
+            .check_options()
+            .map_err(|problem| ModelError::Option {
+                file: format!("{} with the experiment's physics overrides", source.origin),
+                problem,
+            })?;
         Self::from_compiled(model, head, ground, &source.origin)
     }
 
