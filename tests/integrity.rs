@@ -137,9 +137,20 @@ fn edited_records_are_recomputed_and_the_run_ends_as_an_uninterrupted_one() {
     });
     // Written before digests: not counted as done; the run says how to keep such records.
     downgrade(&cells.join("V1_round_left30.json"));
+    // Two records swapped (digests intact): neither is read as the other cell's result.
+    let (a, b) = (cells.join("V2_original_flat.json"), cells.join("V2_original_left30.json"));
+    let (ta, tb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    std::fs::write(&a, tb).unwrap();
+    std::fs::write(&b, ta).unwrap();
     let (code, stdout, stderr) = run(dir.path(), &["--out", "out"]);
     assert_eq!(code, 0, "{stderr}");
-    assert_eq!(kept(&stdout), CELLS - 3, "{stdout}");
+    assert_eq!(kept(&stdout), CELLS - 5, "{stdout}");
+    assert!(
+        stderr.contains(
+            "out/cells/V2_original_flat.json: it holds the record of cell V2_original_left30"
+        ),
+        "{stderr}"
+    );
     for file in ["V1_original_flat.json", "V2_round_up22.json"] {
         assert!(
             stderr.contains(&format!(
@@ -297,40 +308,100 @@ fn committed_copy(to: &Path) {
     assert_eq!(code, 0, "{stderr}");
 }
 
+/// A damage done to a copy of a committed folder, and what every refusal must say of it.
+struct Damage {
+    what: &'static str,
+    apply: fn(&Path),
+    /// The file named (relative to the test folder) and words of the message.
+    file: &'static str,
+    says: &'static [&'static str],
+}
+
+const DAMAGES: &[Damage] = &[
+    Damage {
+        what: "a flipped digit",
+        apply: |bad| flip_a_result_digit(&bad.join("cells/V3_vertical_flat.json")),
+        file: "bad/cells/V3_vertical_flat.json",
+        says: &[
+            "digest does not match its content",
+            "re-run the experiment on bad",
+            "restore the file",
+        ],
+    },
+    Damage {
+        what: "two cell files swapped",
+        apply: |bad| {
+            let (a, b) = (
+                bad.join("cells/V3_vertical_flat.json"),
+                bad.join("cells/V3_round_flat.json"),
+            );
+            let tmp = bad.join("cells/swap");
+            std::fs::rename(&a, &tmp).unwrap();
+            std::fs::rename(&b, &a).unwrap();
+            std::fs::rename(&tmp, &b).unwrap();
+        },
+        file: "bad/cells/V3_",
+        says: &[
+            "it holds the record of cell V3_",
+            "copied, renamed or swapped",
+        ],
+    },
+    Damage {
+        what: "a directory where a record belongs",
+        apply: |bad| {
+            let p = bad.join("cells/V3_vertical_flat.json");
+            std::fs::remove_file(&p).unwrap();
+            std::fs::create_dir(&p).unwrap();
+        },
+        file: "bad/cells/V3_vertical_flat.json",
+        says: &["a directory"],
+    },
+];
+
 #[test]
-fn report_merge_and_compare_refuse_a_corrupted_record_and_write_nothing() {
+fn report_merge_and_compare_refuse_damaged_or_misplaced_records_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let good = dir.path().join("good");
     committed_copy(&good);
-    let bad = dir.path().join("bad");
-    copy_tree(&good, &bad);
-    flip_a_result_digit(&bad.join("cells/V3_vertical_flat.json"));
-    let before = everything(&bad);
-    let file = "bad/cells/V3_vertical_flat.json";
-    let check = |args: &[&str], code: i32| {
-        let (got, stdout, stderr) = output(runner(dir.path(), args, None));
-        assert_eq!(got, code, "{args:?}: {stderr}");
-        assert!(stdout.is_empty(), "{args:?}: {stdout}");
+    for damage in DAMAGES {
+        let bad = dir.path().join("bad");
+        if bad.exists() {
+            std::fs::remove_dir_all(&bad).unwrap();
+        }
+        copy_tree(&good, &bad);
+        (damage.apply)(&bad);
+        let before = everything(&bad);
+        let check = |args: &[&str], code: i32| {
+            let at = format!("{}: {args:?}", damage.what);
+            let (got, stdout, stderr) = output(runner(dir.path(), args, None));
+            assert_eq!(got, code, "{at}: {stderr}");
+            assert!(stdout.is_empty(), "{at}: {stdout}");
+            assert!(
+                stderr.starts_with("error: ") && stderr.contains(damage.file),
+                "{at}: {stderr}"
+            );
+            // `report` reads a directory as unreadable; merge and compare say what it is.
+            let says = if damage.what.starts_with("a directory") && args[0] == "report" {
+                &["Is a directory"][..]
+            } else {
+                damage.says
+            };
+            for words in says {
+                assert!(stderr.contains(words), "{at}: {words:?} not in {stderr}");
+            }
+            assert!(!stderr.contains("panicked"), "{stderr}");
+            assert!(before == everything(&bad), "{at} wrote into bad/");
+        };
+        check(&["report", "bad"], 2);
+        check(&["merge", "bad", "--out", "merged"], 2);
         assert!(
-            stderr.starts_with("error: ")
-                && stderr.contains(file)
-                && stderr.contains("digest does not match its content")
-                && stderr.contains("re-run the experiment on bad")
-                && stderr.contains("restore the file"),
-            "{args:?}: {stderr}"
+            !dir.path().join("merged").exists(),
+            "merge created its folder"
         );
-        assert!(!stderr.contains("panicked"), "{stderr}");
-        assert!(before == everything(&bad), "{args:?} wrote into bad/");
-    };
-    check(&["report", "bad"], 2);
-    check(&["merge", "bad", "--out", "merged"], 2);
-    assert!(
-        !dir.path().join("merged").exists(),
-        "merge created its folder"
-    );
-    check(&["merge", "good", "bad", "--out", "bad"], 2);
-    check(&["compare", "good", "bad"], 2);
-    check(&["compare", "bad", "good"], 2);
+        check(&["merge", "good", "bad", "--out", "bad"], 2);
+        check(&["compare", "good", "bad"], 2);
+        check(&["compare", "bad", "good"], 2);
+    }
     // The intact folder compares and merges.
     let (code, stdout, stderr) = output(runner(dir.path(), &["compare", "good", "good"], None));
     assert_eq!(code, 0, "{stdout}{stderr}");

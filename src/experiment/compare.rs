@@ -394,9 +394,22 @@ fn cell_files(dir: &Path) -> Result<BTreeSet<String>, CompareError> {
         if name.starts_with('.') {
             continue;
         }
-        if let Some(key) = name.strip_suffix(".json")
-            && entry.path().is_file()
-        {
+        if let Some(key) = name.strip_suffix(".json") {
+            // A directory (or FIFO, …) where a record belongs is bad input, not a missing cell.
+            if !entry.path().is_file() {
+                let what = if entry.path().is_dir() {
+                    "a directory"
+                } else {
+                    "not a plain file"
+                };
+                return Err(input_error(
+                    &entry.path(),
+                    format!(
+                        "{what} where a cell record belongs, not a regular file; remove it, or \
+                         restore the record"
+                    ),
+                ));
+            }
             keys.insert(key.to_owned());
         }
     }
@@ -404,7 +417,10 @@ fn cell_files(dir: &Path) -> Result<BTreeSet<String>, CompareError> {
 }
 
 fn read(path: &Path) -> Result<Vec<u8>, CompareError> {
-    std::fs::read(path).map_err(|e| input_error(path, format!("cannot read: {e}")))
+    crate::files::read_bytes(path, crate::files::TEXT_LIMIT).map_err(|e| match e {
+        crate::files::ReadError::Io(e) => input_error(path, format!("cannot read: {e}")),
+        other => input_error(path, other.to_string()),
+    })
 }
 
 fn parse(path: &Path, bytes: &[u8]) -> Result<Value, CompareError> {
@@ -422,6 +438,19 @@ fn read_record(path: &Path) -> Result<Value, CompareError> {
             path,
             "not a cell record (it has no `status` and `result`)",
         ));
+    }
+    // A record of another cell than its file's name says (copied, renamed, swapped).
+    if let Ok(r) = serde_json::from_slice::<CellRecord>(&bytes)
+        && path.file_name() != Path::new(&store::Store::cell_file(&r.cell)).file_name()
+    {
+        let dir = path
+            .parent()
+            .and_then(Path::parent)
+            .unwrap_or(Path::new("."));
+        let why = store::Stored::Misplaced(r)
+            .refusal(dir)
+            .expect("a misplaced record is refused");
+        return Err(input_error(path, why));
     }
     if record.get("format").and_then(Value::as_u64) == Some(u64::from(store::FORMAT)) {
         let intact = serde_json::from_slice::<CellRecord>(&bytes)

@@ -1029,6 +1029,11 @@ fn kept_record(
             path.display()
         )),
         Stored::Unreadable(why) => recompute(&format!("{}: {why}", path.display())),
+        Stored::Misplaced(r) => recompute(&format!(
+            "{}: it holds the record of cell {}, not of this cell (copied, renamed or swapped)",
+            path.display(),
+            r.cell.key()
+        )),
         Stored::WithoutDigest(_) => {
             without_digest.push(cell.clone());
             None

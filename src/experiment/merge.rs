@@ -165,8 +165,17 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
         let mut pool: Vec<Candidate> = Vec::new();
         for dir in std::iter::once(&out.to_path_buf()).chain(sources.iter().copied()) {
             let path = dir.join(&file);
-            let Ok(bytes) = std::fs::read(&path) else {
-                continue;
+            // Absent: nothing to merge; anything else that is not a readable regular file (a
+            // directory where the record belongs) is refused, not skipped.
+            let bytes = match crate::files::read_bytes(&path, crate::files::TEXT_LIMIT) {
+                Ok(b) => b,
+                Err(crate::files::ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
+                    continue;
+                }
+                Err(e) => {
+                    damaged.push(format!("  {}: {e}", path.display()));
+                    continue;
+                }
             };
             let stored = Stored::judge(&bytes, &record.config_hash, cell);
             if let Some(why) = stored.refusal(dir) {

@@ -160,8 +160,12 @@ pub enum Stored {
     Absent,
     /// A record of this cell and configuration whose digest matches its content.
     Valid(CellRecord),
-    /// A record (digest intact) of another configuration or another cell.
+    /// A record (digest intact) of this cell for another configuration.
     Other(CellRecord),
+    /// A record (digest intact) of another cell: copied, renamed or swapped into this cell's
+    /// file. Never read as this cell's result: report, merge and compare refuse it, a run
+    /// recomputes the cell.
+    Misplaced(CellRecord),
     /// A format-1 record of this cell and configuration: no digest to check it by.
     WithoutDigest(CellRecord),
     /// A record whose digest is missing or does not match its content: edited or damaged.
@@ -180,6 +184,7 @@ impl Stored {
         let ours = record.config_hash == hash && record.cell == *cell;
         match record.format {
             FORMAT if !record.digest_matches() => Stored::Corrupt,
+            FORMAT | FORMAT_WITHOUT_DIGEST if record.cell != *cell => Stored::Misplaced(record),
             FORMAT if ours => Stored::Valid(record),
             FORMAT => Stored::Other(record),
             FORMAT_WITHOUT_DIGEST if ours => Stored::WithoutDigest(record),
@@ -215,6 +220,12 @@ impl Stored {
             Stored::Corrupt => format!(
                 "its digest does not match its content: the file was edited or damaged after \
                  it was written; {redo}"
+            ),
+            Stored::Misplaced(record) => format!(
+                "it holds the record of cell {} (whose file is {}), not of the cell its name \
+                 says: a file copied, renamed or swapped; {redo}",
+                record.cell.key(),
+                Store::cell_file(&record.cell)
             ),
             Stored::WithoutDigest(_) => format!(
                 "a record of format {FORMAT_WITHOUT_DIGEST}, which carries no digest to check \
