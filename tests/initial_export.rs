@@ -342,7 +342,34 @@ fn a_damaged_export_is_refused_naming_the_class() {
     let err = InitialExport::from_json(&value.to_string())
         .unwrap_err()
         .to_string();
-    assert!(err.contains("version Some(2)"), "{err}");
+    assert!(err.contains("version 2;"), "{err}");
+    // Classes removed, or contradicting the unreached list: refused before any state is read.
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 4] = [
+        ("Head is neither exported", |v| {
+            v["classes"] = serde_json::json!({})
+        }),
+        ("Back is neither exported", |v| {
+            v["classes"].as_object_mut().unwrap().remove("Back");
+        }),
+        ("Left is both exported", |v| {
+            v["unreached"] = serde_json::json!(["Left"])
+        }),
+        ("only a scan of every trial", |v| {
+            let cut = v["classes"].as_object_mut().unwrap().remove("Back");
+            assert!(cut.is_some());
+            v["unreached"] = serde_json::json!(["Back"]);
+            v["trials_scanned"] = 1.into();
+        }),
+    ];
+    for (says, edit) in edits {
+        let mut value: serde_json::Value = serde_json::from_str(&export.to_json()).unwrap();
+        edit(&mut value);
+        let err = InitialExport::from_json(&value.to_string())
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(says), "{says}: {err}");
+    }
     // Through the binary: refused before any search, naming the file and the class.
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("damaged.json");

@@ -138,7 +138,10 @@ fn edited_records_are_recomputed_and_the_run_ends_as_an_uninterrupted_one() {
     // Written before digests: not counted as done; the run says how to keep such records.
     downgrade(&cells.join("V1_round_left30.json"));
     // Two records swapped (digests intact): neither is read as the other cell's result.
-    let (a, b) = (cells.join("V2_original_flat.json"), cells.join("V2_original_left30.json"));
+    let (a, b) = (
+        cells.join("V2_original_flat.json"),
+        cells.join("V2_original_left30.json"),
+    );
     let (ta, tb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     std::fs::write(&a, tb).unwrap();
     std::fs::write(&b, ta).unwrap();

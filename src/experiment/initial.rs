@@ -663,13 +663,58 @@ impl InitialExport {
         if header.format.as_deref() != Some(FORMAT) || header.format_version != Some(FORMAT_VERSION)
         {
             return Err(ExportError::Format(format!(
-                "format {:?} version {:?}; this runner reads \"{FORMAT}\" version {FORMAT_VERSION} \
+                "format {:?} version {}; this runner reads \"{FORMAT}\" version {FORMAT_VERSION} \
                  (made by `runner initial --json`)",
                 header.format.unwrap_or_default(),
-                header.format_version
+                header
+                    .format_version
+                    .map_or_else(|| "none".to_owned(), |v| v.to_string())
             )));
         }
-        serde_json::from_str(text).map_err(|e| ExportError::Format(e.to_string()))
+        let export: InitialExport =
+            serde_json::from_str(text).map_err(|e| ExportError::Format(e.to_string()))?;
+        export.check_classes()?;
+        Ok(export)
+    }
+
+    /// Every fallen class is either exported or listed as unreached, never both nor neither,
+    /// and only a scan of every trial can leave a class unreached: an export with classes
+    /// removed (an emptied `classes` would read as "not reachable" for every class) is refused.
+    fn check_classes(&self) -> Result<(), ExportError> {
+        let bad = |what: String| Err(ExportError::Format(what));
+        if let Some(c) = self.classes.keys().find(|c| !Posture::FALLEN.contains(c)) {
+            return bad(format!("classes holds {c}, which is not a fallen class"));
+        }
+        for class in Posture::FALLEN {
+            let exported = self.classes.contains_key(&class);
+            let unreached = self.unreached.contains(&class);
+            if exported && unreached {
+                return bad(format!(
+                    "{class} is both exported (classes) and listed as unreached"
+                ));
+            }
+            if !exported && !unreached {
+                return bad(format!(
+                    "{class} is neither exported (classes) nor listed as unreached: the file \
+                     lacks states it should carry (edited or cut?); export it again with \
+                     `runner initial --json`"
+                ));
+            }
+        }
+        if !self.unreached.is_empty() && self.trials_scanned != self.initial_trials {
+            return bad(format!(
+                "{} listed as unreached after {} of {} trials: only a scan of every trial can \
+                 leave a class unreached",
+                self.unreached
+                    .iter()
+                    .map(|c| c.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                self.trials_scanned,
+                self.initial_trials
+            ));
+        }
+        Ok(())
     }
 
     /// Refuses an export whose states do not belong to a search of `model` with this servo
