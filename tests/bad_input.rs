@@ -366,6 +366,20 @@ fn cases() -> Vec<Case> {
             &["exp.yaml:13:13", "0", "from 1 to"],
         ),
         case(
+            "a seed beyond 64 bits",
+            exp(2, "seed: 99999999999999999999999"),
+            &[
+                "exp.yaml:2:7",
+                "99999999999999999999999 is out of range",
+                "from 0 to",
+            ],
+        ),
+        case(
+            "a depth beyond 64 bits",
+            exp(8, "  depth: 99999999999999999999999"),
+            &["exp.yaml:8:10", "99999999999999999999999", "from 1 to 12"],
+        ),
+        case(
             "zero timestep",
             exp(15, "physics:\n  timestep: 0"),
             &["exp.yaml:16:13", "not positive"],

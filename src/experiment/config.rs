@@ -453,6 +453,14 @@ impl<'de> serde::de::Visitor<'de> for NumVisitor {
     fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Num, E> {
         Ok(Num::Int(v as i128))
     }
+    // Integers beyond 64 bits (YAML allows any length): a number, so the range check says
+    // "out of range" in the user's words (serde's default is "invalid type: … as u128").
+    fn visit_i128<E: serde::de::Error>(self, v: i128) -> Result<Num, E> {
+        Ok(Num::Int(v))
+    }
+    fn visit_u128<E: serde::de::Error>(self, v: u128) -> Result<Num, E> {
+        Ok(Num::Int(i128::try_from(v).unwrap_or(i128::MAX)))
+    }
     fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Num, E> {
         Err(E::custom(format!("'{}' is not a number", shown(v))))
     }
