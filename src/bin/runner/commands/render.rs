@@ -345,7 +345,11 @@ fn write_atomically(
         let _ = std::fs::remove_file(&tmp);
         return Err(format!("{shown}: {e}").into());
     }
-    std::fs::rename(&tmp, path).map_err(|e| format!("{shown}: {e}"))?;
+    // A failed rename (the target is a directory, say) leaves no .partial behind either.
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{shown}: {e}")
+    })?;
     Ok(())
 }
 
