@@ -161,36 +161,36 @@ fn table2_power(md: &mut String, n: &super::null::NullDistribution) {
         num(Some(m.units.p_max_ge_0_5), 3),
         num(Some(m.columns.p_max_ge_0_5), 3)
     );
-    let _ = writeln!(
-        md,
-        "| maximum: observed; median and 95th percentile under shuffling | {} | {}, {} | {}, {} |",
-        num(m.observed_max, 3),
-        num(m.units.median_max, 3),
-        num(m.units.p95_max, 3),
-        num(m.columns.median_max, 3),
-        num(m.columns.p95_max, 3)
-    );
-    let _ = writeln!(
-        md,
-        "| percentile of the observed maximum | | {} | {} |",
-        percent(m.units.max_percentile),
-        percent(m.columns.max_percentile)
-    );
-    let _ = writeln!(
-        md,
-        "| median: observed; 5% and 95% under shuffling | {} | [{}, {}] | [{}, {}] |",
-        num(m.observed_median, 3),
-        num(m.units.p05_median, 3),
-        num(m.units.p95_median, 3),
-        num(m.columns.p05_median, 3),
-        num(m.columns.p95_median, 3)
-    );
-    let _ = writeln!(
-        md,
-        "| percentile of the observed median | | {} | {} |",
-        percent(m.units.median_percentile),
-        percent(m.columns.median_percentile)
-    );
+    let (u, c) = (&m.units, &m.columns);
+    let rows = [
+        (
+            "maximum: observed; median and 95th percentile under shuffling",
+            num(m.observed_max, 3),
+            format!("{}, {}", num(u.median_max, 3), num(u.p95_max, 3)),
+            format!("{}, {}", num(c.median_max, 3), num(c.p95_max, 3)),
+        ),
+        (
+            "percentile of the observed maximum",
+            String::new(),
+            percent(u.max_percentile),
+            percent(c.max_percentile),
+        ),
+        (
+            "median: observed; 5% and 95% under shuffling",
+            num(m.observed_median, 3),
+            format!("[{}, {}]", num(u.p05_median, 3), num(u.p95_median, 3)),
+            format!("[{}, {}]", num(c.p05_median, 3), num(c.p95_median, 3)),
+        ),
+        (
+            "percentile of the observed median",
+            String::new(),
+            percent(u.median_percentile),
+            percent(c.median_percentile),
+        ),
+    ];
+    for (label, observed, units, columns) in rows {
+        let _ = writeln!(md, "| {label} | {observed} | {units} | {columns} |");
+    }
 }
 
 /// Section 2's power table (amendment 2026-12-24).

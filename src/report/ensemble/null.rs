@@ -174,6 +174,16 @@ pub fn agreement(set: &[&EmergentValues; 6]) -> ([Option<f64>; 9], usize) {
     (rhos, equal)
 }
 
+/// Share of `xs` below `x` plus half the share equal (`None` without `x` or `xs`).
+pub fn percentile_of(xs: &[f64], x: Option<f64>) -> Option<f64> {
+    let x = x?;
+    (!xs.is_empty()).then(|| {
+        let below = xs.iter().filter(|v| **v < x).count() as f64;
+        let tied = xs.iter().filter(|v| **v == x).count() as f64;
+        (below + tied / 2.0) / xs.len() as f64
+    })
+}
+
 /// Mean of the defined ρ; `None` when none is.
 pub fn mean_rho(rhos: &[Option<f64>]) -> Option<f64> {
     let defined: Vec<f64> = rhos.iter().flatten().copied().collect();
@@ -379,11 +389,7 @@ pub fn null_distribution_of(units: &[&Unit], ours: Option<[&Unit; 6]>) -> NullDi
         None => (None, None),
     };
     let n = means.len() as f64;
-    let ours_percentile = ours_mean.filter(|_| n > 0.0).map(|m| {
-        let below = means.iter().filter(|x| **x < m).count() as f64;
-        let tied = means.iter().filter(|x| **x == m).count() as f64;
-        (below + tied / 2.0) / n
-    });
+    let ours_percentile = percentile_of(&means, ours_mean);
     let mut histogram = Histogram::new();
     for m in &means {
         histogram.add(*m);

@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use super::null::{
     EmergentValues, Indices, REPRODUCES, SixSets, agreement, mean_rho, null_distribution_of,
+    percentile_of,
 };
 use super::rules::{Bootstrap, REPLICATES, RuleResult, all_rules};
 use super::units::Unit;
@@ -131,16 +132,6 @@ fn shuffled(values: &[EmergentValues], perms: &[Vec<usize>; 9]) -> Vec<EmergentV
             rob: std::array::from_fn(|h| values[perms[6 + h][i]].rob[h]),
         })
         .collect()
-}
-
-/// Share of `xs` below `x` plus half the share equal.
-fn percentile_of(xs: &[f64], x: Option<f64>) -> Option<f64> {
-    let x = x?;
-    (!xs.is_empty()).then(|| {
-        let below = xs.iter().filter(|v| **v < x).count() as f64;
-        let tied = xs.iter().filter(|v| **v == x).count() as f64;
-        (below + tied / 2.0) / xs.len() as f64
-    })
 }
 
 fn shuffled_statistics(
