@@ -399,6 +399,7 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
         mujoco: String::new(),
         computer: String::new(),
         config: serde_json::Value::Null,
+        digest: None,
     };
     let store = Store::open(dir.path(), &meta, false).unwrap();
     let flat = CellId::new("V1", Head::Original, Ground::FLAT);

@@ -350,6 +350,19 @@ const DAMAGES: &[Damage] = &[
         ],
     },
     Damage {
+        what: "an edited experiment.json (the depth changed, its config hash kept)",
+        apply: |bad| {
+            let path = bad.join("experiment.json");
+            let mut v: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+            let depth = v["config"]["search"]["depth"].as_u64().unwrap();
+            v["config"]["search"]["depth"] = (depth + 1).into();
+            std::fs::write(&path, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+        },
+        file: "bad/experiment.json",
+        says: &["its digest does not match its content", "--fresh"],
+    },
+    Damage {
         what: "a directory where a record belongs",
         apply: |bad| {
             let p = bad.join("cells/V3_vertical_flat.json");
@@ -583,4 +596,48 @@ fn a_killed_report_never_leaves_a_half_written_plot() {
         finals().len(),
         std::fs::read_dir(reference.join("plots")).unwrap().count()
     );
+}
+
+/// experiment.json of format 1 (before its digest): report, merge and compare refuse it and
+/// suggest `runner upgrade`, which gives it exactly the bytes a run writes.
+#[test]
+fn upgrade_gives_a_format_1_experiment_json_its_digest() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join("reference");
+    committed_copy(&reference);
+    let old = dir.path().join("old");
+    copy_tree(&reference, &old);
+    let meta = old.join("experiment.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&meta).unwrap()).unwrap();
+    assert_eq!(v["format"], 2);
+    v.as_object_mut().unwrap().remove("digest");
+    v["format"] = 1.into();
+    std::fs::write(&meta, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+    let before = everything(&old);
+    for args in [
+        &["report", "old"][..],
+        &["merge", "old", "--out", "merged"],
+        &["compare", "reference", "old"],
+    ] {
+        let (code, _, stderr) = output(runner(dir.path(), args, None));
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("old/experiment.json") && stderr.contains("runner upgrade old"),
+            "{args:?}: {stderr}"
+        );
+        assert!(before == everything(&old), "{args:?} wrote into old/");
+    }
+    let (code, stdout, stderr) = output(runner(dir.path(), &["upgrade", "old"], None));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("experiment.json: given its digest"),
+        "{stdout}"
+    );
+    assert_eq!(
+        std::fs::read(&meta).unwrap(),
+        std::fs::read(reference.join("experiment.json")).unwrap()
+    );
+    let (code, stdout, _) = output(runner(dir.path(), &["upgrade", "old"], None));
+    assert_eq!(code, 0);
+    assert!(!stdout.contains("experiment.json"), "{stdout}");
 }

@@ -160,11 +160,13 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     let (code, err) = report_with(&two);
     assert_ne!(code, Some(0));
     assert!(err.contains("seed 7 is already in the analysis"), "{err}");
+    // The copy posing as a run of seed 99: its experiment.json rewritten (and resealed, as a
+    // run writes it: an edit that kept the old digest would be refused).
     let meta = two.join("experiment.json");
-    let mut record: serde_json::Value =
+    let mut record: minidog::experiment::store::ExperimentRecord =
         serde_json::from_str(&std::fs::read_to_string(&meta).unwrap()).unwrap();
-    record["config"]["seed"] = 99.into();
-    std::fs::write(&meta, record.to_string()).unwrap();
+    record.config["seed"] = 99.into();
+    std::fs::write(&meta, record.file_bytes()).unwrap();
     let (code, err) = report_with(&two);
     assert_eq!(code, Some(0), "{err}");
     let table: serde_json::Value =
@@ -177,8 +179,8 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
             .unwrap()
             .contains("## BDI over knockdown seeds")
     );
-    record["config"]["search"]["hold_s"] = 0.5.into();
-    std::fs::write(&meta, record.to_string()).unwrap();
+    record.config["search"]["hold_s"] = 0.5.into();
+    std::fs::write(&meta, record.file_bytes()).unwrap();
     let (code, err) = report_with(&two);
     assert_ne!(code, Some(0));
     assert!(err.contains("its `search` differs"), "{err}");

@@ -314,6 +314,12 @@ fn cut(value: &str) -> String {
 /// Compares results folder `b` against the reference `a` (see the module documentation).
 pub fn compare_folders(a: &Path, b: &Path) -> Result<Comparison, CompareError> {
     let (cells_a, cells_b) = (cell_files(a)?, cell_files(b)?);
+    // An experiment.json that is there must be intact (edited or damaged: bad input).
+    for dir in [a, b] {
+        if dir.join("experiment.json").exists() {
+            store::ExperimentRecord::read(dir).map_err(|(path, why)| input_error(&path, why))?;
+        }
+    }
     let mut comparison = Comparison {
         cells: 0,
         mismatches: Vec::new(),

@@ -362,6 +362,7 @@ pub fn experiment_record(
         mujoco: crate::mujoco::version_string(),
         computer: computer.fingerprint(),
         config: serde_json::from_str(&exp.canonical_json()).expect("canonical JSON parses"),
+        digest: None,
     }
 }
 

@@ -62,18 +62,11 @@ struct Step {
     from: Option<PathBuf>,
 }
 
+/// A folder's experiment.json, its digest checked ([`ExperimentRecord::read`]).
 fn read_meta(dir: &Path) -> Result<ExperimentRecord, MergeError> {
-    let path = dir.join("experiment.json");
-    let bytes = std::fs::read(&path).map_err(|e| {
+    ExperimentRecord::read(dir).map_err(|(path, why)| {
         MergeError::Input(format!(
-            "{}: not a results folder ({}: {e})",
-            dir.display(),
-            path.display()
-        ))
-    })?;
-    serde_json::from_slice(&bytes).map_err(|e| {
-        MergeError::Input(format!(
-            "{}: not a results folder of this runner ({} does not parse: {e})",
+            "{}: not a results folder of this runner ({}: {why})",
             dir.display(),
             path.display()
         ))

@@ -43,8 +43,11 @@ use crate::robot::{Ground, Head};
 pub const FORMAT: u32 = 2;
 /// The cell record layout before digests; `runner upgrade` turns it into [`FORMAT`].
 pub const FORMAT_WITHOUT_DIGEST: u32 = 1;
-/// Version of the `experiment.json` layout (the record digests left it unchanged).
-pub const EXPERIMENT_FORMAT: u32 = 1;
+/// Version of the `experiment.json` layout: 2 added `digest`, the sha256 of its own content.
+pub const EXPERIMENT_FORMAT: u32 = 2;
+/// The `experiment.json` layout before its digest; `runner upgrade` turns it into
+/// [`EXPERIMENT_FORMAT`].
+pub const EXPERIMENT_FORMAT_WITHOUT_DIGEST: u32 = 1;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -463,25 +466,79 @@ pub struct ExperimentRecord {
     pub mujoco: String,
     pub computer: String,
     pub config: serde_json::Value,
+    /// sha256 of the record's compact JSON without this field (format 2): an edited
+    /// configuration whose config hash was kept is told from the one the results were made of.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub digest: Option<String>,
 }
 
 impl ExperimentRecord {
-    /// The bytes of `experiment.json`: pretty JSON and a newline.
+    /// The bytes of `experiment.json`: the record sealed (format [`EXPERIMENT_FORMAT`], its
+    /// digest), pretty JSON and a newline.
     pub fn file_bytes(&self) -> Vec<u8> {
-        let mut bytes = serde_json::to_vec_pretty(self).expect("JSON serialises");
+        let mut bytes = serde_json::to_vec_pretty(&self.sealed()).expect("JSON serialises");
         bytes.push(b'\n');
         bytes
     }
 
-    /// Reads `<dir>/experiment.json`; the error names the file (and what to check).
+    /// sha256 of the record's compact JSON with `digest` absent.
+    pub fn content_digest(&self) -> String {
+        let mut content = self.clone();
+        content.digest = None;
+        sha256_hex(&serde_json::to_vec(&content).expect("JSON serialises"))
+    }
+
+    /// The record as written: format [`EXPERIMENT_FORMAT`] and the digest of that content.
+    pub fn sealed(&self) -> ExperimentRecord {
+        let mut r = self.clone();
+        r.format = EXPERIMENT_FORMAT;
+        r.digest = None;
+        r.digest = Some(r.content_digest());
+        r
+    }
+
+    /// Reads `<dir>/experiment.json` and checks its digest: an edited or damaged file, or one
+    /// of format 1 (no digest: `runner upgrade DIR` adds it), is refused. The error names the
+    /// file and what to do.
     pub fn read(dir: &Path) -> Result<ExperimentRecord, (PathBuf, String)> {
+        let (meta, record) = Self::read_unchecked(dir)?;
+        match record.format {
+            EXPERIMENT_FORMAT if record.digest.as_deref() == Some(&record.content_digest()) => {
+                Ok(record)
+            }
+            EXPERIMENT_FORMAT => Err((
+                meta,
+                "its digest does not match its content: the file was edited or damaged after \
+                 the run wrote it (a configuration that is not the one the results were made \
+                 of); restore it, or re-run the experiment with --fresh"
+                    .to_owned(),
+            )),
+            EXPERIMENT_FORMAT_WITHOUT_DIGEST => Err((
+                meta,
+                format!(
+                    "format {EXPERIMENT_FORMAT_WITHOUT_DIGEST}, which carries no digest to check \
+                     it by; run `runner upgrade {}` to add it (it trusts the file's content)",
+                    dir.display()
+                ),
+            )),
+            other => Err((
+                meta,
+                format!("experiment.json format {other}; this runner reads {EXPERIMENT_FORMAT}"),
+            )),
+        }
+    }
+
+    /// Reads `<dir>/experiment.json` without checking its digest (for `runner upgrade`).
+    pub fn read_unchecked(dir: &Path) -> Result<(PathBuf, ExperimentRecord), (PathBuf, String)> {
         let meta = dir.join("experiment.json");
-        let bytes = std::fs::read(&meta).map_err(|e| {
+        let bytes = crate::files::read_bytes(&meta, crate::files::TEXT_LIMIT).map_err(|e| {
             let why =
                 format!("{e}; is this a results folder (runner <experiment.yaml> --out DIR)?");
             (meta.clone(), why)
         })?;
-        serde_json::from_slice(&bytes).map_err(|e| (meta, format!("not an experiment record: {e}")))
+        let record = serde_json::from_slice(&bytes)
+            .map_err(|e| (meta.clone(), format!("not an experiment record: {e}")))?;
+        Ok((meta, record))
     }
 
     /// The grid's axes as recorded, each in file order.
@@ -1086,6 +1143,8 @@ pub struct Upgrade {
     pub logs: usize,
     /// Records of another configuration, left as they were (a run ignores them).
     pub foreign: Vec<String>,
+    /// Whether experiment.json was of format 1 and was given its digest.
+    pub experiment_sealed: bool,
 }
 
 /// `runner upgrade DIR`: gives every format-1 record of results folder `dir` (which carried no
@@ -1109,20 +1168,36 @@ pub fn upgrade(dir: &Path) -> Result<Upgrade, StoreError> {
             ),
         });
     }
-    let experiment = ExperimentRecord::read(dir).map_err(|(path, why)| StoreError::Upgrade {
+    let refuse = |path: &Path, why: &str| StoreError::Upgrade {
         message: format!(
             "{}: {why}; runner upgrade rewrites the cell records of a folder a run wrote",
             path.display()
         ),
-    })?;
+    };
+    let (meta, experiment) =
+        ExperimentRecord::read_unchecked(dir).map_err(|(path, why)| refuse(&path, &why))?;
+    // Format 1 (no digest) is sealed, trusted as format 1 trusted it; format 2 must be intact.
+    let seal_meta = experiment.format == EXPERIMENT_FORMAT_WITHOUT_DIGEST;
+    if !seal_meta {
+        ExperimentRecord::read(dir).map_err(|(path, why)| refuse(&path, &why))?;
+    }
+    let write_meta = |done: &mut Upgrade| -> Result<(), StoreError> {
+        if seal_meta {
+            atomic_write(&meta, &experiment.file_bytes())?;
+            done.experiment_sealed = true;
+        }
+        Ok(())
+    };
     let mut done = Upgrade {
         upgraded: Vec::new(),
         current: 0,
         logs: 0,
         foreign: Vec::new(),
+        experiment_sealed: false,
     };
     let cells = dir.join("cells");
     if !cells.is_dir() {
+        write_meta(&mut done)?;
         return Ok(done);
     }
     let lock = lock_folder(dir)?;
@@ -1199,6 +1274,7 @@ pub fn upgrade(dir: &Path) -> Result<Upgrade, StoreError> {
         atomic_write(&path, &record_bytes(&record.sealed()))?;
         done.upgraded.push(file);
     }
+    write_meta(&mut done)?;
     drop(lock);
     Ok(done)
 }
@@ -1483,6 +1559,7 @@ mod tests {
             mujoco: String::new(),
             computer: String::new(),
             config: serde_json::Value::Null,
+            digest: None,
         };
         let first = Store::open(dir.path(), &record, false).unwrap();
         let err = Store::open(dir.path(), &record, false).err().unwrap();

@@ -42,6 +42,9 @@ pub fn run(args: &UpgradeArgs) -> Result<(), AnyError> {
         u.logs,
         u.current
     );
+    if u.experiment_sealed {
+        outln!("  experiment.json: given its digest (format 1 to 2)");
+    }
     let c = compact::seal_folder(&args.dir)?;
     if c.already {
         outln!("  compact lines: sealed already (checked)");
