@@ -771,6 +771,48 @@ fn cases() -> Vec<Case> {
             mjcf("<actuator>", "<actuator"),
             &["mjcf", "minidog6m.xml", "XML"],
         ),
+        // ---- MJCF naming files the runner does not load (and so cannot hash) ----
+        case(
+            "an MJCF include the runner does not supply",
+            mjcf(
+                "<include file=\"ground.xml\"/>",
+                "<include file=\"ground.xml\"/><include file=\"extra.xml\"/>",
+            ),
+            &[
+                "minidog6m.xml:46:",
+                "<include file=\"extra.xml\">",
+                "inline",
+            ],
+        ),
+        case(
+            "an MJCF mesh file",
+            mjcf(
+                "<worldbody>",
+                "<asset><mesh name=\"m\" file=\"m.stl\"/></asset><worldbody>",
+            ),
+            &[
+                "minidog6m.xml:",
+                "<mesh file=\"m.stl\">",
+                "not in the config hash",
+            ],
+        ),
+        case(
+            "an include in a head file",
+            mjcf("<actuator>", "<actuator>")
+                .into_iter()
+                .map(|(p, t)| {
+                    if p == "mjcf/heads/round.xml" {
+                        (
+                            p,
+                            t.replacen("<mujoco>", "<mujoco><include file=\"more.xml\"/>", 1),
+                        )
+                    } else {
+                        (p, t)
+                    }
+                })
+                .collect(),
+            &["heads/round.xml:", "<include file=\"more.xml\">"],
+        ),
         case(
             "MJCF without a required joint",
             mjcf("<joint name=\"bend\"", "<joint name=\"bow\"")

@@ -12,6 +12,12 @@ use crate::mujoco::{self, Model, ObjType};
 /// Errors while building a robot model.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
+    #[error("{}:{line}: {what}", path.display())]
+    Reference {
+        path: PathBuf,
+        line: usize,
+        what: String,
+    },
     #[error("cannot read MJCF file {path}: {source}")]
     Read {
         path: PathBuf,
@@ -98,7 +104,7 @@ impl MjcfSource {
             crate::files::read_text(&path, crate::files::TEXT_LIMIT)
                 .map_err(|source| ModelError::Read { path, source })
         };
-        Ok(MjcfSource {
+        let source = MjcfSource {
             origin: dir.display().to_string(),
             robot: read("minidog6m.xml")?,
             heads: [
@@ -106,7 +112,15 @@ impl MjcfSource {
                 read("heads/vertical.xml")?,
                 read("heads/round.xml")?,
             ],
-        })
+        };
+        // Only what the runner loads itself (and so hashes into the config hash) may be named.
+        let robot_path = dir.join(MAIN_FILE);
+        check_references(&robot_path, &source.robot, &["head.xml", "ground.xml"])?;
+        for (head, text) in Head::ALL.iter().zip(&source.heads) {
+            let path = dir.join(format!("heads/{}.xml", head.name()));
+            check_references(&path, text, &[])?;
+        }
+        Ok(source)
     }
 
     pub fn origin(&self) -> &str {
@@ -130,6 +144,96 @@ impl MjcfSource {
             ("ground.xml", ground_xml.as_bytes()),
         ]
     }
+}
+
+/// Refuses an MJCF text that names a file the runner does not supply from memory: an
+/// `<include file=…>` other than `allowed`, any other element's `file=` (meshes, textures,
+/// height fields, skins) or a `<compiler>` asset folder. MuJoCo would read such a file from
+/// disk, relative to the working directory, and its content would not be in the config hash,
+/// so a run could change with the folder it starts in, or keep stale results after an edit.
+fn check_references(path: &Path, text: &str, allowed: &[&str]) -> Result<(), ModelError> {
+    // Comments name nothing: blanked, keeping every byte's line.
+    let mut plain = text.as_bytes().to_vec();
+    let mut from = 0;
+    while let Some(start) = text[from..].find("<!--").map(|i| from + i) {
+        let end = text[start..]
+            .find("-->")
+            .map_or(text.len(), |i| start + i + 3);
+        for b in &mut plain[start..end] {
+            if *b != b'\n' {
+                *b = b' ';
+            }
+        }
+        from = end;
+    }
+    let plain = String::from_utf8_lossy(&plain);
+    let line_of = |at: usize| text[..at].bytes().filter(|b| *b == b'\n').count() + 1;
+    let refuse = |at: usize, what: String| ModelError::Reference {
+        path: path.to_owned(),
+        line: line_of(at),
+        what,
+    };
+    let mut at = 0;
+    while let Some(open) = plain[at..].find('<').map(|i| at + i) {
+        let close = plain[open..].find('>').map_or(plain.len(), |i| open + i);
+        let tag = &plain[open + 1..close];
+        at = close;
+        let name = tag
+            .split(|c: char| c.is_whitespace() || c == '/')
+            .next()
+            .unwrap_or("");
+        let attribute = |key: &str| {
+            let needle = format!("{key}=");
+            tag.match_indices(&needle)
+                .find(|(i, _)| *i == 0 || tag.as_bytes()[i - 1].is_ascii_whitespace())
+                .map(|(i, _)| {
+                    let rest = &tag[i + needle.len()..];
+                    let quote = rest.chars().next().unwrap_or('"');
+                    rest[1..].split(quote).next().unwrap_or("").to_owned()
+                })
+        };
+        if name == "include" {
+            let file = attribute("file").unwrap_or_default();
+            if !allowed.contains(&file.as_str()) {
+                return Err(refuse(
+                    open,
+                    format!(
+                        "<include file=\"{file}\">: the runner loads MJCF from memory and hashes \
+                         what it loads; {}; inline the included file's content",
+                        if allowed.is_empty() {
+                            "a head file may include nothing (the runner supplies head.xml and \
+                             ground.xml to minidog6m.xml only)"
+                                .to_owned()
+                        } else {
+                            format!("it supplies only {}", allowed.join(" and "))
+                        }
+                    ),
+                ));
+            }
+        } else if name == "compiler" {
+            for key in ["meshdir", "texturedir", "assetdir"] {
+                if let Some(dir) = attribute(key) {
+                    return Err(refuse(
+                        open,
+                        format!(
+                            "<compiler {key}=\"{dir}\">: asset folders are read from disk and \
+                             are not in the config hash; MiniDog6M's MJCF uses no asset files"
+                        ),
+                    ));
+                }
+            }
+        } else if let Some(file) = attribute("file") {
+            return Err(refuse(
+                open,
+                format!(
+                    "<{name} file=\"{file}\">: the runner cannot vouch for files an MJCF names \
+                     (MuJoCo reads them from disk; their content is not in the config hash); \
+                     describe the shape with MJCF geometry instead"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Name of the robot's top-level MJCF file among a variant's files.
