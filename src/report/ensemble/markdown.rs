@@ -91,6 +91,12 @@ fn power_clause(n: &super::null::NullDistribution) -> String {
         })
 }
 
+/// "Unreachable" is called weak when chance alone gives it in at least this share of the
+/// shuffled ensembles (docs/ensemble.md, amendments of 2026-12-24).
+const WEAK_VERDICT: f64 = 0.05;
+/// The first amendment's cut, reported beside [`WEAK_VERDICT`].
+const WEAK_VERDICT_FIRST: f64 = 0.2;
+
 /// What "unreachable" can carry at this power: the pre-registered reading where chance alone
 /// would rarely give the verdict, else a sentence saying how often it would, and where the
 /// observed maximum and median fall under shuffling.
@@ -107,11 +113,20 @@ fn unreachable_reading(n: &super::null::NullDistribution) -> String {
         percent(m.units.max_percentile),
         percent(m.units.median_percentile)
     );
-    if chance >= 0.2 {
+    if chance >= WEAK_VERDICT {
+        // Amendment 2026-12-24 (second): weak unless chance gives it in under 5%; the first
+        // version's cut was 20%, said where the two differ.
+        let first_version = if chance < WEAK_VERDICT_FIRST {
+            " (under the amendment's first cut, 20%, this would have read as the \
+             pre-registered conclusion)"
+        } else {
+            ""
+        };
         format!(
             " A weak verdict at this K: with no relation at all between Co, Flx and the \
-             outcomes, no set would reach 0.5 in {} of the shuffled ensembles, so \
-             \"unreachable\" alone says little; {place}.",
+             outcomes, no set would reach 0.5 in {} of the shuffled ensembles{first_version}, \
+             so \"unreachable\" alone does not show that Table 2 cannot follow from its Co \
+             and Flx ranks; {place}.",
             percent(Some(chance))
         )
     } else {

@@ -160,11 +160,14 @@ pub struct EnsembleDocument {
 }
 
 /// The amendments to docs/ensemble.md, as the report lists them.
-pub const AMENDMENTS: [&str; 1] = [
+pub const AMENDMENTS: [&str; 2] = [
     "2026-12-24: power figures added, reporting only (docs/ensemble.md, Amendments): the \
      maximum and median mean rho under a unit-level permutation null, each rule's minimum \
      detectable effect at 80% power, every verdict at K = 80, 100, ... and the committed K; \
      the pre-registered rules, thresholds and verdicts are unchanged",
+    "2026-12-24, second: \"unreachable\" is called weak when chance alone would give it in at \
+     least 5% of the shuffled ensembles (the first amendment said 20%; where the two cuts \
+     differ the report says so); wording only",
 ];
 
 /// Builds the document (no I/O).
