@@ -206,7 +206,10 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     };
     // Every cell kept, nothing simulated (a fresh clone's committed results, say): how to
     // simulate them after all.
-    let resimulate = if report.computed == 0 && report.reused > 0 && report.missing == 0 {
+    // Not when a cell failed: then not every cell was kept.
+    let failed = report.problems.iter().any(|p| p.status == Status::Failed);
+    let resimulate = if report.computed == 0 && report.reused > 0 && report.missing == 0 && !failed
+    {
         "; nothing was simulated, every cell was kept: to re-simulate, add --fresh (replaces \
          these results) or --out DIR (a new folder)"
     } else {
