@@ -266,6 +266,32 @@ fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
     let (code, text) = run(&["--sequence", "77"]);
     assert_eq!(code, Some(2), "{text}");
     assert!(text.contains("no sequence 77"), "{text}");
+
+    // A bit flipped in each chunk's stored CRC, in turn (the records themselves decompress
+    // and replay as before): refused by the chunk's CRC (exit 2), never replayed as if whole.
+    let bytes = std::fs::read(&log).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert!(!summary.chunk_indexes.is_empty());
+    let dir = tempfile::tempdir().unwrap();
+    for (i, chunk) in summary.chunk_indexes.iter().enumerate() {
+        // Opcode (1 byte), record length (8), start and end time, uncompressed size (8 each).
+        let at = (chunk.chunk_start_offset + 1 + 8 + 24) as usize;
+        let mut damaged = bytes.clone();
+        damaged[at] ^= 0x10;
+        let path = dir.path().join(format!("damaged{i}.mcap"));
+        std::fs::write(&path, &damaged).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+            .arg("replay")
+            .arg(&path)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "chunk {i}: {text}");
+        assert!(
+            text.contains(&format!("damaged{i}.mcap")) && text.contains("Chunk CRC failed"),
+            "chunk {i}: {text}"
+        );
+    }
 }
 
 #[test]

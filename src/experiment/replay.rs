@@ -251,7 +251,9 @@ impl LoggedCell {
         }
         let mut sequences: Vec<LoggedSequence> = Vec::new();
         let mut open: BTreeMap<u64, usize> = BTreeMap::new();
-        for message in mcap::MessageStream::new(bytes)? {
+        // Chunk CRCs checked: a flipped byte inside a compressed chunk is refused, not decoded.
+        let options = mcap::read::Options::ValidateChunkCrcs.into();
+        for message in mcap::MessageStream::new_with_options(bytes, options)? {
             let message = message?;
             match message.channel.topic.as_str() {
                 "/sequence" => {
