@@ -292,6 +292,22 @@ fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
             "chunk {i}: {text}"
         );
     }
+    // Cut in half: says where it ends and what began before the cut (not "Bad magic number").
+    let half = bytes.len() / 2;
+    let path = dir.path().join("cut.mcap");
+    std::fs::write(&path, &bytes[..half]).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+        .arg("replay")
+        .arg(&path)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains(&format!("the log is truncated: it ends at byte {half}"))
+            && text.contains("began before the cut"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -169,6 +169,41 @@ pub struct LoggedCell {
     pub sequences: Vec<LoggedSequence>,
 }
 
+/// The bytes an MCAP file begins and ends with.
+const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// Why a log without its closing magic is refused: where it ends, and which sequences began
+/// before the cut (read leniently up to it).
+fn truncation(bytes: &[u8]) -> String {
+    let options = mcap::read::Options::IgnoreEndMagic.into();
+    let mut started = Vec::new();
+    if let Ok(stream) = mcap::MessageStream::new_with_options(bytes, options) {
+        for message in stream {
+            let Ok(message) = message else { break };
+            if message.channel.topic == "/sequence"
+                && let Ok(s) = serde_json::from_slice::<SequenceMessage>(&message.data)
+            {
+                started.push(s.id);
+            }
+        }
+    }
+    let read = match (started.first(), started.last()) {
+        (Some(a), Some(z)) if started.len() > 1 => format!(
+            "{} sequences began before the cut (ids {a} to {z}); all but the last are complete, \
+             the last may not be",
+            started.len()
+        ),
+        (Some(a), _) => format!("one sequence (id {a}) began before the cut, perhaps incomplete"),
+        _ => "no sequence began before the cut".to_owned(),
+    };
+    format!(
+        "the log is truncated: it ends at byte {} without MCAP's closing magic (a killed write, \
+         a partial copy?); {read}; re-run its cell to write it again (a run regenerates a log \
+         whose sha256 differs from its record's)",
+        bytes.len()
+    )
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
     #[error("not a readable MCAP file: {0}")]
@@ -235,6 +270,14 @@ impl LoggedCell {
     /// or attachments, is refused saying so).
     pub fn parse(bytes: &[u8]) -> Result<LoggedCell, ReadError> {
         let content = |m: String| ReadError::Content(m);
+        if !bytes.starts_with(MCAP_MAGIC) {
+            return Err(content(
+                "not an MCAP file (it does not begin with MCAP's magic bytes)".into(),
+            ));
+        }
+        if !bytes.ends_with(MCAP_MAGIC) {
+            return Err(content(truncation(bytes)));
+        }
         let summary = mcap::Summary::read(bytes)?
             .ok_or_else(|| content("the file has no summary section (not finished?)".into()))?;
         let mut attachments = BTreeMap::new();
