@@ -366,6 +366,14 @@ fn cases() -> Vec<Case> {
             &["exp.yaml:13:13", "0", "from 1 to"],
         ),
         case(
+            "a 5 MB key",
+            vec![(
+                "exp.yaml",
+                format!("name: t\nseed: 3\n{}: 1\n", "k".repeat(5_000_000)),
+            )],
+            &["exp.yaml:3:1", "longer than 1024 characters"],
+        ),
+        case(
             "a seed beyond 64 bits",
             exp(2, "seed: 99999999999999999999999"),
             &[

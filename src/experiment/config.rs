@@ -397,6 +397,14 @@ fn reworded(err: &serde_saphyr::Error, text: &str, at: Location) -> Option<Strin
                 _ => "another value",
             }
         ),
+        // The YAML scanner's wording for a plain key over 1024 characters (or one without
+        // its ':'), the limit YAML sets for keys written without quotes.
+        other if other.to_string().contains("simple key expected ':'") => {
+            "a key here is longer than 1024 characters, the most YAML allows for a key written \
+             without quotes, or it lacks its ':'; keys of an experiment file are short words \
+             followed by ':' on the same line"
+                .to_owned()
+        }
         _ => return None,
     })
 }
