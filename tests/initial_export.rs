@@ -362,6 +362,20 @@ fn a_damaged_export_is_refused_naming_the_class() {
             v["trials_scanned"] = 1.into();
         }),
     ];
+    // Other servo parameters: the differing field named as files write it.
+    let settings = CellSettings::default();
+    let mut servo = settings.servo;
+    servo.speed_rad_s *= 2.0;
+    let err = export
+        .check_for(model, &servo, &GaitParams::builtin())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("servo.speed_rad_s 6.98")
+            && err.contains("there, 13.9")
+            && !err.contains("ServoParams"),
+        "{err}"
+    );
     for (says, edit) in edits {
         let mut value: serde_json::Value = serde_json::from_str(&export.to_json()).unwrap();
         edit(&mut value);

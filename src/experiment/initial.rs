@@ -751,9 +751,26 @@ impl InitialExport {
             ));
         }
         if self.parameters.servo != *servo {
+            // The fields that differ, as the files write them (not Rust's debug form).
+            let (theirs, ours) = (
+                serde_json::to_value(self.parameters.servo).expect("servo serialises"),
+                serde_json::to_value(servo).expect("servo serialises"),
+            );
+            let differ: Vec<String> = ours
+                .as_object()
+                .into_iter()
+                .flatten()
+                .filter(|(k, v)| theirs.get(k.as_str()) != Some(*v))
+                .map(|(k, v)| {
+                    let t = theirs
+                        .get(k.as_str())
+                        .map_or("none".into(), |t| t.to_string());
+                    format!("servo.{k} {t} there, {v} here")
+                })
+                .collect();
             return mismatch(format!(
-                "the states were made with servo parameters {:?}, this search uses {servo:?}",
-                self.parameters.servo
+                "the states were made with other servo parameters: {}",
+                differ.join(", ")
             ));
         }
         if self.parameters.gait != *gait {
