@@ -421,9 +421,9 @@ const DAMAGES: &[Damage] = &[
     },
 ];
 
-/// Every reader of compact lines (the report, its check, compaction, verify and a resumed run)
-/// refuses each damage with exit 2, naming the file (and the line where there is one) and what
-/// to do, and writes nothing.
+/// Every reader of compact lines (the report, its check, compaction, verify, a resumed run and
+/// `runner check`'s count of complete cells) refuses each damage with exit 2, naming the file
+/// (and the line where there is one) and what to do, and writes nothing.
 #[test]
 fn damaged_compact_lines_are_refused_by_every_reader_and_nothing_is_written() {
     let verify = [
@@ -437,12 +437,13 @@ fn damaged_compact_lines_are_refused_by_every_reader_and_nothing_is_written() {
         "--experiment",
         "exp.yaml",
     ];
-    let readers: [(&str, &[&str]); 5] = [
+    let readers: [(&str, &[&str]); 6] = [
         ("report", &["ensemble", "report", "out"]),
         ("report --check", &["ensemble", "report", "out", "--check"]),
         ("compact", &["ensemble", "compact", "out"]),
         ("verify", &verify),
         ("resume", &["exp.yaml", "--out", "out", "--quiet"]),
+        ("check", &["check", "exp.yaml", "--out", "out"]),
     ];
     // The sealed folder is read by each of them.
     let dir = copy_of_base();

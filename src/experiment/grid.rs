@@ -1651,7 +1651,7 @@ pub fn check(
         .collect();
     let sim_seconds: f64 = cells.iter().map(|c| c.estimate.sim_seconds).sum();
     let selected: Vec<CellId> = cells.iter().map(|c| c.id.clone()).collect();
-    let done = Store::count_complete(out, &hash, &selected);
+    let done = Store::count_complete(out, &hash, &selected)?;
     Ok(CheckReport {
         cells: plan.cells.len(),
         models: count,

@@ -972,24 +972,25 @@ impl Store {
     }
 
     /// Read-only: how many of `cells` have a final record for config `hash` in `out`, or, with
-    /// no record, a final compact line of that hash (unreadable compact files count nothing).
-    pub fn count_complete(out: &Path, hash: &str, cells: &[CellId]) -> usize {
+    /// no record, a final compact line of that hash. Damaged compact files are refused, as a
+    /// run refuses them (`runner check` says so instead of counting nothing).
+    pub fn count_complete(out: &Path, hash: &str, cells: &[CellId]) -> Result<usize, StoreError> {
         let stored = std::fs::read(out.join("experiment.json"))
             .ok()
             .and_then(|b| serde_json::from_slice::<ExperimentRecord>(&b).ok());
         if stored.is_none_or(|r| r.config_hash != hash) {
-            return 0;
+            return Ok(0);
         }
         let mut vocabularies: Vec<String> = cells.iter().map(|c| c.vocabulary.clone()).collect();
         vocabularies.dedup();
-        let compact = read_compact(out, hash, &vocabularies).unwrap_or_default();
-        cells
+        let compact = read_compact(out, hash, &vocabularies)?;
+        Ok(cells
             .iter()
             .filter(|c| {
                 read_record(out, hash, c).is_some_and(|r| r.is_final())
                     || compact.get(&c.key()).is_some_and(|l| l.cell == **c)
             })
-            .count()
+            .count())
     }
 
     /// `timings/`: what each cell cost in the run that computed it (mj_step calls simulated and
