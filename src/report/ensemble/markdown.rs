@@ -2,6 +2,7 @@
 
 use std::fmt::Write;
 
+use super::power::AtK;
 use super::rules::{Estimate, RuleResult};
 use super::{EnsembleData, EnsembleDocument};
 
@@ -260,41 +261,16 @@ fn verdicts_by_k(md: &mut String, doc: &EnsembleDocument) {
     let _ = writeln!(md, "| k | {} |", ks.join(" | "));
     let _ = writeln!(md, "|---|{}", "---|".repeat(ks.len()));
     let row = |label: &str, cells: Vec<String>| format!("| {label} | {} |", cells.join(" | "));
-    let _ = writeln!(
-        md,
-        "{}",
-        row(
-            "consistent sets",
-            doc.by_k.iter().map(|r| r.sets.to_string()).collect()
-        )
-    );
-    let _ = writeln!(
-        md,
-        "{}",
-        row(
-            "mean ρ: median",
-            doc.by_k.iter().map(|r| num(r.median, 3)).collect()
-        )
-    );
-    let _ = writeln!(
-        md,
-        "{}",
-        row(
-            "mean ρ: max",
-            doc.by_k.iter().map(|r| num(r.max, 3)).collect()
-        )
-    );
-    let _ = writeln!(
-        md,
-        "{}",
-        row(
-            "Table 2",
-            doc.by_k
-                .iter()
-                .map(|r| r.table2_verdict.to_owned())
-                .collect()
-        )
-    );
+    type Cell = fn(&AtK) -> String;
+    let rows: [(&str, Cell); 4] = [
+        ("consistent sets", |r| r.sets.to_string()),
+        ("mean ρ: median", |r| num(r.median, 3)),
+        ("mean ρ: max", |r| num(r.max, 3)),
+        ("Table 2", |r| r.table2_verdict.to_owned()),
+    ];
+    for (label, cell) in rows {
+        let _ = writeln!(md, "{}", row(label, doc.by_k.iter().map(cell).collect()));
+    }
     let letter = |v: Option<&&str>| match v.copied() {
         Some("supported") => "S",
         Some("contradicted") => "C",
