@@ -805,6 +805,18 @@ fn cases() -> Vec<Case> {
             ],
         ),
         case(
+            "an MJCF texture file written with spaces around '='",
+            mjcf(
+                "<worldbody>",
+                "<asset><texture name=\"t\" type=\"2d\" file = 't.png'/></asset><worldbody>",
+            ),
+            &[
+                "minidog6m.xml:",
+                "<texture file=\"t.png\">",
+                "not in the config hash",
+            ],
+        ),
+        case(
             "an include in a head file",
             mjcf("<actuator>", "<actuator>")
                 .into_iter()

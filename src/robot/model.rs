@@ -151,52 +151,25 @@ impl MjcfSource {
 /// height fields, skins) or a `<compiler>` asset folder. MuJoCo would read such a file from
 /// disk, relative to the working directory, and its content would not be in the config hash,
 /// so a run could change with the folder it starts in, or keep stale results after an edit.
+/// Read with an XML parser (comments, spacing and quoting as XML allows them).
 fn check_references(path: &Path, text: &str, allowed: &[&str]) -> Result<(), ModelError> {
-    // Comments name nothing: blanked, keeping every byte's line.
-    let mut plain = text.as_bytes().to_vec();
-    let mut from = 0;
-    while let Some(start) = text[from..].find("<!--").map(|i| from + i) {
-        let end = text[start..]
-            .find("-->")
-            .map_or(text.len(), |i| start + i + 3);
-        for b in &mut plain[start..end] {
-            if *b != b'\n' {
-                *b = b' ';
-            }
-        }
-        from = end;
-    }
-    let plain = String::from_utf8_lossy(&plain);
-    let line_of = |at: usize| text[..at].bytes().filter(|b| *b == b'\n').count() + 1;
-    let refuse = |at: usize, what: String| ModelError::Reference {
+    let refuse = |line: u32, what: String| ModelError::Reference {
         path: path.to_owned(),
-        line: line_of(at),
+        line: line as usize,
         what,
     };
-    let mut at = 0;
-    while let Some(open) = plain[at..].find('<').map(|i| at + i) {
-        let close = plain[open..].find('>').map_or(plain.len(), |i| open + i);
-        let tag = &plain[open + 1..close];
-        at = close;
-        let name = tag
-            .split(|c: char| c.is_whitespace() || c == '/')
-            .next()
-            .unwrap_or("");
-        let attribute = |key: &str| {
-            let needle = format!("{key}=");
-            tag.match_indices(&needle)
-                .find(|(i, _)| *i == 0 || tag.as_bytes()[i - 1].is_ascii_whitespace())
-                .map(|(i, _)| {
-                    let rest = &tag[i + needle.len()..];
-                    let quote = rest.chars().next().unwrap_or('"');
-                    rest[1..].split(quote).next().unwrap_or("").to_owned()
-                })
-        };
+    // XML that does not parse is left to MuJoCo, whose own message (with its line) refuses it.
+    let Ok(doc) = roxmltree::Document::parse(text) else {
+        return Ok(());
+    };
+    for node in doc.descendants().filter(roxmltree::Node::is_element) {
+        let line = doc.text_pos_at(node.range().start).row;
+        let name = node.tag_name().name();
         if name == "include" {
-            let file = attribute("file").unwrap_or_default();
-            if !allowed.contains(&file.as_str()) {
+            let file = node.attribute("file").unwrap_or_default();
+            if !allowed.contains(&file) {
                 return Err(refuse(
-                    open,
+                    line,
                     format!(
                         "<include file=\"{file}\">: the runner loads MJCF from memory and hashes \
                          what it loads; {}; inline the included file's content",
@@ -212,9 +185,9 @@ fn check_references(path: &Path, text: &str, allowed: &[&str]) -> Result<(), Mod
             }
         } else if name == "compiler" {
             for key in ["meshdir", "texturedir", "assetdir"] {
-                if let Some(dir) = attribute(key) {
+                if let Some(dir) = node.attribute(key) {
                     return Err(refuse(
-                        open,
+                        line,
                         format!(
                             "<compiler {key}=\"{dir}\">: asset folders are read from disk and \
                              are not in the config hash; MiniDog6M's MJCF uses no asset files"
@@ -222,9 +195,9 @@ fn check_references(path: &Path, text: &str, allowed: &[&str]) -> Result<(), Mod
                     ));
                 }
             }
-        } else if let Some(file) = attribute("file") {
+        } else if let Some(file) = node.attribute("file") {
             return Err(refuse(
-                open,
+                line,
                 format!(
                     "<{name} file=\"{file}\">: the runner cannot vouch for files an MJCF names \
                      (MuJoCo reads them from disk; their content is not in the config hash); \
