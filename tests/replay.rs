@@ -241,10 +241,11 @@ fn a_flat_log_tells_the_knockdown_story_then_the_stand_ups() {
 #[test]
 fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
     let log = results().join("logs").join(format!("{}.mcap", CELLS[1]));
-    let run = |args: &[&str]| {
+    // `runner replay FILE ARGS`: exit code, stdout then stderr.
+    let replay = |file: &Path, args: &[&str]| {
         let o = Command::new(env!("CARGO_BIN_EXE_runner"))
             .arg("replay")
-            .arg(&log)
+            .arg(file)
             .args(args)
             .output()
             .unwrap();
@@ -253,6 +254,7 @@ fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
             String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr),
         )
     };
+    let run = |args: &[&str]| replay(&log, args);
     let (code, text) = run(&[]);
     assert_eq!(code, Some(0), "{text}");
     assert!(
@@ -280,13 +282,8 @@ fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
         damaged[at] ^= 0x10;
         let path = dir.path().join(format!("damaged{i}.mcap"));
         std::fs::write(&path, &damaged).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_runner"))
-            .arg("replay")
-            .arg(&path)
-            .output()
-            .unwrap();
-        let text = String::from_utf8_lossy(&o.stderr).into_owned();
-        assert_eq!(o.status.code(), Some(2), "chunk {i}: {text}");
+        let (code, text) = replay(&path, &[]);
+        assert_eq!(code, Some(2), "chunk {i}: {text}");
         assert!(
             text.contains(&format!("damaged{i}.mcap")) && text.contains("Chunk CRC failed"),
             "chunk {i}: {text}"
@@ -296,13 +293,8 @@ fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
     let half = bytes.len() / 2;
     let path = dir.path().join("cut.mcap");
     std::fs::write(&path, &bytes[..half]).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_runner"))
-        .arg("replay")
-        .arg(&path)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(2), "{text}");
+    let (code, text) = replay(&path, &[]);
+    assert_eq!(code, Some(2), "{text}");
     assert!(
         text.contains(&format!("the log is truncated: it ends at byte {half}"))
             && text.contains("began before the cut"),

@@ -445,32 +445,29 @@ fn read_record(path: &Path) -> Result<Value, CompareError> {
             "not a cell record (it has no `status` and `result`)",
         ));
     }
-    // A record of another cell than its file's name says (copied, renamed, swapped).
-    if let Ok(r) = serde_json::from_slice::<CellRecord>(&bytes)
-        && path.file_name() != Path::new(&store::Store::cell_file(&r.cell)).file_name()
-    {
+    // Judged as `Stored::judge` does, corruption first: a current-format record must carry a
+    // digest that matches; then a record of another cell than its file's name says (copied,
+    // renamed, swapped) is misplaced.
+    let parsed = serde_json::from_slice::<CellRecord>(&bytes).ok();
+    let current = record.get("format").and_then(Value::as_u64) == Some(u64::from(store::FORMAT));
+    let refused = match parsed {
+        _ if current && !parsed.as_ref().is_some_and(CellRecord::digest_matches) => {
+            Some(store::Stored::Corrupt)
+        }
+        Some(r) if path.file_name() != Path::new(&store::Store::cell_file(&r.cell)).file_name() => {
+            Some(store::Stored::Misplaced(r))
+        }
+        _ => None,
+    };
+    if let Some(stored) = refused {
         let dir = path
             .parent()
             .and_then(Path::parent)
             .unwrap_or(Path::new("."));
-        let why = store::Stored::Misplaced(r)
+        let why = stored
             .refusal(dir)
-            .expect("a misplaced record is refused");
+            .expect("a corrupt or misplaced record is refused");
         return Err(input_error(path, why));
-    }
-    if record.get("format").and_then(Value::as_u64) == Some(u64::from(store::FORMAT)) {
-        let intact = serde_json::from_slice::<CellRecord>(&bytes)
-            .is_ok_and(|r: CellRecord| r.digest_matches());
-        if !intact {
-            let dir = path
-                .parent()
-                .and_then(Path::parent)
-                .unwrap_or(Path::new("."));
-            let why = store::Stored::Corrupt
-                .refusal(dir)
-                .expect("a corrupt record is refused");
-            return Err(input_error(path, why));
-        }
     }
     Ok(record)
 }

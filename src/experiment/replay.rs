@@ -169,9 +169,6 @@ pub struct LoggedCell {
     pub sequences: Vec<LoggedSequence>,
 }
 
-/// The bytes an MCAP file begins and ends with.
-const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
-
 /// Why a log without its closing magic is refused: where it ends, and which sequences began
 /// before the cut (read leniently up to it).
 fn truncation(bytes: &[u8]) -> String {
@@ -270,12 +267,12 @@ impl LoggedCell {
     /// or attachments, is refused saying so).
     pub fn parse(bytes: &[u8]) -> Result<LoggedCell, ReadError> {
         let content = |m: String| ReadError::Content(m);
-        if !bytes.starts_with(MCAP_MAGIC) {
+        if !bytes.starts_with(mcap::MAGIC) {
             return Err(content(
                 "not an MCAP file (it does not begin with MCAP's magic bytes)".into(),
             ));
         }
-        if !bytes.ends_with(MCAP_MAGIC) {
+        if !bytes.ends_with(mcap::MAGIC) {
             return Err(content(truncation(bytes)));
         }
         let summary = mcap::Summary::read(bytes)?

@@ -502,10 +502,18 @@ impl ExperimentRecord {
     /// file and what to do.
     pub fn read(dir: &Path) -> Result<ExperimentRecord, (PathBuf, String)> {
         let (meta, record) = Self::read_unchecked(dir)?;
-        match record.format {
-            EXPERIMENT_FORMAT if record.digest.as_deref() == Some(&record.content_digest()) => {
-                Ok(record)
-            }
+        record.verified(meta, dir)
+    }
+
+    /// This record as read from `meta` (the experiment.json of `dir`), if its digest matches;
+    /// else why not, as [`ExperimentRecord::read`] says it.
+    pub fn verified(
+        self,
+        meta: PathBuf,
+        dir: &Path,
+    ) -> Result<ExperimentRecord, (PathBuf, String)> {
+        match self.format {
+            EXPERIMENT_FORMAT if self.digest.as_deref() == Some(&self.content_digest()) => Ok(self),
             EXPERIMENT_FORMAT => Err((
                 meta,
                 "its digest does not match its content: the file was edited or damaged after \
@@ -1180,7 +1188,10 @@ pub fn upgrade(dir: &Path) -> Result<Upgrade, StoreError> {
     // Format 1 (no digest) is sealed, trusted as format 1 trusted it; format 2 must be intact.
     let seal_meta = experiment.format == EXPERIMENT_FORMAT_WITHOUT_DIGEST;
     if !seal_meta {
-        ExperimentRecord::read(dir).map_err(|(path, why)| refuse(&path, &why))?;
+        experiment
+            .clone()
+            .verified(meta.clone(), dir)
+            .map_err(|(path, why)| refuse(&path, &why))?;
     }
     let write_meta = |done: &mut Upgrade| -> Result<(), StoreError> {
         if seal_meta {

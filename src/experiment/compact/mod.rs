@@ -328,27 +328,25 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
     let hash = record.config_hash.as_str();
     // Every existing file checked against its seal first: damage is refused, never rebuilt on.
     let sealed = seal::read_folder(dir)?.unwrap_or_default();
-    let existing_cells = |v: &str| sealed.files.get(v).map(|f| f.cells.clone());
     let per_vocabulary = cells.len() / vocabularies.len().max(1);
     // Per vocabulary: its lines in grid order (None: no final cell) and where they came from.
     struct Gathered {
         lines: Vec<Option<CompactCell>>,
         from_compact: usize,
         replaced: Vec<String>,
-        existing: Option<Vec<CompactCell>>,
     }
     let gather = |v: &str, ids: &[CellId]| -> Result<Gathered, String> {
-        let existing = existing_cells(v);
-        let by_key: BTreeMap<String, &CompactCell> = existing
-            .iter()
-            .flatten()
+        let by_key: BTreeMap<String, &CompactCell> = sealed
+            .files
+            .get(v)
+            .into_iter()
+            .flat_map(|f| &f.cells)
             .map(|c| (c.cell.key(), c))
             .collect();
         let mut g = Gathered {
             lines: Vec::with_capacity(ids.len()),
             from_compact: 0,
             replaced: Vec::new(),
-            existing: None,
         };
         for id in ids {
             let full = std::fs::read(dir.join(Store::cell_file(id)))
@@ -378,7 +376,6 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
             };
             g.lines.push(line);
         }
-        g.existing = existing;
         Ok(g)
     };
     let mut gathered: Vec<Option<Gathered>> = Vec::with_capacity(vocabularies.len());

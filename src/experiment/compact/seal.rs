@@ -168,10 +168,9 @@ pub fn compact_files(dir: &Path) -> Result<Vec<String>, String> {
     Ok(names)
 }
 
-/// Reads `path` as a compact file: each line opened with its seal and parsed. Errors name the
-/// file and line.
-pub fn read_sealed_file(path: &Path) -> Result<CheckedFile, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+/// The text of compact file `path`: each line opened with its seal and parsed. Errors name
+/// the file and line.
+fn parse_sealed(path: &Path, text: &str) -> Result<CheckedFile, String> {
     let mut out = CheckedFile {
         path: path.to_owned(),
         lines: Vec::new(),
@@ -330,7 +329,9 @@ fn check_file(
             sealed.lines
         ));
     }
-    let checked = read_sealed_file(path)?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|e| format!("{}: not UTF-8 text ({e})", path.display()))?;
+    let checked = parse_sealed(path, text)?;
     for (i, c) in checked.cells.iter().enumerate() {
         if c.cell.vocabulary != vocabulary {
             return Err(format!(

@@ -77,11 +77,11 @@ pub struct MaxUnderPermutation {
 /// The consistent sets the permutation null evaluates: all of them up to
 /// [`PERMUTATION_SETS`], else that many drawn uniformly with replacement (stream 3), in
 /// canonical order.
-fn chosen_sets(sets: &SixSets, consistent: u64) -> (Vec<[usize; 6]>, &'static str) {
-    let heads = sets.heads();
+fn chosen_sets(sets: &SixSets, heads: &[([usize; 3], u64)]) -> (Vec<[usize; 6]>, &'static str) {
+    let consistent: u64 = heads.iter().map(|h| h.1).sum();
     let mut chosen = Vec::new();
     if consistent <= PERMUTATION_SETS {
-        sets.for_each(&heads, |s| chosen.push(s));
+        sets.for_each(heads, |s| chosen.push(s));
         return (chosen, "all");
     }
     let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
@@ -91,7 +91,7 @@ fn chosen_sets(sets: &SixSets, consistent: u64) -> (Vec<[usize; 6]>, &'static st
         .collect();
     draws.sort_unstable();
     let (mut next, mut index) = (0, 0u64);
-    sets.for_each(&heads, |s| {
+    sets.for_each(heads, |s| {
         while next < draws.len() && draws[next] == index {
             chosen.push(s);
             next += 1;
@@ -166,8 +166,7 @@ pub fn max_under_permutation(units: &[&Unit], replicates: usize) -> MaxUnderPerm
     };
     let values: Vec<EmergentValues> = units.iter().map(|u| EmergentValues::of(u)).collect();
     let sets = SixSets::new(&ix);
-    let consistent: u64 = sets.heads().iter().map(|h| h.1).sum();
-    let (chosen, method) = chosen_sets(&sets, consistent);
+    let (chosen, method) = chosen_sets(&sets, &sets.heads());
     let observed = max_and_median(&chosen, &values);
     let n = values.len();
     let mut unit_rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
