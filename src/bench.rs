@@ -328,7 +328,7 @@ pub fn learn(
         &settings,
         &bank,
         &prepared.states,
-        cell::Stop::NEVER,
+        crate::primitives::Stop::NEVER,
     );
     let params = LearningParams {
         parallel: false,
@@ -422,8 +422,8 @@ fn phase_totals(dir: &std::path::Path) -> Result<PhaseTotals, Box<dyn std::error
 /// folders, between two rounds of the raw loop on one and two threads (best of each kept).
 pub fn grid(experiment: &std::path::Path) -> Result<GridBench, Box<dyn std::error::Error>> {
     use crate::experiment::Experiment;
-    use crate::experiment::grid::{self as grid_run, RunOptions};
-    use crate::experiment::paper::PaperCells;
+    use crate::experiment::schedule::{self as grid_run, RunOptions};
+    use crate::paper::PaperCells;
 
     let exp = Experiment::load(experiment)?;
     let model = original_on_flat()?;
@@ -542,9 +542,9 @@ pub fn logging(
     experiment: &std::path::Path,
     rounds: usize,
 ) -> Result<LoggingBench, Box<dyn std::error::Error>> {
-    use crate::experiment::grid::{self as grid_run, RunOptions};
-    use crate::experiment::paper::PaperCells;
+    use crate::experiment::schedule::{self as grid_run, RunOptions};
     use crate::experiment::{Experiment, LogLevel};
+    use crate::paper::PaperCells;
 
     let mut plain = Experiment::load(experiment)?;
     plain.logging = LogLevel::None;
@@ -631,8 +631,8 @@ pub fn full_grid(
     experiment: &std::path::Path,
 ) -> Result<FullGridBench, Box<dyn std::error::Error>> {
     use crate::experiment::Experiment;
-    use crate::experiment::grid::{self as grid_run, RunOptions};
-    use crate::experiment::paper::PaperCells;
+    use crate::experiment::schedule::{self as grid_run, RunOptions};
+    use crate::paper::PaperCells;
 
     let exp = Experiment::load(experiment)?;
     let out = std::env::temp_dir().join(format!("minidog-bench-full-{}", std::process::id()));
@@ -665,7 +665,7 @@ pub fn full_grid(
     })
 }
 
-use crate::experiment::paper::peak_rss_bytes;
+use crate::paper::peak_rss_bytes;
 
 /// One target of the suite and whether this run met it.
 #[derive(Debug, Clone, Serialize)]

@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde::{Deserialize, Serialize};
 
@@ -13,7 +12,7 @@ use crate::diversity::{self, SolutionSet, Weights};
 use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
 use crate::primitives::{
-    NamedPrimitive, TransitionStore, Vocabulary, commanded_targets, execute, indices,
+    NamedPrimitive, Stop, TransitionStore, Vocabulary, commanded_targets, execute, indices,
 };
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{
@@ -177,7 +176,7 @@ pub struct CellDocument {
 
 /// Errors of one cell.
 #[derive(Debug, thiserror::Error)]
-pub enum CellError {
+pub enum AnalysisError {
     #[error(transparent)]
     Model(#[from] ModelError),
     #[error(transparent)]
@@ -186,10 +185,13 @@ pub enum CellError {
     Bdi(#[from] diversity::BdiError),
 }
 
-impl CellError {
+impl AnalysisError {
     /// A diverged simulation, as opposed to any other failure.
     pub fn is_divergence(&self) -> bool {
-        matches!(self, CellError::Simulation(mujoco::Error::Diverged { .. }))
+        matches!(
+            self,
+            AnalysisError::Simulation(mujoco::Error::Diverged { .. })
+        )
     }
 }
 
@@ -320,30 +322,6 @@ pub struct Simulation<'a> {
     pub stop: Stop<'a>,
 }
 
-/// A request to stop (the runner's Ctrl-C or SIGTERM), checked before each primitive executes,
-/// so that a cell abandons its search, replays or learning within one hold instead of at the
-/// end of the phase. Stopping is an error ([`mujoco::Error::Stopped`]), never an outcome:
-/// nothing it interrupts is judged, stored as a decision step, or counted.
-#[derive(Clone, Copy, Default)]
-pub struct Stop<'a>(Option<&'a AtomicBool>);
-
-impl<'a> Stop<'a> {
-    /// Never stops (single runs, benchmarks).
-    pub const NEVER: Stop<'static> = Stop(None);
-
-    /// Stops once `flag` is set.
-    pub fn on(flag: &'a AtomicBool) -> Stop<'a> {
-        Stop(Some(flag))
-    }
-
-    fn check(self) -> mujoco::Result<()> {
-        match self.0 {
-            Some(flag) if flag.load(Ordering::Relaxed) => Err(mujoco::Error::Stopped),
-            _ => Ok(()),
-        }
-    }
-}
-
 /// The one way cells execute a primitive: [`execute`] with the cell's hold, unless asked to
 /// stop.
 fn executor(
@@ -368,7 +346,7 @@ pub fn search_cell(
     initial: &BTreeMap<Posture, InitialState>,
     sim: &Simulation<'_>,
     mut phase: impl FnMut(&str),
-) -> Result<(CellDocument, PhaseSteps), CellError> {
+) -> Result<(CellDocument, PhaseSteps), AnalysisError> {
     let Simulation {
         gait,
         settings,
@@ -478,7 +456,7 @@ pub fn replay_cell(
     flat: &CellDocument,
     sim: &Simulation<'_>,
     mut phase: impl FnMut(&str),
-) -> Result<(CellDocument, PhaseSteps), CellError> {
+) -> Result<(CellDocument, PhaseSteps), AnalysisError> {
     let settings = sim.settings;
     use rayon::prelude::*;
     phase("slope replays");
@@ -552,7 +530,7 @@ fn finish(
     steps: PhaseSteps,
     dt_stable_share: Option<f64>,
     robustness: Option<Tally>,
-) -> Result<CellDocument, CellError> {
+) -> Result<CellDocument, AnalysisError> {
     let set: SolutionSet = positions
         .iter()
         .filter(|(_, p)| p.reachable)

@@ -166,3 +166,10 @@ mod tests {
         assert!(e.to_string().contains("offset 5"), "{e}");
     }
 }
+
+/// Makes a folder's entries (a rename) durable. Best effort: not every filesystem can.
+pub fn sync_dir(dir: &Path) {
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}

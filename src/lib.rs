@@ -14,6 +14,8 @@ pub mod experiment;
 pub mod files;
 pub mod learning;
 pub mod mujoco;
+pub mod ops;
+pub mod paper;
 pub mod primitives;
 pub mod render;
 pub mod report;

@@ -10,9 +10,9 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::cell::{self, PhaseSteps, Simulation};
-use crate::experiment::paper::PaperCells;
 use crate::experiment::{CellId, Experiment, cell_seed};
 use crate::learning::{self, LearningParams, TransitionStore};
+use crate::paper::PaperCells;
 use crate::primitives::{StoreStats, Vocabulary};
 use crate::robot::{Ground, Head};
 
@@ -121,7 +121,7 @@ pub fn ensemble(
                 gait: &exp.gait,
                 settings: &settings,
                 store,
-                stop: cell::Stop::NEVER,
+                stop: crate::primitives::Stop::NEVER,
             };
             let (doc, searched) =
                 cell::search_cell(v, &model, half.as_ref(), &prepared.states, &sim, |_| {})?;
@@ -133,7 +133,7 @@ pub fn ensemble(
                 &settings,
                 bank,
                 &prepared.states,
-                cell::Stop::NEVER,
+                crate::primitives::Stop::NEVER,
             );
             let id = CellId::new(v.name().to_owned(), head, Ground::FLAT);
             let params = LearningParams {

@@ -11,7 +11,7 @@ pub mod primitive;
 pub mod transitions;
 pub mod vocabulary;
 
-pub use execute::{commanded_targets, execute, execute_observed};
+pub use execute::{Stop, commanded_targets, execute, execute_observed};
 pub use indices::{IndexTable, PrimitiveIndices, Ratio, VocabularyIndices};
 pub use primitive::{Level, NamedPrimitive, Primitive, PrimitiveError};
 pub use transitions::{Path, StartId, StepRecord, StoreStats, TransitionStore, decision_step};

@@ -20,10 +20,10 @@ use serde::Serialize;
 
 use crate::diversity::Sequence;
 use crate::experiment::CellId;
-use crate::experiment::paper::PaperCellResult;
-use crate::experiment::store::{
+use crate::experiment::results::{
     CellRecord, ExperimentRecord, RecordedAxes, Status, Store, Stored, atomic_write,
 };
+use crate::paper::PaperCellResult;
 use crate::primitives::Vocabularies;
 use crate::robot::{Ground, Head, Posture};
 

@@ -14,7 +14,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::stats::quantile;
 use super::table2::head_letter;
 use super::{GridResults, ReportDocument, ReportError};
-use crate::experiment::store::{atomic_write, atomic_write_via};
+use crate::experiment::results::{atomic_write, atomic_write_via};
 use crate::learning::LearningResult;
 use crate::robot::{Head, Posture};
 

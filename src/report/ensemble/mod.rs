@@ -23,8 +23,9 @@ use serde::Serialize;
 
 use super::{ReportError, Written, read_error, write_file};
 use crate::experiment::CellId;
-use crate::experiment::compact::{self, CompactCell};
-use crate::experiment::store::{ExperimentRecord, RecordedAxes, Store, Stored};
+use crate::experiment::results::compact;
+use crate::experiment::results::{ExperimentRecord, RecordedAxes, Store, Stored};
+use crate::paper::compact::{CompactCell, compact_cell};
 use crate::robot::{Ground, Head};
 
 pub use units::{HeadData, Unit, VocabularyRow};
@@ -127,7 +128,7 @@ fn record_cells(
                     return Err(read_error(&path, why));
                 }
             };
-            let c = CompactCell::from_record(&record).map_err(|e| read_error(&path, e))?;
+            let c = compact_cell(&record).map_err(|e| read_error(&path, e))?;
             cells.insert(id.key(), c);
         }
     }

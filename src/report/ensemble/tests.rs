@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use super::null::{self, Indices, SixSets};
 use super::rules::{self, Bootstrap, cliffs_delta, decide, lp_goodness};
 use super::units::{HeadData, Unit};
-use crate::experiment::compact::CompactRun;
+use crate::paper::compact::CompactRun;
 use crate::primitives::indices::Ratio;
 use crate::report::stats::ranks_ascending;
 use crate::report::table2::{COLUMNS, PAPER};

@@ -8,8 +8,8 @@ use serde::Serialize;
 
 use crate::diversity::Sequence;
 use crate::experiment::CellId;
-use crate::experiment::compact::{CompactCell, CompactRun};
-use crate::experiment::store::Status;
+use crate::experiment::results::Status;
+use crate::paper::compact::{CompactCell, CompactRun};
 use crate::primitives::Vocabulary;
 use crate::primitives::grammar;
 use crate::primitives::indices::{Ratio, vocabulary_co, vocabulary_flx};
@@ -188,7 +188,7 @@ impl Unit {
         let flx = vocabulary_flx(definition);
         Ok(Unit {
             name: name.to_owned(),
-            sampled: crate::experiment::compact::is_sampled_name(name),
+            sampled: crate::experiment::results::compact::is_sampled_name(name),
             size: definition.primitives().len(),
             co: vocabulary_co(definition),
             flx,

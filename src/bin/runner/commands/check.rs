@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use clap::Args;
 use minidog::experiment::Experiment;
-use minidog::experiment::grid;
-use minidog::experiment::shard::{MAX_SHARDS, Shard, Stage};
+use minidog::experiment::plan::shard::{MAX_SHARDS, Shard, Stage};
+use minidog::experiment::schedule;
 
 use super::run::parse_stage;
 use super::{AnyError, cell_computer, default_out};
@@ -48,7 +48,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     let out = default_out(&exp, &args.out);
     let shard = args.shard.unwrap_or_else(Shard::whole);
     let cores: Vec<usize> = args.cores.iter().map(|&n| n as usize).collect();
-    let r = grid::check(
+    let r = schedule::check(
         &exp,
         computer.as_ref(),
         jobs,
@@ -140,7 +140,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         outln!(
             "  time         about {} with {} jobs (at {:.0} steps/s on {} threads, measured here \
              on knockdown trials)",
-            grid::human_duration(r.wall_seconds),
+            schedule::human_duration(r.wall_seconds),
             r.jobs,
             r.steps_per_s,
             r.jobs
@@ -153,7 +153,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         );
         outln!(
             "  time         about {} with {} jobs (simulation runs {:.0}x real time per thread here)",
-            grid::human_duration(r.wall_seconds),
+            schedule::human_duration(r.wall_seconds),
             r.jobs,
             r.speed
         );
@@ -168,12 +168,12 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
                  calls in stage 1 + {:.1} M in stage 2, at {:.0} steps/s per core; {:.1} M \
                  simulated in all); whole groups: about {} (costliest shard {:.1} M; {:.1} M in all)",
                 e.cores,
-                grid::human_duration(*wall),
+                schedule::human_duration(*wall),
                 m(e.stage_steps[0]),
                 m(e.stage_steps[1]),
                 per_core,
                 m(e.stage_total_steps),
-                grid::human_duration(e.group_steps as f64 / per_core),
+                schedule::human_duration(e.group_steps as f64 / per_core),
                 m(e.group_steps),
                 m(e.group_total_steps),
             );
@@ -182,7 +182,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
                 "  cluster      {} cores: about {} in two stages ({:.0} s + {:.0} s simulated on \
                  the costliest shards)",
                 e.cores,
-                grid::human_duration(*wall),
+                schedule::human_duration(*wall),
                 e.stage_sim_seconds[0],
                 e.stage_sim_seconds[1],
             );

@@ -1,11 +1,11 @@
 //! `runner compare A B`: whether two results folders hold the same results, and where not
-//! (the logic is `minidog::experiment::compare`).
+//! (the logic is `minidog::ops::compare`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use minidog::experiment::compare;
+use minidog::ops::compare;
 
 use super::AnyError;
 

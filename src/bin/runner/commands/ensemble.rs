@@ -9,8 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
-use minidog::experiment::store::atomic_write;
-use minidog::experiment::{Experiment, compact, verify};
+use minidog::experiment::Experiment;
+use minidog::experiment::results::atomic_write;
+use minidog::experiment::results::compact;
+use minidog::ops::{ensemble_compact, ensemble_verify as verify};
 use minidog::primitives::grammar;
 use minidog::report::{GridResults, pilot};
 
@@ -177,7 +179,7 @@ fn name_list(names: &[&str]) -> String {
 }
 
 fn compact_folder(args: &CompactArgs) -> Result<(), AnyError> {
-    let c = compact::compact_folder(&args.dir)?;
+    let c = ensemble_compact::compact_folder(&args.dir)?;
     let names: Vec<&str> = c.files.iter().map(|f| f.vocabulary.as_str()).collect();
     let written = c.files.iter().filter(|f| f.written).count();
     outln!(

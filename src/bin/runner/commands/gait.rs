@@ -1,8 +1,8 @@
 //! `runner gait`: run the gait; distance, speed, whether the robot fell.
 
 use clap::Args;
-use minidog::experiment::grid;
-use minidog::experiment::paper::cost::{self, Clock};
+use minidog::experiment::schedule;
+use minidog::paper::cost::{self, Clock};
 use minidog::robot::Robot;
 use minidog::robot::gait::{self, GaitParams};
 use minidog::robot::servo::ServoParams;
@@ -29,9 +29,12 @@ pub fn run(args: &GaitArgs) -> Result<(), AnyError> {
     let servo = ServoParams::default();
     if !args.allow_long_run {
         let c = Clock::new(model.model.timestep(), servo.control_period_s);
-        let advice = format!("Lower --seconds (now {})", grid::value_text(args.seconds));
+        let advice = format!(
+            "Lower --seconds (now {})",
+            schedule::value_text(args.seconds)
+        );
         let steps = cost::gait_steps(args.seconds, c);
-        grid::guard_command("gait", steps, 1, &model, &advice)?;
+        schedule::guard_command("gait", steps, 1, &model, &advice)?;
     }
     let mut robot = Robot::new(model, servo)?;
     let report = gait::run_gait(&mut robot, &GaitParams::builtin(), args.seconds)?;

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 use minidog::cell::{self, CellSettings};
 use minidog::experiment::Experiment;
-use minidog::experiment::initial::{self, InitialExport};
+use minidog::ops::initial_export::{self, InitialExport};
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
 
@@ -47,7 +47,7 @@ pub fn run(args: &InitialArgs) -> Result<(), AnyError> {
         Some(path) => {
             let exp = Experiment::load(path)?;
             args.jobs.install(|| {
-                Ok(initial::export_for_experiment(
+                Ok(initial_export::export_for_experiment(
                     &exp, head, ground, args.seed,
                 )?)
             })?
@@ -59,13 +59,13 @@ pub fn run(args: &InitialArgs) -> Result<(), AnyError> {
             let settings = CellSettings::default();
             let seed = args.seed.unwrap_or(DEFAULT_SEED);
             args.jobs
-                .install(|| Ok(initial::export(&model, &gait, &settings, seed)?))?
+                .install(|| Ok(initial_export::export(&model, &gait, &settings, seed)?))?
         }
     };
     let json = export.to_json();
     if let Some(out) = &args.out {
         // Atomically, as every output: a kill never leaves half an export under its name.
-        minidog::experiment::store::atomic_write(out, format!("{json}\n").as_bytes())?;
+        minidog::experiment::results::atomic_write(out, format!("{json}\n").as_bytes())?;
     } else if args.json {
         outln!("{json}");
         return Ok(());

@@ -3,8 +3,8 @@
 //! others go on, as in the grid.
 
 use clap::Args;
-use minidog::experiment::grid;
-use minidog::experiment::paper::cost::{self, Clock};
+use minidog::experiment::schedule;
+use minidog::paper::cost::{self, Clock};
 use minidog::robot::Posture;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::knockdown::{self, KnockdownParams};
@@ -55,7 +55,7 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
         let c = Clock::new(model.model.timestep(), servo.control_period_s);
         let steps = cost::knockdown_steps(args.trials, &params, c);
         let advice = format!("Lower --trials (now {})", args.trials);
-        grid::guard_command("knockdown", steps, args.jobs.jobs as usize, &model, &advice)?;
+        schedule::guard_command("knockdown", steps, args.jobs.jobs as usize, &model, &advice)?;
     }
     let clock = std::time::Instant::now();
     let hist = args.jobs.install(|| {

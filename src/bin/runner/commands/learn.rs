@@ -2,8 +2,8 @@
 
 use clap::Args;
 use minidog::cell::{self, CellSettings, PhaseSteps};
-use minidog::experiment::grid;
-use minidog::experiment::paper::cost;
+use minidog::experiment::schedule;
+use minidog::paper::cost;
 use minidog::primitives::Vocabularies;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
@@ -71,7 +71,7 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
             args.episodes, args.seeds
         );
         let threads = args.jobs.jobs as usize;
-        grid::guard_command("learn", steps, threads, &model, &advice)?;
+        schedule::guard_command("learn", steps, threads, &model, &advice)?;
     }
     let (knockdowns, (result, steps), walls) = args.jobs.install(|| {
         let clock = std::time::Instant::now();
@@ -85,7 +85,7 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
             &settings,
             bank,
             &prepared.states,
-            cell::Stop::NEVER,
+            minidog::primitives::Stop::NEVER,
         );
         let params = LearningParams {
             seeds: args.seeds as usize,

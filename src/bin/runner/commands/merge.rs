@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use minidog::experiment::merge;
+use minidog::ops::merge;
 
 use super::{AnyError, write_report};
 

@@ -23,9 +23,9 @@ use std::sync::Arc;
 
 use clap::Args;
 use minidog::cell::PhaseSteps;
-use minidog::experiment::fake::FakeCells;
-use minidog::experiment::paper::PaperCells;
+use minidog::experiment::schedule::fake::FakeCells;
 use minidog::experiment::{CellComputer, Experiment};
+use minidog::paper::PaperCells;
 use minidog::primitives::Vocabularies;
 use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
 use minidog::robot::{Ground, Head};

@@ -10,11 +10,11 @@ use std::sync::Arc;
 
 use clap::Args;
 use minidog::cell;
-use minidog::experiment::film::{Film, Shot};
-use minidog::experiment::paper::PaperCells;
-use minidog::experiment::replay::{LoggedCell, Recipe, RecipeStep, SequenceHeader};
-use minidog::experiment::store::Stored;
+use minidog::experiment::log::recipe::{LoggedCell, Recipe, RecipeStep, SequenceHeader};
+use minidog::experiment::results::Stored;
 use minidog::experiment::{CellId, Experiment, ModelCache};
+use minidog::ops::film::{Film, Shot};
+use minidog::paper::PaperCells;
 use minidog::render::{Image, Renderer};
 use minidog::robot::Posture;
 

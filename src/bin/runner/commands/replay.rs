@@ -1,13 +1,13 @@
 //! `runner replay LOG.mcap`: re-simulates the sequences of a cell's log from their logged start
 //! states on the model attached to the log, and checks every frame bit for bit (the logic is
-//! `minidog::experiment::replay`).
+//! `minidog::experiment::log::recipe`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
-use minidog::experiment::replay::{self, LoggedCell, Verdict};
+use minidog::experiment::log::recipe::{self, LoggedCell, Verdict};
 
 use super::AnyError;
 
@@ -65,7 +65,7 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
     let mut identical = true;
     let start = Instant::now();
     for s in &chosen {
-        let verdict = replay::verify(&model, s).map_err(|e| format!("{path}: {e}"))?;
+        let verdict = recipe::verify(&model, s).map_err(|e| format!("{path}: {e}"))?;
         let (name, frame, what) = match &verdict {
             Verdict::Identical { .. } => ("identical", None, None),
             Verdict::Differs { frame, what } => ("differs", Some(*frame), Some(what.clone())),

@@ -7,8 +7,8 @@ use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 use std::time::Duration;
 
 use clap::Args;
-use minidog::experiment::grid::{self, RunOptions};
-use minidog::experiment::shard::{Shard, Stage};
+use minidog::experiment::plan::shard::{Shard, Stage};
+use minidog::experiment::schedule::{self, RunOptions};
 use minidog::experiment::{Experiment, Status};
 
 use super::{AnyError, cell_computer, default_out, write_report};
@@ -165,7 +165,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         shuffle: args.shuffle_priorities,
         blocks: args.in_blocks.map(|n| n as usize),
     };
-    let report = grid::run(&exp, computer.as_ref(), &opts)?;
+    let report = schedule::run(&exp, computer.as_ref(), &opts)?;
     let a = report.accounting;
     let diverged = report
         .problems
@@ -302,7 +302,7 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
 
 /// The first SIGINT (Ctrl-C) or SIGTERM (what Slurm and Kubernetes send at a time limit or on
 /// preemption, before SIGKILL) sets `cancel`: no new cells start, running ones are abandoned
-/// before their next primitive ([`minidog::cell::Stop`]), summaries are written. If that takes longer than `grace`, or a
+/// before their next primitive ([`minidog::primitives::Stop`]), summaries are written. If that takes longer than `grace`, or a
 /// second signal of either kind comes, the runner exits at once: every stored record is
 /// complete (records are renamed into place), so the resume loses only the running cells.
 /// Returns the number of the first signal (0 while none came), which decides the exit code.

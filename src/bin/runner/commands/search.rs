@@ -5,9 +5,9 @@ use std::sync::Arc;
 
 use clap::Args;
 use minidog::cell::{self, CellSettings, PhaseSteps, Prepared};
-use minidog::experiment::grid;
-use minidog::experiment::initial::InitialExport;
-use minidog::experiment::paper::cost;
+use minidog::experiment::schedule;
+use minidog::ops::initial_export::InitialExport;
+use minidog::paper::cost;
 use minidog::primitives::{TransitionStore, Vocabularies};
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::KnockdownSteps;
@@ -88,10 +88,10 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         let advice = format!(
             "Lower --depth (now {}) or --hold (now {})",
             args.depth,
-            grid::value_text(args.hold)
+            schedule::value_text(args.hold)
         );
         let threads = args.jobs.jobs as usize;
-        grid::guard_command("search", steps.total() as f64, threads, &model, &advice)?;
+        schedule::guard_command("search", steps.total() as f64, threads, &model, &advice)?;
     }
     let quiet = args.json;
     let (prepared, (doc, searched), walls) = args.jobs.install(|| {
@@ -110,7 +110,7 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
                 gait: &gait,
                 settings: &settings,
                 store: &TransitionStore::default(),
-                stop: cell::Stop::NEVER,
+                stop: minidog::primitives::Stop::NEVER,
             },
             |phase| {
                 if !quiet {

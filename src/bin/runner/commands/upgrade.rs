@@ -1,11 +1,11 @@
 //! `runner upgrade DIR`: a results folder's format-1 cell records (no digest) rewritten with
-//! the digests of format 2 (the logic is `minidog::experiment::store::upgrade`).
+//! the digests of format 2 (the logic is `minidog::ops::upgrade::upgrade`).
 
 use std::path::PathBuf;
 
 use clap::Args;
-use minidog::experiment::compact;
-use minidog::experiment::store::{self, FORMAT, FORMAT_WITHOUT_DIGEST};
+use minidog::experiment::results::{FORMAT, FORMAT_WITHOUT_DIGEST};
+use minidog::ops::upgrade;
 
 use super::AnyError;
 
@@ -32,7 +32,7 @@ pub struct UpgradeArgs {
 }
 
 pub fn run(args: &UpgradeArgs) -> Result<(), AnyError> {
-    let u = store::upgrade(&args.dir)?;
+    let u = upgrade::upgrade(&args.dir)?;
     outln!(
         "{}: {} records upgraded from format {FORMAT_WITHOUT_DIGEST} to {FORMAT} (digests \
          added, {} of them with their log's; content trusted as format {FORMAT_WITHOUT_DIGEST} \
@@ -45,7 +45,7 @@ pub fn run(args: &UpgradeArgs) -> Result<(), AnyError> {
     if u.experiment_sealed {
         outln!("  experiment.json: given its digest (format 1 to 2)");
     }
-    let c = compact::seal_folder(&args.dir)?;
+    let c = upgrade::seal_folder(&args.dir)?;
     if c.already {
         outln!("  compact lines: sealed already (checked)");
     } else if c.files > 0 {

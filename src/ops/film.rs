@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use super::replay::{Recipe, SequenceHeader};
+use crate::experiment::log::recipe::{Recipe, SequenceHeader};
 use crate::mujoco::render::{Camera, Image, Renderer};
 use crate::robot::sim::RobotSnapshot;
 use crate::robot::{Robot, RobotModel};

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::log::{EXPERIMENT_ATTACHMENT, MJB_ATTACHMENT, MJCF_ATTACHMENT};
+use super::{EXPERIMENT_ATTACHMENT, MJB_ATTACHMENT, MJCF_ATTACHMENT};
 use crate::mujoco::{self, Model};
 use crate::primitives::Primitive;
 use crate::primitives::execute_observed;

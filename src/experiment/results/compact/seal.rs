@@ -18,9 +18,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{CompactCell, compact_dir, folder_grid};
-use crate::experiment::CellId;
-use crate::experiment::store::sha256_hex;
+use serde::de::DeserializeOwned;
+
+use super::{CompactLine, compact_dir, folder_grid};
+use crate::experiment::plan::CellId;
+use crate::experiment::results::record::sha256_hex;
 
 /// The manifest's file name inside `compact/`.
 pub const MANIFEST: &str = "manifest.json";
@@ -143,16 +145,24 @@ impl Manifest {
 
 /// One compact file, read and checked: its lines as written and as parsed.
 #[derive(Debug, Clone)]
-pub struct CheckedFile {
+pub struct CheckedFile<R> {
     pub path: PathBuf,
     pub lines: Vec<String>,
-    pub cells: Vec<CompactCell>,
+    pub cells: Vec<CompactLine<R>>,
 }
 
 /// A folder's compact files, every one checked against its seal, by vocabulary.
-#[derive(Debug, Clone, Default)]
-pub struct SealedFolder {
-    pub files: BTreeMap<String, CheckedFile>,
+#[derive(Debug, Clone)]
+pub struct SealedFolder<R> {
+    pub files: BTreeMap<String, CheckedFile<R>>,
+}
+
+impl<R> Default for SealedFolder<R> {
+    fn default() -> Self {
+        SealedFolder {
+            files: BTreeMap::new(),
+        }
+    }
 }
 
 /// The compact files in `compact/` (`*.jsonl`, not hidden), by name.
@@ -170,7 +180,7 @@ pub fn compact_files(dir: &Path) -> Result<Vec<String>, String> {
 
 /// The text of compact file `path`: each line opened with its seal and parsed. Errors name
 /// the file and line.
-fn parse_sealed(path: &Path, text: &str) -> Result<CheckedFile, String> {
+fn parse_sealed<R: DeserializeOwned>(path: &Path, text: &str) -> Result<CheckedFile<R>, String> {
     let mut out = CheckedFile {
         path: path.to_owned(),
         lines: Vec::new(),
@@ -187,8 +197,8 @@ fn parse_sealed(path: &Path, text: &str) -> Result<CheckedFile, String> {
 }
 
 /// A line's content as a compact cell.
-pub fn parse_body(body: &str) -> Result<CompactCell, String> {
-    let c: CompactCell = serde_json::from_str(body)
+pub fn parse_body<R: DeserializeOwned>(body: &str) -> Result<CompactLine<R>, String> {
+    let c: CompactLine<R> = serde_json::from_str(body)
         .map_err(|e| format!("not a compact cell line ({}): {e}", super::COMPACT_FORMAT))?;
     if c.format != super::COMPACT_FORMAT {
         return Err(format!(
@@ -244,7 +254,7 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, String> {
 /// what to do): a missing or edited manifest, one sealed for another configuration than
 /// `experiment.json`'s, a file it lists that is missing or one it does not list, a line whose
 /// digest does not match, a line missing, added or moved, a line of another vocabulary.
-pub fn read_folder(dir: &Path) -> Result<Option<SealedFolder>, String> {
+pub fn read_folder<R: DeserializeOwned>(dir: &Path) -> Result<Option<SealedFolder<R>>, String> {
     if !compact_dir(dir).is_dir() {
         return Ok(None);
     }
@@ -315,12 +325,12 @@ fn unsealed_or_damaged(dir: &Path, why: String) -> String {
 
 /// One file against its manifest entry: every line's seal, its vocabulary, its count and
 /// bytes. A count that differs names the first line out of grid order.
-fn check_file(
+fn check_file<R: DeserializeOwned>(
     path: &Path,
     sealed: &SealedFile,
     vocabulary: &str,
     grid: &[CellId],
-) -> Result<CheckedFile, String> {
+) -> Result<CheckedFile<R>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     if bytes.is_empty() && sealed.lines > 0 {
         return Err(format!(

@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::store::{self, CellRecord};
+use crate::experiment::results::{self as store, CellRecord};
 
 /// The value shown for a key or array element (or a whole cell) that one side does not have.
 pub const ABSENT: &str = "(absent)";

@@ -45,7 +45,8 @@ use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_saphyr::{Location, Spanned};
 
-use super::ranges;
+pub mod ranges;
+
 use crate::primitives::{Vocabularies, VocabularyError};
 use crate::robot::gait::{GaitParams, Sinusoid};
 use crate::robot::knockdown::KnockdownParams;

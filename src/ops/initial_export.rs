@@ -16,10 +16,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::paper::PaperCells;
-use super::{Experiment, ModelCache, config_hash};
 use crate::cell::{self, CellSettings};
+use crate::experiment::{Experiment, ModelCache, config_hash};
 use crate::mujoco;
+use crate::paper::PaperCells;
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{InitialState, KnockdownSteps, trials_scanned};
 use crate::robot::knockdown::{

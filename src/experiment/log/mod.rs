@@ -32,6 +32,8 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+pub mod recipe;
+
 use foxglove::Encode;
 use foxglove::schemas::{
     ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, Log,
@@ -729,7 +731,7 @@ impl CellLog {
         file.sync_all().map_err(io(&self.partial))?;
         drop(file);
         std::fs::rename(&self.partial, &self.path).map_err(io(&self.path))?;
-        super::store::sync_dir(self.path.parent().unwrap_or(Path::new(".")));
+        crate::files::sync_dir(self.path.parent().unwrap_or(Path::new(".")));
         Ok((self.path.clone(), self.counts))
     }
 

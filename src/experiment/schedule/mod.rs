@@ -16,53 +16,24 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
-use super::compact::{self, CompactCell};
+pub mod fake;
+pub mod once;
+
+use super::computer::{
+    CellComputer, CellContext, CellError, CellOutput, CellStatus, LogSlot, ModelCache, config_hash,
+};
+use super::config::Experiment;
+use super::plan::shard::{self, ClusterEstimate, Shard, Stage};
+use super::plan::{
+    self, CellEstimate, CellId, Plan, PlanError, PlanInputs, PlannedCell, cell_seed,
+};
 use super::progress::{Progress, WorkerHandle};
-use super::shard::{self, ClusterEstimate, Shard, Stage};
-use super::store::{
-    self, CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, FORMAT, Status, Store, StoreError,
-    Stored,
+use super::results::compact::{self, OpaqueLine};
+use super::results::{
+    self as store, CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, FORMAT, Status, Store,
+    StoreError, Stored,
 };
-use super::{
-    CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, CellStatus, LogSlot,
-    ModelCache, cell_seed, config_hash,
-};
-use crate::experiment::config::{Experiment, GridAxes};
 use crate::robot::Robot;
-
-/// A cell with what the scheduler needs to know about it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannedCell {
-    pub id: CellId,
-    pub seed: u64,
-    /// Index (in [`Plan::cells`]) of the cell this one needs.
-    pub prerequisite: Option<usize>,
-    pub estimate: CellEstimate,
-    /// Own cost plus the costliest chain of cells waiting on this one.
-    pub priority: f64,
-    /// The computer's [`CellComputer::shared_work`] key: cells with the same key share work
-    /// (the paper's: a (head, ground)'s knockdown trials), which the two-stage partition keeps
-    /// on as few shards as possible ([`shard::deal`]).
-    pub shared_work: Option<String>,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Plan {
-    /// In grid order: vocabularies, then heads, then grounds, each in file order.
-    pub cells: Vec<PlannedCell>,
-}
-
-impl Plan {
-    pub fn ids(&self) -> Vec<CellId> {
-        self.cells.iter().map(|c| c.id.clone()).collect()
-    }
-    pub fn simulations(&self) -> u64 {
-        self.cells.iter().map(|c| c.estimate.simulations).sum()
-    }
-    pub fn sim_seconds(&self) -> f64 {
-        self.cells.iter().map(|c| c.estimate.sim_seconds).sum()
-    }
-}
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -88,6 +59,15 @@ pub enum RunError {
         /// Which settings make it long and what to lower ([`long_run_advice`]).
         advice: String,
     },
+}
+
+impl From<PlanError> for RunError {
+    fn from(e: PlanError) -> RunError {
+        RunError::Plan {
+            file: e.file,
+            message: e.message,
+        }
+    }
 }
 
 /// Estimated wall time above which a run is refused unless asked for (`allow_long_run`).
@@ -131,99 +111,25 @@ pub fn validate_models(exp: &Experiment) -> Result<(), RunError> {
     Ok(())
 }
 
-/// The cells of an experiment, in grid order.
-pub fn cells(exp: &Experiment) -> Vec<CellId> {
-    grid_cells(&exp.grid)
+/// A cell computer's answers to what a plan asks.
+struct Answers<'a>(&'a dyn CellComputer);
+
+impl PlanInputs for Answers<'_> {
+    fn prerequisite(&self, cell: &CellId) -> Option<CellId> {
+        self.0.prerequisite(cell)
+    }
+    fn estimate(&self, cell: &CellId, experiment: &Experiment) -> CellEstimate {
+        self.0.estimate(cell, experiment)
+    }
+    fn shared_work(&self, cell: &CellId) -> Option<String> {
+        self.0.shared_work(cell)
+    }
 }
 
-/// The cells of a grid, in grid order: vocabularies, then heads, then grounds.
-pub fn grid_cells(g: &GridAxes) -> Vec<CellId> {
-    g.vocabularies
-        .iter()
-        .flat_map(|v| {
-            g.heads.iter().flat_map(move |&h| {
-                g.grounds
-                    .iter()
-                    .map(move |&gr| CellId::new(v.clone(), h, gr))
-            })
-        })
-        .collect()
-}
-
-/// Cells with their seeds, prerequisites, estimates and priorities.
+/// The experiment's cells with their seeds, prerequisites, estimates and priorities, as
+/// `computer` answers for them ([`plan::build`]).
 pub fn plan(exp: &Experiment, computer: &dyn CellComputer) -> Result<Plan, RunError> {
-    let ids = cells(exp);
-    let index: BTreeMap<String, usize> =
-        ids.iter().enumerate().map(|(i, c)| (c.key(), i)).collect();
-    let mut prerequisite = Vec::with_capacity(ids.len());
-    for id in &ids {
-        prerequisite.push(match computer.prerequisite(id) {
-            None => None,
-            Some(p) => Some(*index.get(&p.key()).ok_or_else(|| RunError::Plan {
-                file: exp.file.clone(),
-                message: format!(
-                    "cell {id} needs cell {p} (slope cells replay the flat cell's solutions), \
-                     which is not in the grid; add {} to grid.grounds",
-                    p.ground
-                ),
-            })?),
-        });
-    }
-    let estimates: Vec<CellEstimate> = ids.iter().map(|c| computer.estimate(c, exp)).collect();
-    let known = estimates.iter().any(|e| e.sim_seconds > 0.0);
-    let cost = |i: usize| if known { estimates[i].sim_seconds } else { 1.0 };
-    // Priority = own cost + the costliest dependent's priority (chains are short; any cycle is
-    // reported rather than looped on).
-    let mut dependents = vec![Vec::new(); ids.len()];
-    for (i, p) in prerequisite.iter().enumerate() {
-        if let Some(p) = p {
-            dependents[*p].push(i);
-        }
-    }
-    let mut priority: Vec<Option<f64>> = vec![None; ids.len()];
-    fn prio(
-        i: usize,
-        depth: usize,
-        dependents: &[Vec<usize>],
-        cost: &dyn Fn(usize) -> f64,
-        memo: &mut [Option<f64>],
-    ) -> Option<f64> {
-        if depth > dependents.len() {
-            return None;
-        }
-        if let Some(p) = memo[i] {
-            return Some(p);
-        }
-        let mut best: f64 = 0.0;
-        for &j in &dependents[i] {
-            best = best.max(prio(j, depth + 1, dependents, cost, memo)?);
-        }
-        let p = cost(i) + best;
-        memo[i] = Some(p);
-        Some(p)
-    }
-    for (i, id) in ids.iter().enumerate() {
-        if prio(i, 0, &dependents, &cost, &mut priority).is_none() {
-            return Err(RunError::Plan {
-                file: exp.file.clone(),
-                message: format!("cell {id} depends on itself through its prerequisites"),
-            });
-        }
-    }
-    Ok(Plan {
-        cells: ids
-            .into_iter()
-            .enumerate()
-            .map(|(i, id)| PlannedCell {
-                seed: cell_seed(exp.seed, &id),
-                prerequisite: prerequisite[i],
-                estimate: estimates[i],
-                priority: priority[i].expect("computed above"),
-                shared_work: computer.shared_work(&id),
-                id,
-            })
-            .collect(),
-    })
+    plan::build(exp, &Answers(computer)).map_err(RunError::from)
 }
 
 /// How to run.
@@ -507,7 +413,7 @@ pub fn run(
     warn_without_digest(&store, &without_digest);
     // A cell with no record but a compact line of this configuration with a final status
     // counts as done (docs/ensemble-results.md); --fresh discards them as it does records.
-    let compact: BTreeMap<String, CompactCell> = if opts.fresh {
+    let compact: BTreeMap<String, OpaqueLine> = if opts.fresh {
         BTreeMap::new()
     } else {
         let index: HashMap<String, usize> = plan
@@ -896,7 +802,12 @@ pub fn run(
                 .map(|((r, c), &mine)| if mine { r.clone() } else { store.load(&c.id) })
                 .collect();
             store
-                .write_summary_with(&plan.ids(), &all, &compact)
+                .write_summary_with(
+                    &plan.ids(),
+                    &all,
+                    &compact,
+                    &computer.summaries(&plan.ids(), &all),
+                )
                 .err()
                 .map(|e| e.to_string())
         }
@@ -1156,7 +1067,7 @@ fn missing_prerequisites(
     plan: &Plan,
     absent: &[(usize, Option<CellRecord>)],
     store: &Store,
-    compact: &BTreeMap<String, CompactCell>,
+    compact: &BTreeMap<String, OpaqueLine>,
 ) -> String {
     let mut lines: Vec<String> = absent
         .iter()

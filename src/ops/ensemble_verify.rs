@@ -17,11 +17,12 @@ use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sha2::{Digest, Sha256};
 
-use super::compact::{self, CompactCell};
 use super::compare::json_differences;
-use super::grid::compute_record;
-use super::store::{CellRecord, ExperimentRecord};
-use super::{CellComputer, CellId, Experiment, ModelCache, config_hash};
+use crate::experiment::results::compact;
+use crate::experiment::results::{CellRecord, ExperimentRecord};
+use crate::experiment::schedule::compute_record;
+use crate::experiment::{CellComputer, CellId, Experiment, ModelCache, config_hash};
+use crate::paper::compact::{CompactResult, compact_cell};
 use crate::robot::{Ground, Head};
 
 /// Where a fresh line first differs from the committed one.
@@ -128,7 +129,7 @@ impl Plan {
         let mut check = |cell: &CellId, committed: &str, prerequisite: Option<&CellRecord>| {
             let t0 = Instant::now();
             let record = compute_record(exp, computer, &self.hash, cell, prerequisite);
-            let fresh = CompactCell::from_record(&record)
+            let fresh = compact_cell(&record)
                 .map(|c| c.to_line())
                 .unwrap_or_else(|e| format!("(no compact line: {e})"));
             let c = Checked {
@@ -183,7 +184,7 @@ pub fn draw(key: &str, n: usize, slopes: &[usize]) -> Vec<(usize, Option<usize>)
 type Candidate = (CellId, String, Vec<(CellId, String)>);
 
 /// A compact file's lines by cell key, as written (for a byte comparison).
-fn raw_lines(file: &compact::seal::CheckedFile) -> BTreeMap<String, String> {
+fn raw_lines(file: &compact::seal::CheckedFile<CompactResult>) -> BTreeMap<String, String> {
     file.cells
         .iter()
         .zip(&file.lines)

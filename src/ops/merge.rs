@@ -13,11 +13,13 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use super::CellId;
-use super::config::GridAxes;
-use super::grid::grid_cells;
-use super::log_path;
-use super::store::{self, ExperimentRecord, Status, Store, StoreError, Stored};
+use crate::experiment::config::GridAxes;
+use crate::experiment::log_path;
+use crate::experiment::plan::{CellId, grid_cells};
+use crate::experiment::results::{
+    self as store, ExperimentRecord, Status, Store, StoreError, Stored,
+};
+use crate::paper::summaries::learning_summaries;
 
 #[derive(Debug, thiserror::Error)]
 pub enum MergeError {
@@ -278,7 +280,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
         copied += 1;
     }
     let records: Vec<_> = cells.iter().map(|c| store.load(c)).collect();
-    store.write_summary(&cells, &records)?;
+    store.write_summary(&cells, &records, &learning_summaries(&cells, &records))?;
     let count = |s: Status| {
         records
             .iter()

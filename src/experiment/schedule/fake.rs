@@ -11,8 +11,8 @@ use std::time::Duration;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::log::FrameScalars;
-use super::{
+use crate::experiment::log::FrameScalars;
+use crate::experiment::{
     CellComputer, CellContext, CellError, CellEstimate, CellId, CellOutput, Experiment, LogKind,
     cell_seed,
 };
