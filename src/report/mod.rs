@@ -270,6 +270,31 @@ pub fn write(dir: &Path) -> Result<Written, ReportError> {
     write_with_seed_runs(dir, &[])
 }
 
+/// [`write`] for a results folder of the paper's cells (the last step of a grid run and of
+/// `runner merge`); `None` for a folder of another cell computer (the tests' fake), which has
+/// no report.
+pub fn write_if_paper_cells(dir: &Path) -> Result<Option<Written>, ReportError> {
+    let path = dir.join("experiment.json");
+    let bytes = std::fs::read(&path).map_err(|e| {
+        read_error(
+            &path,
+            format!(
+                "cannot read: {e}; it was there when the run started (deleted since?): restore \
+                 it, or run again with --fresh to recompute the folder"
+            ),
+        )
+    })?;
+    let meta: serde_json::Value = serde_json::from_slice(&bytes)
+        .map_err(|e| read_error(&path, format!("not an experiment record: {e}")))?;
+    if !meta["computer"]
+        .as_str()
+        .is_some_and(|c| c.starts_with("paper-cells"))
+    {
+        return Ok(None);
+    }
+    write(dir).map(Some)
+}
+
 /// [`write`], adding the BDI ranks under the knockdown seeds of the results in `seed_runs`
 /// (results of experiments/knockdown_seeds.yaml under other seeds). Given runs replace the
 /// remembered ones: once the report is written they are remembered in `dir`'s

@@ -112,24 +112,9 @@ pub fn print_report_written(dir: &Path, written: &minidog::report::Written) {
 /// Writes the report of a results folder of the paper's cells (the last step of a grid run
 /// and of `runner merge`); other cell computers (the test fake) have no report.
 pub fn write_report(dir: &Path) -> Result<(), AnyError> {
-    let path = dir.join("experiment.json");
-    let bytes = std::fs::read(&path).map_err(|e| {
-        format!(
-            "{}: cannot read: {e}; it was there when the run started (deleted since?): restore \
-             it, or run again with --fresh to recompute the folder",
-            path.display()
-        )
-    })?;
-    let meta: serde_json::Value = serde_json::from_slice(&bytes)
-        .map_err(|e| format!("{}: not an experiment record: {e}", path.display()))?;
-    if !meta["computer"]
-        .as_str()
-        .is_some_and(|c| c.starts_with("paper-cells"))
-    {
-        return Ok(());
+    if let Some(written) = minidog::report::write_if_paper_cells(dir)? {
+        print_report_written(dir, &written);
     }
-    let written = minidog::report::write(dir)?;
-    print_report_written(dir, &written);
     Ok(())
 }
 

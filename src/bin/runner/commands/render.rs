@@ -3,19 +3,13 @@
 //! (re-simulated from its initial state through the same path as the search). GIF with a
 //! pure-Rust encoder; MP4 through ffmpeg when it is installed.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::sync::Arc;
+use std::path::PathBuf;
 
 use clap::Args;
-use minidog::cell;
-use minidog::experiment::log::recipe::{LoggedCell, Recipe, RecipeStep, SequenceHeader};
-use minidog::experiment::results::Stored;
-use minidog::experiment::{CellId, Experiment, ModelCache};
+use minidog::ops::film::output::{ffmpeg_present, write_atomically, write_mp4};
+use minidog::ops::film::shots::{self, CellShots, Shots};
 use minidog::ops::film::{Film, Shot};
-use minidog::paper::PaperCells;
-use minidog::render::{Image, Renderer};
+use minidog::render::Renderer;
 use minidog::robot::Posture;
 
 use super::AnyError;
@@ -123,15 +117,22 @@ pub fn run(args: &RenderArgs) -> Result<(), AnyError> {
                 .into(),
         );
     }
-    let (model, shots) = match (&args.log, &args.cell) {
-        (Some(log), None) => from_log(log, args.sequence)?,
-        (None, Some(key)) => from_cell(args, key)?,
+    let Shots {
+        model,
+        sequences: shots,
+        notes,
+    } = match (&args.log, &args.cell) {
+        (Some(log), None) => shots::from_log(log, args.sequence)?,
+        (None, Some(key)) => shots::from_cell(&cell_shots(args, key)?)?,
         _ => {
             return Err(
                 "give a LOG.mcap or --cell KEY --class C; see `runner render --help`".into(),
             );
         }
     };
+    for note in &notes {
+        eprintln!("{note}");
+    }
     let started = std::time::Instant::now();
     let mut renderer = Renderer::new(&model.model, args.width, args.height)?;
     let shot = Shot {
@@ -168,80 +169,12 @@ pub fn run(args: &RenderArgs) -> Result<(), AnyError> {
     Ok(())
 }
 
-type Shots = (Arc<minidog::robot::RobotModel>, Vec<SequenceHeader>);
-
-fn from_log(path: &Path, sequence: Option<u64>) -> Result<Shots, AnyError> {
-    let shown = path.display();
-    let bytes = minidog::files::read_bytes(path, minidog::files::LOG_LIMIT)
-        .map_err(|e| format!("{shown}: {e}"))?;
-    let cell = LoggedCell::parse(&bytes).map_err(|e| format!("{shown}: {e}"))?;
-    let model = cell.model().map_err(|e| format!("{shown}: {e}"))?;
-    let chosen = match sequence {
-        Some(id) => cell.sequences.iter().find(|s| s.id == id),
-        None => cell
-            .sequences
-            .iter()
-            .find(|s| s.id == 0)
-            .or(cell.sequences.first()),
-    };
-    let chosen = chosen.ok_or_else(|| {
-        let ids: Vec<String> = cell.sequences.iter().map(|s| s.id.to_string()).collect();
-        format!(
-            "{shown}: no sequence {}; the log has {}",
-            sequence.map_or_else(|| "at all".to_owned(), |s| s.to_string()),
-            if ids.is_empty() {
-                "none".into()
-            } else {
-                ids.join(", ")
-            }
-        )
-    })?;
-    Ok((model, vec![chosen.header.clone()]))
-}
-
-fn from_cell(args: &RenderArgs, key: &str) -> Result<Shots, AnyError> {
+/// What `--cell KEY` with its options asks to film.
+fn cell_shots<'a>(args: &'a RenderArgs, key: &'a str) -> Result<CellShots<'a>, AnyError> {
     if args.class.is_empty() {
         return Err("--cell needs --class C (Head, Left, Right, Back or all)".into());
     }
-    let record_path = args.results.join("cells").join(format!("{key}.json"));
-    let shown = record_path.display();
-    let bytes = minidog::files::read_bytes(&record_path, minidog::files::TEXT_LIMIT)
-        .map_err(|e| format!("{shown}: {e}"))?;
-    let record: serde_json::Value =
-        serde_json::from_slice(&bytes).map_err(|e| format!("{shown}: {e}"))?;
-    let exp = Experiment::load(&args.experiment)?;
-    let id: CellId = serde_json::from_value(record["cell"].clone())
-        .map_err(|e| format!("{shown}: the record's cell: {e}"))?;
-    let computer = PaperCells::new(&exp)?;
-    let models = ModelCache::for_experiment(&exp);
-    let hash = minidog::experiment::config_hash(&exp, &models, &computer);
-    if record["config_hash"].as_str() != Some(hash.as_str()) {
-        return Err(format!(
-            "{shown} was computed with another configuration than {} (config hash {} vs {}): \
-             pass the experiment file of these results with --experiment",
-            args.experiment.display(),
-            record["config_hash"],
-            hash
-        )
-        .into());
-    }
-    // Only a record whose digest matches its content: an edited one is refused.
-    if let Some(why) = Stored::judge(&bytes, &hash, &id).refusal(&args.results) {
-        return Err(format!("{shown}: {why}").into());
-    }
-    if !id.ground.is_flat() {
-        return Err(format!("{key}: filming from a cell needs a flat cell (its solutions)").into());
-    }
-    let solutions_of = |class: Posture| -> Vec<Vec<String>> {
-        let position = &record["result"]["initial_positions"][class.to_string()];
-        serde_json::from_value(position["solutions"].clone()).unwrap_or_default()
-    };
-    let classes: Vec<Posture> = if args.class.contains(&Classes::All) {
-        Posture::FALLEN
-            .into_iter()
-            .filter(|&c| !solutions_of(c).is_empty())
-            .collect()
-    } else {
+    let classes = (!args.class.contains(&Classes::All)).then(|| {
         args.class
             .iter()
             .filter_map(|c| match c {
@@ -249,154 +182,13 @@ fn from_cell(args: &RenderArgs, key: &str) -> Result<Shots, AnyError> {
                 Classes::All => None,
             })
             .collect()
-    };
-    if classes.is_empty() {
-        return Err(format!("{key}: no class has a solution").into());
-    }
-    let vocabulary = computer.vocabulary_named(&id.vocabulary).ok_or_else(|| {
-        format!(
-            "{key}: vocabulary {} is not in the experiment",
-            id.vocabulary
-        )
-    })?;
-    let model = models.get(id.head, id.ground)?;
-    let settings = computer.settings();
-    let prepared = cell::initial_states_and_bank(&model, &exp.gait, settings, exp.seed, false)?;
-    let mut shots = Vec::new();
-    for class in classes {
-        let solutions = solutions_of(class);
-        if solutions.is_empty() {
-            return Err(format!("{key}: no solution stands up from {class}").into());
-        }
-        let k = match args.solution {
-            Some(k) if k < solutions.len() => k,
-            Some(k) => {
-                return Err(format!(
-                    "{key}: {class} has {} solutions; --solution {k}",
-                    solutions.len()
-                )
-                .into());
-            }
-            None => (0..solutions.len())
-                .min_by_key(|&i| (solutions[i].len(), i))
-                .expect("not empty"),
-        };
-        let state = prepared
-            .states
-            .get(&class)
-            .ok_or_else(|| format!("{key}: no initial state of class {class}"))?;
-        let steps = solutions[k]
-            .iter()
-            .map(|name| {
-                let index = vocabulary
-                    .primitives()
-                    .iter()
-                    .position(|p| &p.name == name)
-                    .ok_or_else(|| format!("{key}: no primitive {name} in {}", id.vocabulary))?;
-                Ok(RecipeStep {
-                    name: name.clone(),
-                    index,
-                    motors: vocabulary.primitives()[index].motors,
-                })
-            })
-            .collect::<Result<Vec<_>, String>>()?;
-        if args.with_knockdown {
-            let seed = cell::initial_seed(exp.seed, id.head, id.ground);
-            let robot = minidog::robot::Robot::new(model.clone(), settings.servo)?;
-            shots.push(SequenceHeader::new(
-                Recipe::knockdown_of(state, seed, exp.gait, settings.knockdown),
-                settings.servo,
-                &robot.snapshot(),
-            ));
-        }
-        shots.push(SequenceHeader::new(
-            Recipe::Primitives {
-                hold_s: settings.hold_s,
-                steps,
-            },
-            settings.servo,
-            &state.state,
-        ));
-        eprintln!(
-            "{key}: from {class} (knockdown trial {}): {}",
-            state.trial,
-            solutions[k].join(" → ")
-        );
-    }
-    Ok((model, shots))
-}
-
-/// Writes through `write` into a temporary file beside `path`, then renames it.
-fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<(), String>,
-) -> Result<(), AnyError> {
-    let shown = path.display();
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    let tmp = path.with_file_name(name);
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let mut out = std::io::BufWriter::new(file);
-    let written = write(&mut out).and_then(|()| out.flush().map_err(|e| e.to_string()));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(format!("{shown}: {e}").into());
-    }
-    // A failed rename (the target is a directory, say) leaves no .partial behind either.
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("{shown}: {e}")
-    })?;
-    Ok(())
-}
-
-fn ffmpeg_present() -> bool {
-    Command::new("ffmpeg")
-        .arg("-version")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
-}
-
-fn write_mp4(path: &Path, frames: &[Image], fps: f64) -> Result<(), AnyError> {
-    let first = frames.first().ok_or("no frames to write")?;
-    let mut child = Command::new("ffmpeg")
-        .args([
-            "-loglevel",
-            "error",
-            "-y",
-            "-f",
-            "rawvideo",
-            "-pix_fmt",
-            "rgb24",
-            "-s",
-        ])
-        .arg(format!("{}x{}", first.width, first.height))
-        .args(["-r", &fps.to_string(), "-i", "-"])
-        .args([
-            "-pix_fmt",
-            "yuv420p",
-            "-vf",
-            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-        ])
-        .arg(path)
-        .stdin(Stdio::piped())
-        .spawn()
-        .map_err(|e| format!("ffmpeg: {e}"))?;
-    let mut stdin = child.stdin.take().expect("piped");
-    for f in frames {
-        stdin
-            .write_all(&f.rgb)
-            .map_err(|e| format!("ffmpeg: {e}"))?;
-    }
-    drop(stdin);
-    let status = child.wait().map_err(|e| format!("ffmpeg: {e}"))?;
-    if !status.success() {
-        return Err(format!("ffmpeg failed ({status}) writing {}", path.display()).into());
-    }
-    Ok(())
+    });
+    Ok(CellShots {
+        results: &args.results,
+        experiment: &args.experiment,
+        key,
+        classes,
+        solution: args.solution,
+        with_knockdown: args.with_knockdown,
+    })
 }

@@ -2,6 +2,9 @@
 //! execution path (as `runner replay` does) and drawn with MuJoCo's own renderer every few
 //! control ticks, the camera following the robot.
 
+pub mod output;
+pub mod shots;
+
 use std::sync::Arc;
 
 use crate::experiment::log::recipe::{Recipe, SequenceHeader};
