@@ -17,7 +17,6 @@ pub mod mujoco;
 pub mod ops;
 pub mod paper;
 pub mod primitives;
-pub mod render;
 pub mod report;
 pub mod robot;
 pub mod robustness;

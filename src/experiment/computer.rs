@@ -17,47 +17,39 @@ use super::config::{Experiment, LogLevel};
 use super::log::{self, CellLog, LogError};
 use super::plan::{CellEstimate, CellId};
 use super::progress;
-use super::results::{CellRecord, SummaryFile, log_path};
+use super::results::{CellRecord, Status, SummaryFile, log_path};
 use crate::mujoco;
 use crate::primitives::Stop;
 use crate::robot::model::{MjcfSource, ModelError, PhysicsOverrides};
 use crate::robot::{Ground, Head, RobotModel};
-
-/// How a cell ended.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum CellStatus {
-    Ok,
-    /// The computation could not be done (an error, not a result); redone on re-run.
-    Failed {
-        reason: String,
-    },
-    /// The simulation became unstable, so the result is unusable; deterministic, so kept.
-    Diverged {
-        reason: String,
-    },
-}
 
 /// What a cell computed: its JSON document and how it ended, and optionally what it cost in
 /// this run (mj_step calls, wall time), which depends on scheduling and so is stored beside the
 /// record (`timings/<cell>.json`), never in it.
 #[derive(Debug, Clone)]
 pub struct CellOutput {
-    pub status: CellStatus,
+    /// How the cell ended: ok, or diverged (the simulation became unstable, so the result is
+    /// unusable; deterministic, so kept). A computation that could not be done is an error
+    /// ([`CellError::Failed`]), not an output.
+    pub status: Status,
+    /// Why it did not end ok.
+    pub reason: Option<String>,
     pub result: serde_json::Value,
     pub timings: Option<serde_json::Value>,
 }
 
-/// Outputs are equal when their status and result are: timings differ run to run.
+/// Outputs are equal when their status, reason and result are: timings differ run to run.
 impl PartialEq for CellOutput {
     fn eq(&self, other: &Self) -> bool {
-        self.status == other.status && self.result == other.result
+        self.status == other.status && self.reason == other.reason && self.result == other.result
     }
 }
 
 impl CellOutput {
     pub fn ok(result: impl Serialize) -> Result<CellOutput, CellError> {
         Ok(CellOutput {
-            status: CellStatus::Ok,
+            status: Status::Ok,
+            reason: None,
             result: to_json(result)?,
             timings: None,
         })
@@ -77,9 +69,8 @@ impl CellOutput {
         result: impl Serialize,
     ) -> Result<CellOutput, CellError> {
         Ok(CellOutput {
-            status: CellStatus::Diverged {
-                reason: reason.into(),
-            },
+            status: Status::Diverged,
+            reason: Some(reason.into()),
             result: to_json(result)?,
             timings: None,
         })

@@ -20,7 +20,7 @@ pub mod results;
 pub mod schedule;
 
 pub use computer::{
-    CellComputer, CellContext, CellError, CellOutput, CellStatus, LogKind, ModelCache, config_hash,
+    CellComputer, CellContext, CellError, CellOutput, LogKind, ModelCache, config_hash,
 };
 pub use config::{ConfigError, Experiment, LogLevel};
 pub use log::{CellLog, FrameScalars, LogError};

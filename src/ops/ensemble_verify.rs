@@ -91,7 +91,7 @@ pub struct Chosen {
 
 /// What a verification will check, before anything is simulated.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Plan {
+pub struct Verification {
     pub dir: PathBuf,
     pub record: ExperimentRecord,
     /// The config hash of the experiment here (with this build's computer and MuJoCo).
@@ -103,7 +103,7 @@ pub struct Plan {
     pub chosen: Vec<Chosen>,
 }
 
-impl Plan {
+impl Verification {
     /// When the folder's config hash is not this build's for the same configuration (another
     /// computer version, MuJoCo or MJCF): every line would differ, so nothing is simulated.
     pub fn hash_difference(&self) -> Option<Difference> {
@@ -195,13 +195,13 @@ fn raw_lines(file: &compact::seal::CheckedFile<CompactResult>) -> BTreeMap<Strin
 /// Checks the folder and the experiment and chooses the cells (no simulation). Errors are bad
 /// input (a missing folder or file, no compact files, an experiment file that is not the
 /// folder's) and name the file.
-pub fn plan(
+pub fn prepare(
     dir: &Path,
     exp: &Experiment,
     computer: &dyn CellComputer,
     sample: usize,
     key: &str,
-) -> Result<Plan, String> {
+) -> Result<Verification, String> {
     if !dir.is_dir() {
         return Err(format!("{}: no such folder", dir.display()));
     }
@@ -302,7 +302,7 @@ pub fn plan(
             }
         })
         .collect();
-    Ok(Plan {
+    Ok(Verification {
         dir: dir.to_owned(),
         record,
         hash,

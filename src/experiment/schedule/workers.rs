@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use super::resume::Resumed;
 use super::{Run, RunAccounting, RunError, Selection, calibrate};
-use crate::experiment::computer::{CellContext, CellError, CellOutput, CellStatus, LogSlot};
+use crate::experiment::computer::{CellContext, CellError, CellOutput, LogSlot};
 use crate::experiment::log::CellLog;
 use crate::experiment::progress::{Progress, WorkerHandle};
 use crate::experiment::results::{self as store, CellRecord, FORMAT, Status, Store};
@@ -625,11 +625,7 @@ pub(super) fn failed_prerequisite(prerequisite: Option<&CellRecord>) -> Option<S
 
 /// A computed cell's status, reason and result as its record holds them.
 pub(super) fn output_parts(out: CellOutput) -> (Status, Option<String>, serde_json::Value) {
-    match out.status {
-        CellStatus::Ok => (Status::Ok, None, out.result),
-        CellStatus::Failed { reason } => (Status::Failed, Some(reason), out.result),
-        CellStatus::Diverged { reason } => (Status::Diverged, Some(reason), out.result),
-    }
+    (out.status, out.reason, out.result)
 }
 
 /// The reason a record gives for a cell whose computation panicked.

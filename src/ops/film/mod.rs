@@ -2,6 +2,7 @@
 //! execution path (as `runner replay` does) and drawn with MuJoCo's own renderer every few
 //! control ticks, the camera following the robot.
 
+pub mod encode;
 pub mod output;
 pub mod shots;
 

@@ -255,7 +255,7 @@ fn verify(args: &VerifyArgs) -> Result<ExitCode, AnyError> {
     };
     let exp = Experiment::load(&file)?;
     let computer = cell_computer(&exp, None)?;
-    let plan = verify::plan(
+    let plan = verify::prepare(
         &args.dir,
         &exp,
         computer.as_ref(),

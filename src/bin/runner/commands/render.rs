@@ -6,10 +6,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use minidog::mujoco::render::Renderer;
+use minidog::ops::film::encode::write_gif;
 use minidog::ops::film::output::{ffmpeg_present, write_atomically, write_mp4};
 use minidog::ops::film::shots::{self, CellShots, Shots};
 use minidog::ops::film::{Film, Shot};
-use minidog::render::Renderer;
 use minidog::robot::Posture;
 
 use super::AnyError;
@@ -149,7 +150,7 @@ pub fn run(args: &RenderArgs) -> Result<(), AnyError> {
     let render_s = started.elapsed().as_secs_f64();
     match format {
         Format::Gif => write_atomically(&args.out, |out| {
-            minidog::render::write_gif(&frames, args.fps, out).map_err(|e| e.to_string())
+            write_gif(&frames, args.fps, out).map_err(|e| e.to_string())
         })?,
         Format::Mp4 => write_mp4(&args.out, &frames, args.fps)?,
     }

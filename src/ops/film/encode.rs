@@ -1,5 +1,5 @@
-//! Images and animations of the simulation: the headless renderer of [`crate::mujoco::render`]
-//! and pure-Rust encoders for its frames (GIF animations, PNG stills).
+//! Pure-Rust encoders for the frames of [`crate::mujoco::render`]'s headless renderer: GIF
+//! animations and PNG stills.
 //!
 //! A GIF gets one palette for the whole animation (NeuQuant, trained on a sample of its frames),
 //! so colours do not flicker from frame to frame; after the first frame each frame holds only the
@@ -8,7 +8,7 @@
 
 use std::io::Write;
 
-pub use crate::mujoco::render::{Camera, GL_PACKAGES, Image, RenderError, Renderer};
+use crate::mujoco::render::Image;
 
 /// NeuQuant's sampling factor: 1 learns from every sampled pixel (best, slowest), 30 from one in
 /// 30. 10 is its authors' compromise.
