@@ -131,6 +131,13 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, ReadError> {
     })
 }
 
+/// Makes a folder's entries (a rename) durable. Best effort: not every filesystem can.
+pub fn sync_dir(dir: &Path) {
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -164,12 +171,5 @@ mod tests {
         let e = read_text(&f, TEXT_LIMIT).unwrap_err();
         assert!(e.to_string().starts_with("2:3: not UTF-8"), "{e}");
         assert!(e.to_string().contains("offset 5"), "{e}");
-    }
-}
-
-/// Makes a folder's entries (a rename) durable. Best effort: not every filesystem can.
-pub fn sync_dir(dir: &Path) {
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
     }
 }

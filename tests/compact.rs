@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use common::{output, runner, tree, write_experiment};
-use minidog::experiment::compact::seal;
+use minidog::experiment::results::compact::seal;
 
 const EXPERIMENT: &str = "\
 name: t
@@ -97,8 +97,8 @@ fn cells(dir: &Path) -> Vec<String> {
 /// does after writing, here to set up a folder whose files the test changed on purpose.
 fn reseal(dir: &Path) {
     let out = dir.join("out");
-    let (record, _, _) = minidog::experiment::compact::folder_grid(&out).unwrap();
-    minidog::experiment::compact::write_manifest(&out, &record).unwrap();
+    let (record, _, _) = minidog::experiment::results::compact::folder_grid(&out).unwrap();
+    minidog::experiment::results::compact::write_manifest(&out, &record).unwrap();
 }
 
 fn remove(path: PathBuf) {

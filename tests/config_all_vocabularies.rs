@@ -8,8 +8,8 @@ use std::path::Path;
 
 use common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
-use minidog::experiment::fake::FakeCells;
-use minidog::experiment::grid;
+use minidog::experiment::plan;
+use minidog::experiment::schedule::fake::FakeCells;
 use minidog::experiment::{ModelCache, config_hash};
 
 /// Line 4 of `EXPERIMENT` is `  vocabularies: [V1, V2]`.
@@ -61,7 +61,7 @@ fn all_is_the_same_experiment_as_every_name_in_file_order() {
     assert_eq!(quoted, listed);
     assert_eq!(all.canonical_json(), listed.canonical_json());
     assert_eq!(hash(&all), hash(&listed));
-    let keys = |e: &Experiment| grid::cells(e).iter().map(|c| c.key()).collect::<Vec<_>>();
+    let keys = |e: &Experiment| plan::cells(e).iter().map(|c| c.key()).collect::<Vec<_>>();
     assert_eq!(keys(&all), keys(&listed));
 }
 
@@ -121,7 +121,7 @@ fn the_full_grid_written_with_all_is_the_full_grid() {
     let shipped = Experiment::load(&path).unwrap();
     assert_eq!(all, shipped);
     assert_eq!(all.canonical_json(), shipped.canonical_json());
-    assert_eq!(grid::cells(&all).len(), 162);
+    assert_eq!(plan::cells(&all).len(), 162);
 }
 
 /// Loads `text` with the test vocabularies; the error, from `exp.yaml:` on.

@@ -7,8 +7,8 @@ use std::path::Path;
 
 use common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
-use minidog::experiment::fake::FakeCells;
-use minidog::experiment::grid;
+use minidog::experiment::plan;
+use minidog::experiment::schedule::fake::FakeCells;
 use minidog::experiment::{ModelCache, config_hash};
 
 fn load(text: &str) -> Result<Experiment, String> {
@@ -26,7 +26,7 @@ fn the_test_experiment_is_valid() {
     assert!(exp.learning.enabled);
     assert_eq!(exp.learning.epsilon, 0.3, "paper default");
     assert_eq!(exp.learning.grounds.len(), 1, "flat only by default");
-    assert_eq!(grid::cells(&exp).len(), 12);
+    assert_eq!(plan::cells(&exp).len(), 12);
     assert!(exp.search.sensitivity, "half-dt replays by default");
     // `sensitivity: false` skips them, and it is a different configuration.
     let without = load(&with_line(9, "  hold_s: 0.5\n  sensitivity: false")).unwrap();
@@ -229,7 +229,7 @@ fn shipped(name: &str) -> Experiment {
 #[test]
 fn the_shipped_grids_parse() {
     let full = shipped("full_grid.yaml");
-    let cells = grid::cells(&full);
+    let cells = plan::cells(&full);
     assert_eq!(cells.len(), 162);
     assert_eq!(cells[0].key(), "V1_original_flat");
     assert_eq!(cells[161].key(), "V6_round_right30");
@@ -240,7 +240,7 @@ fn the_shipped_grids_parse() {
     );
     assert_eq!(full.gait, minidog::robot::gait::GaitParams::builtin());
     let smoke = shipped("smoke.yaml");
-    assert!(grid::cells(&smoke).len() <= 8);
+    assert!(plan::cells(&smoke).len() <= 8);
     assert!(smoke.search.depth <= 2);
 }
 

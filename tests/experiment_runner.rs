@@ -10,8 +10,9 @@ use std::time::Duration;
 
 use common::{EXPERIMENT, assert_same_tree, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
-use minidog::experiment::fake::FakeCells;
-use minidog::experiment::grid::{self, RunOptions, RunReport};
+use minidog::experiment::plan;
+use minidog::experiment::schedule::fake::FakeCells;
+use minidog::experiment::schedule::{self, RunOptions, RunReport};
 use minidog::experiment::{CellId, CellRecord, Status, cell_seed};
 use minidog::robot::{Ground, Head};
 
@@ -24,7 +25,7 @@ fn fake(spec: &str) -> FakeCells {
 }
 
 fn run(exp: &Experiment, cells: &FakeCells, out: &Path, jobs: usize) -> RunReport {
-    grid::run(exp, cells, &RunOptions::new(out, jobs)).unwrap()
+    schedule::run(exp, cells, &RunOptions::new(out, jobs)).unwrap()
 }
 
 fn record(out: &Path, key: &str) -> CellRecord {
@@ -76,7 +77,7 @@ fn in_blocks_a_later_block_waits_while_an_earlier_cell_is_ready_and_results_do_n
         let out = dir.path().join(format!("blocks{jobs}"));
         let mut opts = RunOptions::new(&out, jobs);
         opts.blocks = Some(1);
-        let report = grid::run(&exp, &cells, &opts).unwrap();
+        let report = schedule::run(&exp, &cells, &opts).unwrap();
         assert_eq!(report.ok, 12);
         let started = cells.started.lock().unwrap().clone();
         if jobs == 1 {
@@ -112,7 +113,7 @@ fn slope_cells_start_after_their_flat_cell_and_flat_cells_go_first() {
         if jobs == 1 {
             // One worker: each cell started is the ready cell of highest priority (own cost
             // plus its costliest dependent), ties in grid order.
-            let plan = grid::plan(&exp, &cells).unwrap();
+            let plan = schedule::plan(&exp, &cells).unwrap();
             let index = |key: &str| plan.cells.iter().position(|c| c.id.key() == key).unwrap();
             for (n, key) in started.iter().enumerate() {
                 let done: Vec<usize> = started[..n].iter().map(|k| index(k)).collect();
@@ -143,7 +144,7 @@ fn costliest_cells_go_first_when_independent() {
     run(&exp, &cells, &dir.path().join("o"), 1);
     let started = cells.started.lock().unwrap().clone();
     let cost = |key: &String| {
-        let id = grid::cells(&exp)
+        let id = plan::cells(&exp)
             .into_iter()
             .find(|c| c.key() == *key)
             .unwrap();
@@ -257,7 +258,7 @@ fn another_configuration_is_refused_unless_fresh() {
     let out = dir.path().join("out");
     run(&exp, &fake(""), &out, 2);
     let other = experiment(dir.path(), &with_line(2, "seed: 4"));
-    let err = grid::run(&other, &fake(""), &RunOptions::new(&out, 2))
+    let err = schedule::run(&other, &fake(""), &RunOptions::new(&out, 2))
         .unwrap_err()
         .to_string();
     assert!(
@@ -266,13 +267,13 @@ fn another_configuration_is_refused_unless_fresh() {
     );
     let mut opts = RunOptions::new(&out, 2);
     opts.fresh = true;
-    let report = grid::run(&other, &fake(""), &opts).unwrap();
+    let report = schedule::run(&other, &fake(""), &opts).unwrap();
     assert_eq!((report.reused, report.computed), (0, 12));
     // A folder that is not a results folder is never written into.
     let foreign = dir.path().join("foreign");
     std::fs::create_dir_all(&foreign).unwrap();
     std::fs::write(foreign.join("notes.txt"), "mine").unwrap();
-    let err = grid::run(&exp, &fake(""), &RunOptions::new(&foreign, 1))
+    let err = schedule::run(&exp, &fake(""), &RunOptions::new(&foreign, 1))
         .unwrap_err()
         .to_string();
     assert!(err.contains("not a results folder"), "{err}");
@@ -309,7 +310,7 @@ fn a_cancelled_run_keeps_only_complete_cells_and_resumes_to_the_same_results() {
         }
         cancel.store(true, Ordering::Relaxed);
     });
-    let report = grid::run(&exp, &fake(spec), &opts).unwrap();
+    let report = schedule::run(&exp, &fake(spec), &opts).unwrap();
     setter.join().unwrap();
     assert!(
         report.interrupted && report.missing > 0 && report.missing < 12,
@@ -390,7 +391,7 @@ fn assert_unique_header(csv: &str) {
 /// runs. The summaries name each column once, seeds as text; the learning tables are long.
 #[test]
 fn summaries_name_each_column_once_and_tabulate_learning_runs() {
-    use minidog::experiment::store::{ExperimentRecord, FORMAT, Store};
+    use minidog::experiment::results::{ExperimentRecord, FORMAT, ResultsFolder};
     let dir = tempfile::tempdir().unwrap();
     let meta = ExperimentRecord {
         format: FORMAT,
@@ -401,7 +402,7 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
         config: serde_json::Value::Null,
         digest: None,
     };
-    let store = Store::open(dir.path(), &meta, false).unwrap();
+    let store = ResultsFolder::open(dir.path(), &meta, false).unwrap();
     let flat = CellId::new("V1", Head::Original, Ground::FLAT);
     let slope = CellId::new("V1", Head::Original, "up22".parse().unwrap());
     let missing = CellId::new("V2", Head::Original, Ground::FLAT);
@@ -448,9 +449,9 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
         Some(record(&slope, 7, slope_result)),
         None,
     ];
-    store
-        .write_summary(&[flat, slope, missing], &records)
-        .unwrap();
+    let cells = [flat, slope, missing];
+    let learning = minidog::paper::summaries::learning_summaries(&cells, &records);
+    store.write_summary(&cells, &records, &learning).unwrap();
     let read = |file: &str| std::fs::read_to_string(dir.path().join(file)).unwrap();
 
     let csv = read("summary.csv");
@@ -533,7 +534,7 @@ fn models_are_shared_and_one_cell_can_be_computed_alone() {
     run(&exp, &fake("log_ticks=2"), &out, 2);
     let cell = CellId::new("V2", Head::Round, "up22".parse().unwrap());
     let flat = record(&out, "V2_round_flat");
-    let alone = grid::compute_cell(
+    let alone = schedule::compute_cell(
         &exp,
         &fake("log_ticks=2"),
         &cell,

@@ -11,9 +11,9 @@ use std::process::Command;
 use common::{
     assert_mcap_complete, assert_same_tree, complete_records, output, runner, write_experiment,
 };
-use minidog::experiment::grid::{self, RunOptions};
-use minidog::experiment::paper::PaperCells;
+use minidog::experiment::schedule::{self, RunOptions};
 use minidog::experiment::{CellRecord, Experiment, Status};
+use minidog::paper::PaperCells;
 
 /// One vocabulary on two heads on flat ground, depth 1, no learning: two real cells.
 const TWO_HEADS: &str = "\
@@ -119,7 +119,7 @@ fn bad_controls_fail_the_cell_with_the_warning() {
     exp.gait.front_left.frequency_hz = f64::NAN;
     let computer = PaperCells::new(&exp).unwrap();
     let out = dir.path().join("out");
-    grid::run(&exp, &computer, &RunOptions::new(&out, 1)).unwrap();
+    schedule::run(&exp, &computer, &RunOptions::new(&out, 1)).unwrap();
     let bad = record(&out, "V1_original_flat");
     assert_eq!(bad.status, Status::Failed, "{bad:?}");
     let why = bad.reason.unwrap_or_default();

@@ -11,7 +11,7 @@ use std::process::Command;
 use std::sync::{Arc, OnceLock};
 
 use minidog::cell::{self, CellSettings};
-use minidog::experiment::initial::{self, FORMAT, FORMAT_VERSION, InitialExport};
+use minidog::ops::initial_export::{self, FORMAT, FORMAT_VERSION, InitialExport};
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::InitialState;
 use minidog::robot::knockdown::{KnockdownParams, trial_seed};
@@ -57,7 +57,8 @@ fn library() -> &'static Library {
         // What `runner search` computes (one scan for both: the export is compared with it).
         let prepared =
             cell::initial_states_and_bank(&model, &gait, &settings, SEED, false).unwrap();
-        let export = initial::export_prepared(&model, &gait, &settings, SEED, &prepared).unwrap();
+        let export =
+            initial_export::export_prepared(&model, &gait, &settings, SEED, &prepared).unwrap();
         let canonical = prepared.states;
         Library {
             model,

@@ -8,8 +8,9 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use minidog::mujoco::render::{Camera, Image, RenderError, Renderer};
 use minidog::mujoco::{Data, Model};
-use minidog::render::{Camera, Image, RenderError, Renderer, write_gif, write_png};
+use minidog::ops::film::encode::{write_gif, write_png};
 use minidog::robot::model::{MjcfSource, PhysicsOverrides, RobotModel};
 use minidog::robot::servo::ServoParams;
 use minidog::robot::{Ground, Head, Robot};

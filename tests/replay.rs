@@ -9,13 +9,13 @@ use std::sync::OnceLock;
 
 use foxglove::Decode;
 use foxglove::schemas::{FrameTransforms, Log, SceneUpdate};
+use minidog::experiment::log::recipe::{self, LoggedCell, Recipe, Verdict};
 use minidog::experiment::log::{
     EXPERIMENT_ATTACHMENT, MJB_ATTACHMENT, MJB_MEDIA_TYPE, MJCF_ATTACHMENT, MJCF_MEDIA_TYPE,
 };
-use minidog::experiment::paper::{PaperCells, STORY_SEQUENCE_IDS};
-use minidog::experiment::replay::{self, LoggedCell, Recipe, Verdict};
 use minidog::experiment::{Experiment, RunOptions};
 use minidog::mujoco::Model;
+use minidog::paper::{PaperCells, STORY_SEQUENCE_IDS};
 
 const CELLS: [&str; 2] = ["V1_original_flat", "V1_original_up22"];
 
@@ -99,7 +99,7 @@ fn every_logged_sequence_replays_bit_for_bit() {
                 Recipe::Knockdown { .. } => "knockdown",
                 Recipe::Primitives { .. } => "primitives",
             });
-            let verdict = replay::verify(&model, s).unwrap();
+            let verdict = recipe::verify(&model, s).unwrap();
             assert_eq!(
                 verdict,
                 Verdict::Identical {
@@ -118,7 +118,7 @@ fn every_logged_sequence_replays_bit_for_bit() {
         let mut damaged = logged.sequences[0].clone();
         let k = damaged.frames.len() / 2;
         damaged.frames[k].qvel[3] = f64::from_bits(damaged.frames[k].qvel[3].to_bits() ^ 1);
-        match replay::verify(&model, &damaged).unwrap() {
+        match recipe::verify(&model, &damaged).unwrap() {
             Verdict::Differs { frame, what } => {
                 assert_eq!(frame, k);
                 assert!(what.starts_with("qvel[3]"), "{what}");
@@ -127,7 +127,7 @@ fn every_logged_sequence_replays_bit_for_bit() {
         }
         let mut damaged = logged.sequences[0].clone();
         damaged.header.start.integration[2] += 1e-9;
-        let err = replay::verify(&model, &damaged).unwrap_err();
+        let err = recipe::verify(&model, &damaged).unwrap_err();
         assert!(err.contains("sha256"), "{err}");
     }
 }

@@ -440,10 +440,11 @@ fn depth_zero_tries_nothing() {
 fn a_stop_request_ends_search_replays_and_learning_at_the_next_primitive() {
     use std::sync::atomic::{AtomicBool, Ordering};
 
-    use minidog::cell::{self, CellSettings, Simulation, Stop};
+    use minidog::cell::{self, CellSettings, Simulation};
     use minidog::experiment::CellError;
     use minidog::learning::{LearningError, LearningParams, StartBank, TransitionStore};
     use minidog::mujoco::Error;
+    use minidog::primitives::Stop;
     use minidog::primitives::Vocabularies;
 
     let model = original_flat();
@@ -488,7 +489,7 @@ fn a_stop_request_ends_search_replays_and_learning_at_the_next_primitive() {
         |_| flag.store(true, Ordering::Relaxed),
     );
     match search {
-        Err(cell::CellError::Simulation(e)) => assert!(stopped(&e), "{e}"),
+        Err(cell::AnalysisError::Simulation(e)) => assert!(stopped(&e), "{e}"),
         other => panic!("the search went on: {:?}", other.map(|_| ())),
     }
     let replays = cell::replay_cell(
@@ -500,7 +501,7 @@ fn a_stop_request_ends_search_replays_and_learning_at_the_next_primitive() {
         |_| {},
     );
     match replays {
-        Err(cell::CellError::Simulation(e)) => assert!(stopped(&e), "{e}"),
+        Err(cell::AnalysisError::Simulation(e)) => assert!(stopped(&e), "{e}"),
         other => panic!("the replays went on: {:?}", other.map(|_| ())),
     }
     let bank = StartBank::build(&model, settings.servo, &gait, &knockdown, 1, 6, &initial).unwrap();

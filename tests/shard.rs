@@ -14,10 +14,11 @@ use std::process::{Command, Output, Stdio};
 
 use common::{EXPERIMENT, assert_same_tree, tree, with_line, write_experiment};
 use minidog::experiment::Experiment;
-use minidog::experiment::fake::FakeCells;
-use minidog::experiment::grid::{self, Plan};
-use minidog::experiment::paper::PaperCells;
-use minidog::experiment::shard::{self, Shard, Stage};
+use minidog::experiment::plan::Plan;
+use minidog::experiment::plan::shard::{self, Shard, Stage};
+use minidog::experiment::schedule;
+use minidog::experiment::schedule::fake::FakeCells;
+use minidog::paper::PaperCells;
 
 /// The fake computer: a short sleep so concurrent shards overlap, and a logged gait run so logs
 /// are merged too.
@@ -113,7 +114,7 @@ fn cell_files(dir: &Path) -> BTreeSet<String> {
 }
 
 fn fake_plan(exp: &Experiment, spec: &str) -> Plan {
-    grid::plan(exp, &FakeCells::from_spec(spec).unwrap()).unwrap()
+    schedule::plan(exp, &FakeCells::from_spec(spec).unwrap()).unwrap()
 }
 
 /// Checks the partition's invariants; returns each shard's estimated cost.
@@ -155,7 +156,7 @@ fn the_full_grid_partition_is_disjoint_complete_and_balanced() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let exp = Experiment::load(&root.join("experiments/full_grid.yaml")).unwrap();
     let computer = PaperCells::new(&exp).unwrap();
-    let plan = grid::plan(&exp, &computer).unwrap();
+    let plan = schedule::plan(&exp, &computer).unwrap();
     assert_eq!(plan.cells.len(), 162);
     let groups = shard::groups(&plan);
     assert_eq!(groups.len(), 18, "one group per (vocabulary, head)");
@@ -607,7 +608,7 @@ fn two_stage_partitions_cover_each_stage_once_and_keep_keys_together() {
         ("experiments/ensemble.yaml", 8262, [3, 24]),
     ] {
         let exp = Experiment::load(&root.join(file)).unwrap();
-        let plan = grid::plan(&exp, &PaperCells::new(&exp).unwrap()).unwrap();
+        let plan = schedule::plan(&exp, &PaperCells::new(&exp).unwrap()).unwrap();
         assert_eq!(plan.cells.len(), cells);
         shard::check_two_stages(&plan).unwrap();
         for (stage, n) in Stage::BOTH.into_iter().zip(keys) {

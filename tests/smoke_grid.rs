@@ -63,7 +63,7 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
         let out = dir.path().join(format!("jobs{jobs}-{shuffle:?}"));
         let mut opts = minidog::experiment::RunOptions::new(&out, jobs);
         opts.shuffle = shuffle;
-        let computer = minidog::experiment::paper::PaperCells::new(&exp).unwrap();
+        let computer = minidog::paper::PaperCells::new(&exp).unwrap();
         let report = minidog::experiment::run(&exp, &computer, &opts).unwrap();
         assert_eq!(report.ok, 4, "jobs {jobs}, shuffle {shuffle:?}");
         let a = report.accounting;
@@ -163,7 +163,7 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     // The copy posing as a run of seed 99: its experiment.json rewritten (and resealed, as a
     // run writes it: an edit that kept the old digest would be refused).
     let meta = two.join("experiment.json");
-    let mut record: minidog::experiment::store::ExperimentRecord =
+    let mut record: minidog::experiment::results::ExperimentRecord =
         serde_json::from_str(&std::fs::read_to_string(&meta).unwrap()).unwrap();
     record.config["seed"] = 99.into();
     std::fs::write(&meta, record.file_bytes()).unwrap();

@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use crate::experiment::results::{self as store, CellRecord};
+use crate::experiment::results::{self, CellRecord};
 
 /// The value shown for a key or array element (or a whole cell) that one side does not have.
 pub const ABSENT: &str = "(absent)";
@@ -317,7 +317,7 @@ pub fn compare_folders(a: &Path, b: &Path) -> Result<Comparison, CompareError> {
     // An experiment.json that is there must be intact (edited or damaged: bad input).
     for dir in [a, b] {
         if dir.join("experiment.json").exists() {
-            store::ExperimentRecord::read(dir).map_err(|(path, why)| input_error(&path, why))?;
+            results::ExperimentRecord::read(dir).map_err(|(path, why)| input_error(&path, why))?;
         }
     }
     let mut comparison = Comparison {
@@ -449,13 +449,16 @@ fn read_record(path: &Path) -> Result<Value, CompareError> {
     // digest that matches; then a record of another cell than its file's name says (copied,
     // renamed, swapped) is misplaced.
     let parsed = serde_json::from_slice::<CellRecord>(&bytes).ok();
-    let current = record.get("format").and_then(Value::as_u64) == Some(u64::from(store::FORMAT));
+    let current = record.get("format").and_then(Value::as_u64) == Some(u64::from(results::FORMAT));
     let refused = match parsed {
         _ if current && !parsed.as_ref().is_some_and(CellRecord::digest_matches) => {
-            Some(store::Stored::Corrupt)
+            Some(results::Stored::Corrupt)
         }
-        Some(r) if path.file_name() != Path::new(&store::Store::cell_file(&r.cell)).file_name() => {
-            Some(store::Stored::Misplaced(r))
+        Some(r)
+            if path.file_name()
+                != Path::new(&results::ResultsFolder::cell_file(&r.cell)).file_name() =>
+        {
+            Some(results::Stored::Misplaced(r))
         }
         _ => None,
     };

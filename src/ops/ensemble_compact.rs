@@ -9,7 +9,7 @@ use crate::experiment::results::compact::{
     BLOCK, committed, compact_dir, folder_grid, is_sampled_name, seal, vocabulary_file,
     vocabulary_text, write_manifest, write_vocabulary,
 };
-use crate::experiment::results::{Status, Store, parse_record, sync_dir};
+use crate::experiment::results::{ResultsFolder, Status, parse_record, sync_dir};
 use crate::paper::compact::{CompactCell, compact_cell};
 
 /// One vocabulary's compact file as [`compact_folder`] left it.
@@ -88,14 +88,14 @@ pub fn compact_folder(dir: &Path) -> Result<Compaction, String> {
             replaced: Vec::new(),
         };
         for id in ids {
-            let full = std::fs::read(dir.join(Store::cell_file(id)))
+            let full = std::fs::read(dir.join(ResultsFolder::cell_file(id)))
                 .ok()
                 .and_then(|b| parse_record(&b, hash, id))
                 .filter(|r| r.experiment == record.experiment);
             let line = match full {
                 Some(r) => {
                     let c = compact_cell(&r).map_err(|e| {
-                        format!("{}: {e}", dir.join(Store::cell_file(id)).display())
+                        format!("{}: {e}", dir.join(ResultsFolder::cell_file(id)).display())
                     })?;
                     if let Some(old) = by_key.get(&id.key())
                         && old.config_hash == hash

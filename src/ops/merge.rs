@@ -17,7 +17,7 @@ use crate::experiment::config::GridAxes;
 use crate::experiment::log_path;
 use crate::experiment::plan::{CellId, grid_cells};
 use crate::experiment::results::{
-    self as store, ExperimentRecord, Status, Store, StoreError, Stored,
+    self as store, ExperimentRecord, ResultsFolder, Status, StoreError, Stored,
 };
 use crate::paper::summaries::learning_summaries;
 
@@ -26,7 +26,7 @@ pub enum MergeError {
     #[error("{0}")]
     Input(String),
     #[error("{0}")]
-    Store(#[from] StoreError),
+    ResultsFolder(#[from] StoreError),
 }
 
 /// What a merge did.
@@ -156,7 +156,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
     let mut damaged = Vec::new();
     let mut steps = Vec::new();
     for cell in &cells {
-        let file = Store::cell_file(cell);
+        let file = ResultsFolder::cell_file(cell);
         let mut pool: Vec<Candidate> = Vec::new();
         for dir in std::iter::once(&out.to_path_buf()).chain(sources.iter().copied()) {
             let path = dir.join(&file);
@@ -255,7 +255,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
         )));
     }
 
-    let store = Store::open(out, &record, false)?;
+    let store = ResultsFolder::open(out, &record, false)?;
     let mut copied = 0;
     for step in &steps {
         let Some(from) = &step.from else {
@@ -274,7 +274,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
             // The log of a record being replaced (a failed attempt's).
             std::fs::remove_file(&dst_log).map_err(|e| io(&dst_log, e))?;
         }
-        let src = from.join(Store::cell_file(&step.cell));
+        let src = from.join(ResultsFolder::cell_file(&step.cell));
         let bytes = std::fs::read(&src).map_err(|e| io(&src, e))?;
         store::atomic_write(&store.cell_path(&step.cell), &bytes)?;
         copied += 1;

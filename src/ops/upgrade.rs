@@ -8,10 +8,10 @@ use crate::experiment::results::compact::{
     COMPACT_FORMAT, UNSEALED_FORMAT, compact_dir, folder_grid, seal, write_manifest,
 };
 use crate::experiment::results::error::io_err;
-use crate::experiment::results::store::lock_folder;
+use crate::experiment::results::folder::lock_folder;
 use crate::experiment::results::{
     CellRecord, EXPERIMENT_FORMAT_WITHOUT_DIGEST, ExperimentRecord, FORMAT, FORMAT_WITHOUT_DIGEST,
-    Store, StoreError, atomic_write, file_sha256, log_path, record::record_bytes,
+    ResultsFolder, StoreError, atomic_write, file_sha256, log_path, record::record_bytes,
 };
 use crate::paper::compact::{CompactCell, CompactResult};
 
@@ -112,12 +112,12 @@ pub fn upgrade(dir: &Path) -> Result<Upgrade, StoreError> {
                 continue;
             }
         };
-        if Store::cell_file(&record.cell) != file {
+        if ResultsFolder::cell_file(&record.cell) != file {
             problems.push(format!(
                 "  {}: the record is of cell {}, whose file is {}",
                 path.display(),
                 record.cell.key(),
-                Store::cell_file(&record.cell)
+                ResultsFolder::cell_file(&record.cell)
             ));
             continue;
         }

@@ -21,7 +21,7 @@ use serde::Serialize;
 use crate::diversity::Sequence;
 use crate::experiment::CellId;
 use crate::experiment::results::{
-    CellRecord, ExperimentRecord, RecordedAxes, Status, Store, Stored, atomic_write,
+    CellRecord, ExperimentRecord, RecordedAxes, ResultsFolder, Status, Stored, atomic_write,
 };
 use crate::paper::PaperCellResult;
 use crate::primitives::Vocabularies;
@@ -102,7 +102,7 @@ impl GridResults {
             for &head in &heads {
                 for ground in &grounds {
                     let id = CellId::new(v.clone(), head, *ground);
-                    let path = dir.join(Store::cell_file(&id));
+                    let path = dir.join(ResultsFolder::cell_file(&id));
                     let key = id.key();
                     // Only records whose digest matches: an edited or damaged one is refused.
                     let stored = Stored::read(&path, &experiment.config_hash, &id);

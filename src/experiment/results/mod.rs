@@ -1,5 +1,5 @@
 //! The results folder and its on-disk formats: cell records and `experiment.json`
-//! ([`record`]), atomic writes ([`atomic`]), the folder with its locks and resume ([`store`]),
+//! ([`record`]), atomic writes ([`atomic`]), the folder with its locks and resume ([`folder`]),
 //! the summaries ([`summary`]) and the compact lines with their seal ([`compact`]).
 //!
 //! ```text
@@ -13,15 +13,15 @@
 pub mod atomic;
 pub mod compact;
 pub mod error;
+pub mod folder;
 pub mod record;
-pub mod store;
 pub mod summary;
 
 pub use atomic::{atomic_write, atomic_write_via, sync_dir};
 pub use error::StoreError;
+pub use folder::{LOCK_PREFIX, ResultsFolder, Stored, log_path, parse_record};
 pub use record::{
     CellRecord, EXPERIMENT_FORMAT, EXPERIMENT_FORMAT_WITHOUT_DIGEST, ExperimentRecord, FORMAT,
     FORMAT_WITHOUT_DIGEST, RecordedAxes, Status, file_sha256, sha256_hex,
 };
-pub use store::{LOCK_PREFIX, Store, Stored, log_path, parse_record};
 pub use summary::{SUMMARY_FILES, SummaryFile, SummaryRow};

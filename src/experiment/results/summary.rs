@@ -9,11 +9,11 @@ use serde::Serialize;
 use super::atomic::atomic_write;
 use super::compact::OpaqueLine;
 use super::error::StoreError;
+use super::folder::ResultsFolder;
 use super::record::CellRecord;
-use super::store::Store;
 use crate::experiment::plan::CellId;
 
-/// The summaries [`Store::write_summary`] writes (`--fresh` removes them): its own two, and
+/// The summaries [`ResultsFolder::write_summary`] writes (`--fresh` removes them): its own two, and
 /// the names of the files the paper's computer adds ([`SummaryFile`]: its learning CSVs), so
 /// that a folder check and `--fresh` know them without knowing the computer.
 pub const SUMMARY_FILES: [&str; 4] = [
@@ -76,7 +76,7 @@ impl SummaryRow {
             ground: cell.ground.name(),
             status: record.map_or("missing", |r| r.status.name()).into(),
             reason: record.and_then(|r| r.reason.clone()),
-            file: Store::cell_file(cell),
+            file: ResultsFolder::cell_file(cell),
             seed: record.map(|r| r.seed.to_string()),
             values: std::collections::BTreeMap::new(),
         };
@@ -198,10 +198,10 @@ fn summary_csv(rows: &[SummaryRow]) -> String {
     out
 }
 
-impl Store {
+impl ResultsFolder {
     /// Writes `summary.json` and `summary.csv` for the cells in grid order (`None` = not done)
     /// and `extra`, the computer's summary files. A shard's store must hold
-    /// [`Store::lock_meta`] from reading the records to here.
+    /// [`ResultsFolder::lock_meta`] from reading the records to here.
     pub fn write_summary(
         &self,
         cells: &[CellId],
@@ -211,7 +211,7 @@ impl Store {
         self.write_summary_with(cells, records, &BTreeMap::new(), extra)
     }
 
-    /// [`Store::write_summary`], where a cell with no record but a line in `compact` (by cell
+    /// [`ResultsFolder::write_summary`], where a cell with no record but a line in `compact` (by cell
     /// key) is listed with what the line says: its status and reason, `file`
     /// `compact/<vocabulary>.jsonl`, and no values. `counts.compact` (present only when some
     /// are) says how many rows came from compact lines; they count under their status too.

@@ -12,7 +12,7 @@ use crate::experiment::computer::{CellComputer, ModelCache, config_hash};
 use crate::experiment::config::Experiment;
 use crate::experiment::plan::shard::{self, ClusterEstimate, Shard, Stage};
 use crate::experiment::plan::{CellId, PlannedCell};
-use crate::experiment::results::Store;
+use crate::experiment::results::ResultsFolder;
 use crate::robot::Robot;
 
 /// Estimated wall time above which a run is refused unless asked for (`allow_long_run`).
@@ -465,7 +465,7 @@ pub fn check(
         .collect();
     let sim_seconds: f64 = cells.iter().map(|c| c.estimate.sim_seconds).sum();
     let selected: Vec<CellId> = cells.iter().map(|c| c.id.clone()).collect();
-    let done = Store::count_complete(out, &hash, &selected)?;
+    let done = ResultsFolder::count_complete(out, &hash, &selected)?;
     Ok(CheckReport {
         cells: plan.cells.len(),
         models: count,

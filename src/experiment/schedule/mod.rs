@@ -38,7 +38,7 @@ use super::plan::{
 use super::progress::{Progress, WorkerHandle};
 use super::results::compact::{self, OpaqueLine};
 use super::results::{
-    CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, FORMAT, Status, Store, StoreError,
+    CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, FORMAT, ResultsFolder, Status, StoreError,
 };
 
 #[derive(Debug, thiserror::Error)]
@@ -46,7 +46,7 @@ pub enum RunError {
     #[error("{}: {message}", file.display())]
     Plan { file: PathBuf, message: String },
     #[error("{0}")]
-    Store(#[from] StoreError),
+    ResultsFolder(#[from] StoreError),
     #[error("{0}")]
     Setup(String),
     #[error("{}: mjcf: {message}", file.display())]
@@ -234,7 +234,7 @@ pub(super) struct Run<'a> {
     pub(super) opts: &'a RunOptions,
     pub(super) plan: &'a Plan,
     pub(super) models: &'a ModelCache,
-    pub(super) store: &'a Store,
+    pub(super) store: &'a ResultsFolder,
     pub(super) hash: &'a str,
 }
 
@@ -351,9 +351,9 @@ fn open_store(
     selection: &Selection,
     record: &ExperimentRecord,
     opts: &RunOptions,
-) -> Result<Store, RunError> {
+) -> Result<ResultsFolder, RunError> {
     if opts.shard.is_whole() {
-        return Ok(Store::open(&opts.out, record, opts.fresh)?);
+        return Ok(ResultsFolder::open(&opts.out, record, opts.fresh)?);
     }
     if opts.fresh {
         return Err(RunError::Setup(format!(
@@ -368,7 +368,9 @@ fn open_store(
         .iter()
         .map(|&i| plan.cells[i].id.clone())
         .collect();
-    Ok(Store::open_shard(&opts.out, record, opts.shard, &own)?)
+    Ok(ResultsFolder::open_shard(
+        &opts.out, record, opts.shard, &own,
+    )?)
 }
 
 /// The summaries cover the whole grid: the other shards' cells as stored so far. Under the
@@ -508,7 +510,7 @@ pub fn compute_record(
         digest: None,
     };
     normalise_reason(&mut rec);
-    Store::as_stored(&rec)
+    ResultsFolder::as_stored(&rec)
 }
 
 /// Computes one cell outside the scheduler (for a computer's own tests and for debugging):

@@ -9,7 +9,7 @@ use super::{Run, RunError, RunOptions, Selection};
 use crate::experiment::config::Experiment;
 use crate::experiment::plan::{CellId, Plan};
 use crate::experiment::results::compact::{self, OpaqueLine};
-use crate::experiment::results::{self as store, CellRecord, Store, Stored};
+use crate::experiment::results::{self as store, CellRecord, ResultsFolder, Stored};
 
 /// What a run found done, and what is left to compute.
 pub(super) struct Resumed {
@@ -197,7 +197,7 @@ fn prerequisites_from_folder(
 /// recomputed, and a line on stderr says so (so the log comes back too: results are
 /// deterministic). Format-1 records do not count ([`warn_without_digest`] says what to do).
 fn kept_record(
-    store: &Store,
+    store: &ResultsFolder,
     cell: &CellId,
     without_digest: &mut Vec<CellId>,
 ) -> Option<CellRecord> {
@@ -230,7 +230,7 @@ fn kept_record(
 }
 
 /// One line for the run's format-1 records (no digest), which it recomputes: how to keep them.
-fn warn_without_digest(store: &Store, old: &[CellId]) {
+fn warn_without_digest(store: &ResultsFolder, old: &[CellId]) {
     if let Some(first) = old.first() {
         eprintln!(
             "warning: {} of the records in {} ({} among them) are of format {}, written before \
@@ -257,7 +257,7 @@ fn missing_prerequisites(
     opts: &RunOptions,
     plan: &Plan,
     absent: &[(usize, Option<CellRecord>)],
-    store: &Store,
+    store: &ResultsFolder,
     compact: &BTreeMap<String, OpaqueLine>,
 ) -> String {
     let mut lines: Vec<String> = absent

@@ -15,7 +15,7 @@ use super::{Run, RunAccounting, RunError, Selection, calibrate};
 use crate::experiment::computer::{CellContext, CellError, CellOutput, LogSlot};
 use crate::experiment::log::CellLog;
 use crate::experiment::progress::{Progress, WorkerHandle};
-use crate::experiment::results::{self as store, CellRecord, FORMAT, Status, Store};
+use crate::experiment::results::{self as store, CellRecord, FORMAT, ResultsFolder, Status};
 
 /// What the workers leave.
 pub(super) struct Computed {
@@ -648,7 +648,7 @@ pub(super) fn normalise_reason(rec: &mut CellRecord) {
 /// Stores a finished cell's record; a record that cannot be stored is reported and halts
 /// the run.
 fn finish(
-    store: &Store,
+    store: &ResultsFolder,
     progress: &Progress,
     worker: usize,
     i: usize,

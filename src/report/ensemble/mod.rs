@@ -24,7 +24,7 @@ use serde::Serialize;
 use super::{ReportError, Written, read_error, write_file};
 use crate::experiment::CellId;
 use crate::experiment::results::compact;
-use crate::experiment::results::{ExperimentRecord, RecordedAxes, Store, Stored};
+use crate::experiment::results::{ExperimentRecord, RecordedAxes, ResultsFolder, Stored};
 use crate::paper::compact::{CompactCell, compact_cell};
 use crate::robot::{Ground, Head};
 
@@ -118,7 +118,7 @@ fn record_cells(
     for &head in heads {
         for ground in grounds {
             let id = CellId::new(name.to_owned(), head, *ground);
-            let path = dir.join(Store::cell_file(&id));
+            let path = dir.join(ResultsFolder::cell_file(&id));
             // Only records whose digest matches: an edited or damaged one is refused.
             let record = match Stored::read(&path, hash, &id) {
                 Stored::Absent => continue,

@@ -7,7 +7,7 @@
 //! one. A cell counts as done only if its record parses, is for this cell and carries this
 //! configuration's hash and a digest that matches its content, and the log it says it wrote is
 //! there with the digest it recorded; or, with no record, if a compact line of its
-//! vocabulary's file carries this hash and a final status ([`Store::load_compact`]; a run never
+//! vocabulary's file carries this hash and a final status ([`ResultsFolder::load_compact`]; a run never
 //! writes compact files, `runner ensemble compact` does).
 //!
 //! A cell record (format 2) carries `digest`, the sha256 of its canonical content
@@ -103,7 +103,7 @@ impl Stored {
                 "it holds the record of cell {} (whose file is {}), not of the cell its name \
                  says: a file copied, renamed or swapped; {redo}",
                 record.cell.key(),
-                Store::cell_file(&record.cell)
+                ResultsFolder::cell_file(&record.cell)
             ),
             Stored::WithoutDigest(_) => format!(
                 "a record of format {FORMAT_WITHOUT_DIGEST}, which carries no digest to check \
@@ -119,7 +119,7 @@ impl Stored {
 /// A complete record of `cell` for config `hash` under `out` whose digest matches, if there is
 /// one.
 fn read_record(out: &Path, hash: &str, cell: &CellId) -> Option<CellRecord> {
-    match Stored::read(&out.join(Store::cell_file(cell)), hash, cell) {
+    match Stored::read(&out.join(ResultsFolder::cell_file(cell)), hash, cell) {
         Stored::Valid(r) => Some(r),
         _ => None,
     }
@@ -143,7 +143,7 @@ pub fn log_path(dir: &Path, key: &str) -> PathBuf {
 }
 
 /// An opened results folder, locked for this process.
-pub struct Store {
+pub struct ResultsFolder {
     pub(super) out: PathBuf,
     pub(super) experiment: String,
     pub(super) hash: String,
@@ -303,12 +303,16 @@ fn create_results_dir(out: &Path) -> Result<(), StoreError> {
     })
 }
 
-impl Store {
+impl ResultsFolder {
     /// Opens (creating if needed) `out` for an experiment with config hash `record.config_hash`:
     /// refuses another configuration's results unless `fresh`, which discards them. Removes
     /// temporary files and unfinished logs an interrupted run left behind. Holds the folder
     /// exclusively: no other run or shard may use it meanwhile.
-    pub fn open(out: &Path, record: &ExperimentRecord, fresh: bool) -> Result<Store, StoreError> {
+    pub fn open(
+        out: &Path,
+        record: &ExperimentRecord,
+        fresh: bool,
+    ) -> Result<ResultsFolder, StoreError> {
         // Refuse before creating anything (not even the folder or its lock file); checked
         // again under the lock below.
         if out.is_dir() {
@@ -316,7 +320,7 @@ impl Store {
         }
         create_results_dir(out)?;
         let lock = lock_folder(out)?;
-        let store = Store {
+        let store = ResultsFolder {
             out: out.to_owned(),
             experiment: record.experiment.clone(),
             hash: record.config_hash.clone(),
@@ -339,7 +343,7 @@ impl Store {
         record: &ExperimentRecord,
         shard: Shard,
         cells: &[CellId],
-    ) -> Result<Store, StoreError> {
+    ) -> Result<ResultsFolder, StoreError> {
         if out.is_dir() {
             check_folder(out, record, false)?;
         }
@@ -389,7 +393,7 @@ impl Store {
         if own.try_lock().is_err() {
             return Err(busy(own_path, format!("another run of shard {shard}")));
         }
-        let store = Store {
+        let store = ResultsFolder {
             out: out.to_owned(),
             experiment: record.experiment.clone(),
             hash: record.config_hash.clone(),
@@ -514,7 +518,7 @@ impl Store {
         format!("cells/{}.json", cell.key())
     }
     pub fn cell_path(&self, cell: &CellId) -> PathBuf {
-        self.out.join(Store::cell_file(cell))
+        self.out.join(ResultsFolder::cell_file(cell))
     }
 
     /// The stored record of `cell` if it is complete and of this configuration.
@@ -586,7 +590,7 @@ impl Store {
         })
     }
 
-    /// A record as a later run reads it back from the file [`Store::write_cell`] writes.
+    /// A record as a later run reads it back from the file [`ResultsFolder::write_cell`] writes.
     pub fn as_stored(record: &CellRecord) -> CellRecord {
         record.sealed()
     }
@@ -657,13 +661,15 @@ mod tests {
             config: serde_json::Value::Null,
             digest: None,
         };
-        let first = Store::open(dir.path(), &record, false).unwrap();
-        let err = Store::open(dir.path(), &record, false).err().unwrap();
+        let first = ResultsFolder::open(dir.path(), &record, false).unwrap();
+        let err = ResultsFolder::open(dir.path(), &record, false)
+            .err()
+            .unwrap();
         assert!(
             err.to_string().contains("in use by another runner"),
             "{err}"
         );
         drop(first);
-        Store::open(dir.path(), &record, false).unwrap();
+        ResultsFolder::open(dir.path(), &record, false).unwrap();
     }
 }
