@@ -19,9 +19,9 @@ pub mod summary;
 
 pub use atomic::{atomic_write, atomic_write_via, sync_dir};
 pub use error::StoreError;
-pub use folder::{LOCK_PREFIX, ResultsFolder, Stored, log_path, parse_record};
+pub use folder::{LOCK_PREFIX, ResultsFolder, log_path};
 pub use record::{
     CellRecord, EXPERIMENT_FORMAT, EXPERIMENT_FORMAT_WITHOUT_DIGEST, ExperimentRecord, FORMAT,
-    FORMAT_WITHOUT_DIGEST, RecordedAxes, Status, file_sha256, sha256_hex,
+    FORMAT_WITHOUT_DIGEST, RecordedAxes, Status, Stored, file_sha256, parse_record, sha256_hex,
 };
 pub use summary::{SUMMARY_FILES, SummaryFile, SummaryRow};

@@ -266,3 +266,102 @@ pub fn record_bytes(record: &CellRecord) -> Vec<u8> {
     bytes.push(b'\n');
     bytes
 }
+
+/// A cell's record in a results folder: `cells/<key>.json`.
+pub fn cell_file(cell: &CellId) -> String {
+    format!("cells/{}.json", cell.key())
+}
+
+/// What a stored cell file holds, as a run, a report or a merge judge it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stored {
+    /// No file.
+    Absent,
+    /// A record of this cell and configuration whose digest matches its content.
+    Valid(CellRecord),
+    /// A record (digest intact) of this cell for another configuration.
+    Other(CellRecord),
+    /// A record (digest intact) of another cell: copied, renamed or swapped into this cell's
+    /// file. Never read as this cell's result: report, merge and compare refuse it, a run
+    /// recomputes the cell.
+    Misplaced(CellRecord),
+    /// A format-1 record of this cell and configuration: no digest to check it by.
+    WithoutDigest(CellRecord),
+    /// A record whose digest is missing or does not match its content: edited or damaged.
+    Corrupt,
+    /// Not a cell record this runner reads (truncated, not JSON, another layout): why.
+    Unreadable(String),
+}
+
+impl Stored {
+    /// Judges the bytes of the record file of `cell` for config `hash`.
+    pub fn judge(bytes: &[u8], hash: &str, cell: &CellId) -> Stored {
+        let record: CellRecord = match serde_json::from_slice(bytes) {
+            Ok(r) => r,
+            Err(e) => return Stored::Unreadable(format!("not a complete cell record ({e})")),
+        };
+        let ours = record.config_hash == hash && record.cell == *cell;
+        match record.format {
+            FORMAT if !record.digest_matches() => Stored::Corrupt,
+            FORMAT | FORMAT_WITHOUT_DIGEST if record.cell != *cell => Stored::Misplaced(record),
+            FORMAT if ours => Stored::Valid(record),
+            FORMAT => Stored::Other(record),
+            FORMAT_WITHOUT_DIGEST if ours => Stored::WithoutDigest(record),
+            FORMAT_WITHOUT_DIGEST => Stored::Other(record),
+            other => Stored::Unreadable(format!(
+                "record format {other}; this runner reads format {FORMAT} (and {} through \
+                 `runner upgrade`)",
+                FORMAT_WITHOUT_DIGEST
+            )),
+        }
+    }
+
+    /// Reads and judges `path`, the record file of `cell` for config `hash`.
+    pub fn read(path: &Path, hash: &str, cell: &CellId) -> Stored {
+        match std::fs::read(path) {
+            Ok(bytes) => Stored::judge(&bytes, hash, cell),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Stored::Absent,
+            Err(e) => Stored::Unreadable(format!("cannot read: {e}")),
+        }
+    }
+
+    /// Why a report or a merge refuses this file, and what to do (`None`: it does not). `dir`:
+    /// the results folder the file is in.
+    pub fn refusal(&self, dir: &Path) -> Option<String> {
+        let redo = format!(
+            "re-run the experiment on {} to recompute it (`runner <experiment.yaml> --out {}`), \
+             or restore the file",
+            dir.display(),
+            dir.display()
+        );
+        Some(match self {
+            Stored::Absent | Stored::Valid(_) | Stored::Other(_) => return None,
+            Stored::Corrupt => format!(
+                "its digest does not match its content: the file was edited or damaged after \
+                 it was written; {redo}"
+            ),
+            Stored::Misplaced(record) => format!(
+                "it holds the record of cell {} (whose file is {}), not of the cell its name \
+                 says: a file copied, renamed or swapped; {redo}",
+                record.cell.key(),
+                cell_file(&record.cell)
+            ),
+            Stored::WithoutDigest(_) => format!(
+                "a record of format {FORMAT_WITHOUT_DIGEST}, which carries no digest to check \
+                 it by; run `runner upgrade {}` to add the digests (it trusts the records' \
+                 content as format {FORMAT_WITHOUT_DIGEST} did)",
+                dir.display()
+            ),
+            Stored::Unreadable(why) => format!("{why}; {redo}"),
+        })
+    }
+}
+
+/// The record in `bytes` if it is a complete record of `cell` for config `hash` whose digest
+/// matches its content ([`Stored::judge`] says why not).
+pub fn parse_record(bytes: &[u8], hash: &str, cell: &CellId) -> Option<CellRecord> {
+    match Stored::judge(bytes, hash, cell) {
+        Stored::Valid(r) => Some(r),
+        _ => None,
+    }
+}
