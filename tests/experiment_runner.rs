@@ -365,18 +365,13 @@ fn summaries_list_every_cell_with_flattened_values() {
     assert_eq!(json["counts"]["failed"], 3);
     assert_eq!(json["cells"][0]["values"]["nested.list.len"], 3);
     assert_eq!(json["cells"][0]["seed"], seed.to_string());
-    // The fake computer learns nothing: the learning tables hold their headers only.
-    for (file, header) in [
-        (
-            "learning_curves.csv",
-            "vocabulary,head,ground,seed,episode,success\n",
-        ),
-        (
-            "learning_evaluations.csv",
-            "vocabulary,head,ground,seed,episode,greedy_success_share\n",
-        ),
-    ] {
-        assert_eq!(std::fs::read_to_string(out.join(file)).unwrap(), header);
+    // The learning tables are the paper's computer's summary files: the generic runner with
+    // the fake computer writes only its own two.
+    for file in ["learning_curves.csv", "learning_evaluations.csv"] {
+        assert!(
+            !out.join(file).exists(),
+            "{file} written for the fake computer"
+        );
     }
 }
 

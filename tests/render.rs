@@ -1,5 +1,5 @@
 //! Headless rendering with MuJoCo's renderer through EGL (src/mujoco/render.rs) and the GIF and
-//! PNG encoders (src/render.rs).
+//! PNG encoders (src/ops/film/encode.rs).
 //!
 //! These tests need EGL and Mesa (`apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri`; CI
 //! installs them). Without them they fail with the renderer's message, which says so: they are

@@ -19,6 +19,7 @@ use crate::experiment::plan::{CellId, grid_cells};
 use crate::experiment::results::{
     self as store, ExperimentRecord, ResultsFolder, Status, StoreError, Stored,
 };
+use crate::paper::made_by_paper_cells;
 use crate::paper::summaries::learning_summaries;
 
 #[derive(Debug, thiserror::Error)]
@@ -280,7 +281,12 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
         copied += 1;
     }
     let records: Vec<_> = cells.iter().map(|c| store.load(c)).collect();
-    store.write_summary(&cells, &records, &learning_summaries(&cells, &records))?;
+    let extra = if made_by_paper_cells(&record.computer) {
+        learning_summaries(&cells, &records)
+    } else {
+        Vec::new()
+    };
+    store.write_summary(&cells, &records, &extra)?;
     let count = |s: Status| {
         records
             .iter()

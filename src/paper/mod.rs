@@ -63,6 +63,16 @@ pub struct PaperCellResult {
     pub learning: Option<LearningResult>,
 }
 
+/// The paper's cells' fingerprint (`experiment.json`'s `computer`, part of the config hash);
+/// bump its version when a change to the computation changes results.
+pub const FINGERPRINT: &str = "paper-cells/3";
+
+/// Whether a results folder's `computer` is (any version of) the paper's cells: only those
+/// folders have a report and the learning summaries.
+pub fn made_by_paper_cells(computer: &str) -> bool {
+    computer.starts_with("paper-cells")
+}
+
 /// The real cell computer.
 pub struct PaperCells {
     vocabularies: Vocabularies,
@@ -688,8 +698,7 @@ impl CellComputer for PaperCells {
     }
 
     fn fingerprint(&self) -> String {
-        // Bump when a change to the computation changes results.
-        "paper-cells/3".into()
+        FINGERPRINT.into()
     }
 
     fn estimate(&self, cell: &CellId, exp: &Experiment) -> CellEstimate {

@@ -288,7 +288,7 @@ pub fn write_if_paper_cells(dir: &Path) -> Result<Option<Written>, ReportError> 
         .map_err(|e| read_error(&path, format!("not an experiment record: {e}")))?;
     if !meta["computer"]
         .as_str()
-        .is_some_and(|c| c.starts_with("paper-cells"))
+        .is_some_and(crate::paper::made_by_paper_cells)
     {
         return Ok(None);
     }
