@@ -253,6 +253,184 @@ impl Range {
     }
 }
 
+/// The range rules of `<option>`'s real-valued attributes, in the order they are checked:
+/// (attribute, its values, their range, what is valid). A single value is a slice of one,
+/// borrowed from `o`.
+fn real_option_rules(o: &ffi::mjOption) -> [(&'static str, &[f64], Range, &'static str); 16] {
+    [
+        (
+            "timestep",
+            std::slice::from_ref(&o.timestep),
+            Range::Positive(MAX_TIMESTEP_S),
+            "a positive, finite number of seconds, at most 1",
+        ),
+        (
+            "impratio",
+            std::slice::from_ref(&o.impratio),
+            Range::Positive(1e6),
+            "a positive, finite ratio (MuJoCo's default: 1)",
+        ),
+        (
+            "tolerance",
+            std::slice::from_ref(&o.tolerance),
+            Range::NonNegative(1.0),
+            "from 0 to 1 (MuJoCo's default: 1e-8)",
+        ),
+        (
+            "ls_tolerance",
+            std::slice::from_ref(&o.ls_tolerance),
+            Range::NonNegative(1.0),
+            "from 0 to 1 (MuJoCo's default: 0.01)",
+        ),
+        (
+            "noslip_tolerance",
+            std::slice::from_ref(&o.noslip_tolerance),
+            Range::NonNegative(1.0),
+            "from 0 to 1 (MuJoCo's default: 1e-6)",
+        ),
+        (
+            "ccd_tolerance",
+            std::slice::from_ref(&o.ccd_tolerance),
+            Range::NonNegative(1.0),
+            "from 0 to 1 (MuJoCo's default: 1e-6)",
+        ),
+        (
+            "sleep_tolerance",
+            std::slice::from_ref(&o.sleep_tolerance),
+            Range::NonNegative(1e6),
+            "a finite number, 0 or more",
+        ),
+        (
+            "gravity",
+            &o.gravity,
+            Range::Magnitude(1000.0),
+            "three finite numbers, m/s², each at most 1000 in size",
+        ),
+        (
+            "wind",
+            &o.wind,
+            Range::Magnitude(1000.0),
+            "three finite numbers, m/s, each at most 1000 in size",
+        ),
+        (
+            "magnetic",
+            &o.magnetic,
+            Range::Magnitude(1e6),
+            "three finite numbers",
+        ),
+        (
+            "density",
+            std::slice::from_ref(&o.density),
+            Range::NonNegative(1e5),
+            "from 0 to 1e5 kg/m³ (air: 1.2, water: 1000)",
+        ),
+        (
+            "viscosity",
+            std::slice::from_ref(&o.viscosity),
+            Range::NonNegative(1e4),
+            "from 0 to 1e4 Pa·s (air: 1.8e-5, water: 0.0009)",
+        ),
+        (
+            "o_margin",
+            std::slice::from_ref(&o.o_margin),
+            Range::NonNegative(1e3),
+            "a finite distance, 0 or more, m",
+        ),
+        (
+            "o_solref",
+            &o.o_solref,
+            Range::Magnitude(1e10),
+            "two finite numbers",
+        ),
+        (
+            "o_solimp",
+            &o.o_solimp,
+            Range::Magnitude(1e10),
+            "five finite numbers",
+        ),
+        (
+            "o_friction",
+            &o.o_friction,
+            Range::NonNegative(1e10),
+            "five finite numbers, 0 or more",
+        ),
+    ]
+}
+
+/// The first real-valued `<option>` attribute out of its range ([`real_option_rules`]).
+fn check_real_options(o: &ffi::mjOption) -> std::result::Result<(), OptionProblem> {
+    for (attribute, values, range, valid) in real_option_rules(o) {
+        if !values.iter().all(|&v| range.admits(v)) {
+            let value: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
+            return Err(OptionProblem {
+                element: "option",
+                attribute,
+                value: value.join(" "),
+                valid,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The rules of `<option>`'s iteration counts, in the order they are checked: (attribute,
+/// value, least valid value, what is valid); each is at most [`MAX_ITERATIONS`].
+fn count_option_rules(o: &ffi::mjOption) -> [(&'static str, c_int, c_int, &'static str); 6] {
+    [
+        (
+            "iterations",
+            o.iterations,
+            1,
+            "a whole number from 1 to 10000 (MuJoCo's default: 100)",
+        ),
+        (
+            "ls_iterations",
+            o.ls_iterations,
+            0,
+            "a whole number from 0 to 10000 (MuJoCo's default: 50)",
+        ),
+        (
+            "noslip_iterations",
+            o.noslip_iterations,
+            0,
+            "a whole number from 0 to 10000 (MuJoCo's default: 0)",
+        ),
+        (
+            "ccd_iterations",
+            o.ccd_iterations,
+            1,
+            "a whole number from 1 to 10000 (MuJoCo's default: 35)",
+        ),
+        (
+            "sdf_iterations",
+            o.sdf_iterations,
+            1,
+            "a whole number from 1 to 10000 (MuJoCo's default: 10)",
+        ),
+        (
+            "sdf_initpoints",
+            o.sdf_initpoints,
+            1,
+            "a whole number from 1 to 10000 (MuJoCo's default: 40)",
+        ),
+    ]
+}
+
+/// The first `<option>` iteration count out of its range ([`count_option_rules`]).
+fn check_count_options(o: &ffi::mjOption) -> std::result::Result<(), OptionProblem> {
+    for (attribute, value, least, valid) in count_option_rules(o) {
+        if !(least..=MAX_ITERATIONS).contains(&value) {
+            return Err(OptionProblem {
+                element: "option",
+                attribute,
+                value: value.to_string(),
+                valid,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The largest integration timestep the runner accepts, in `<option timestep>` and in an
 /// experiment's `physics.timestep` alike: one second, far above any stable step of MiniDog6M
 /// (0.002 s), and small enough that a step never runs unbounded.
@@ -559,163 +737,13 @@ impl Model {
     /// shared with the experiment file's `physics.timestep`).
     pub fn check_options(&self) -> std::result::Result<(), OptionProblem> {
         let o = &self.raw().opt;
-        let reals: [(&'static str, &[f64], Range, &'static str); 16] = [
-            (
-                "timestep",
-                &[o.timestep],
-                Range::Positive(MAX_TIMESTEP_S),
-                "a positive, finite number of seconds, at most 1",
-            ),
-            (
-                "impratio",
-                &[o.impratio],
-                Range::Positive(1e6),
-                "a positive, finite ratio (MuJoCo's default: 1)",
-            ),
-            (
-                "tolerance",
-                &[o.tolerance],
-                Range::NonNegative(1.0),
-                "from 0 to 1 (MuJoCo's default: 1e-8)",
-            ),
-            (
-                "ls_tolerance",
-                &[o.ls_tolerance],
-                Range::NonNegative(1.0),
-                "from 0 to 1 (MuJoCo's default: 0.01)",
-            ),
-            (
-                "noslip_tolerance",
-                &[o.noslip_tolerance],
-                Range::NonNegative(1.0),
-                "from 0 to 1 (MuJoCo's default: 1e-6)",
-            ),
-            (
-                "ccd_tolerance",
-                &[o.ccd_tolerance],
-                Range::NonNegative(1.0),
-                "from 0 to 1 (MuJoCo's default: 1e-6)",
-            ),
-            (
-                "sleep_tolerance",
-                &[o.sleep_tolerance],
-                Range::NonNegative(1e6),
-                "a finite number, 0 or more",
-            ),
-            (
-                "gravity",
-                &o.gravity,
-                Range::Magnitude(1000.0),
-                "three finite numbers, m/s², each at most 1000 in size",
-            ),
-            (
-                "wind",
-                &o.wind,
-                Range::Magnitude(1000.0),
-                "three finite numbers, m/s, each at most 1000 in size",
-            ),
-            (
-                "magnetic",
-                &o.magnetic,
-                Range::Magnitude(1e6),
-                "three finite numbers",
-            ),
-            (
-                "density",
-                &[o.density],
-                Range::NonNegative(1e5),
-                "from 0 to 1e5 kg/m³ (air: 1.2, water: 1000)",
-            ),
-            (
-                "viscosity",
-                &[o.viscosity],
-                Range::NonNegative(1e4),
-                "from 0 to 1e4 Pa·s (air: 1.8e-5, water: 0.0009)",
-            ),
-            (
-                "o_margin",
-                &[o.o_margin],
-                Range::NonNegative(1e3),
-                "a finite distance, 0 or more, m",
-            ),
-            (
-                "o_solref",
-                &o.o_solref,
-                Range::Magnitude(1e10),
-                "two finite numbers",
-            ),
-            (
-                "o_solimp",
-                &o.o_solimp,
-                Range::Magnitude(1e10),
-                "five finite numbers",
-            ),
-            (
-                "o_friction",
-                &o.o_friction,
-                Range::NonNegative(1e10),
-                "five finite numbers, 0 or more",
-            ),
-        ];
-        for (attribute, values, range, valid) in reals {
-            if !values.iter().all(|&v| range.admits(v)) {
-                let value: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
-                return Err(OptionProblem {
-                    element: "option",
-                    attribute,
-                    value: value.join(" "),
-                    valid,
-                });
-            }
-        }
-        let counts: [(&'static str, c_int, c_int, &'static str); 6] = [
-            (
-                "iterations",
-                o.iterations,
-                1,
-                "a whole number from 1 to 10000 (MuJoCo's default: 100)",
-            ),
-            (
-                "ls_iterations",
-                o.ls_iterations,
-                0,
-                "a whole number from 0 to 10000 (MuJoCo's default: 50)",
-            ),
-            (
-                "noslip_iterations",
-                o.noslip_iterations,
-                0,
-                "a whole number from 0 to 10000 (MuJoCo's default: 0)",
-            ),
-            (
-                "ccd_iterations",
-                o.ccd_iterations,
-                1,
-                "a whole number from 1 to 10000 (MuJoCo's default: 35)",
-            ),
-            (
-                "sdf_iterations",
-                o.sdf_iterations,
-                1,
-                "a whole number from 1 to 10000 (MuJoCo's default: 10)",
-            ),
-            (
-                "sdf_initpoints",
-                o.sdf_initpoints,
-                1,
-                "a whole number from 1 to 10000 (MuJoCo's default: 40)",
-            ),
-        ];
-        for (attribute, value, least, valid) in counts {
-            if !(least..=MAX_ITERATIONS).contains(&value) {
-                return Err(OptionProblem {
-                    element: "option",
-                    attribute,
-                    value: value.to_string(),
-                    valid,
-                });
-            }
-        }
+        check_real_options(o)?;
+        check_count_options(o)?;
+        self.check_arena()
+    }
+
+    /// `<size memory>` within [`MAX_ARENA_BYTES`].
+    fn check_arena(&self) -> std::result::Result<(), OptionProblem> {
         if self.arena_bytes() > MAX_ARENA_BYTES {
             return Err(OptionProblem {
                 element: "size",

@@ -94,6 +94,23 @@ fn short(hash: &str) -> &str {
 /// Merges `inputs` into `out` (created if needed; it may hold results of the same configuration
 /// already, and may be one of the inputs) and writes the summaries for the whole grid.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> {
+    let record = agreed_record(inputs)?;
+    let cells = grid_of(&record, &inputs[0])?;
+    check_out_config(out, &record)?;
+    let out_canonical = canonical(out);
+    let sources = sources(inputs, &out_canonical);
+    // Decide everything before writing anything, so a conflict leaves `out` as it was.
+    let plan = plan(&cells, out, &out_canonical, &sources, &record)?;
+    plan.refuse_if_unsafe()?;
+    let store = Store::open(out, &record, false)?;
+    let copied = copy_steps(&store, &plan.steps)?;
+    let records: Vec<_> = cells.iter().map(|c| store.load(c)).collect();
+    store.write_summary(&cells, &records, &learning_summaries(&cells, &records))?;
+    Ok(report(out, &record, &cells, &records, copied, plan.ignored))
+}
+
+/// The inputs' common experiment.json: every folder must have one, all of one configuration.
+fn agreed_record(inputs: &[PathBuf]) -> Result<ExperimentRecord, MergeError> {
     if inputs.is_empty() {
         return Err(MergeError::Input(
             "no folders to merge; give at least one results folder".into(),
@@ -122,142 +139,211 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
             list.join("\n")
         )));
     }
+    Ok(record)
+}
+
+/// The grid's cells, from the configuration `record` holds (read from folder `first`).
+fn grid_of(record: &ExperimentRecord, first: &Path) -> Result<Vec<CellId>, MergeError> {
     let axes: GridAxes = serde_json::from_value(record.config["grid"].clone()).map_err(|e| {
         MergeError::Input(format!(
             "{}: the configuration has no readable grid: {e}",
-            inputs[0].join("experiment.json").display()
+            first.join("experiment.json").display()
         ))
     })?;
-    let cells = grid_cells(&axes);
+    Ok(grid_cells(&axes))
+}
+
+/// Refuses an `out` that already holds results of another configuration.
+fn check_out_config(out: &Path, record: &ExperimentRecord) -> Result<(), MergeError> {
     if out.join("experiment.json").exists() {
         let there = read_meta(out)?;
         if there.config_hash != record.config_hash {
             return Err(StoreError::OtherConfig {
                 path: out.to_owned(),
                 stored: there.config_hash,
-                current: record.config_hash,
+                current: record.config_hash.clone(),
             }
             .into());
         }
     }
+    Ok(())
+}
 
-    // The sources: the inputs other than `out`, each once.
-    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_owned());
-    let out_canonical = canonical(out);
-    let mut seen = BTreeSet::from([out_canonical.clone()]);
-    let sources: Vec<&PathBuf> = inputs
+/// A path as the file system resolves it (as given when it cannot), to tell folders apart.
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_owned())
+}
+
+/// The sources: the inputs other than `out`, each once.
+fn sources<'a>(inputs: &'a [PathBuf], out_canonical: &Path) -> Vec<&'a PathBuf> {
+    let mut seen = BTreeSet::from([out_canonical.to_owned()]);
+    inputs
         .iter()
         .filter(|d| seen.insert(canonical(d)))
-        .collect();
+        .collect()
+}
 
-    // Decide everything before writing anything, so a conflict leaves `out` as it was.
-    let mut ignored = Vec::new();
-    let mut conflicts = Vec::new();
-    let mut damaged = Vec::new();
-    let mut steps = Vec::new();
-    for cell in &cells {
-        let file = Store::cell_file(cell);
-        let mut pool: Vec<Candidate> = Vec::new();
-        for dir in std::iter::once(&out.to_path_buf()).chain(sources.iter().copied()) {
-            let path = dir.join(&file);
-            // Absent: nothing to merge; anything else that is not a readable regular file (a
-            // directory where the record belongs) is refused, not skipped.
-            let bytes = match crate::files::read_bytes(&path, crate::files::TEXT_LIMIT) {
-                Ok(b) => b,
-                Err(crate::files::ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
-                    continue;
-                }
-                Err(e) => {
-                    damaged.push(format!("  {}: {e}", path.display()));
-                    continue;
-                }
-            };
-            let stored = Stored::judge(&bytes, &record.config_hash, cell);
-            if let Some(why) = stored.refusal(dir) {
-                damaged.push(format!("  {}: {why}", path.display()));
+/// Everything a merge decides before it writes anything.
+#[derive(Default)]
+struct Plan {
+    ignored: Vec<(PathBuf, String)>,
+    conflicts: Vec<String>,
+    damaged: Vec<String>,
+    steps: Vec<Step>,
+}
+
+impl Plan {
+    /// Refuses the merge when a record or log cannot be vouched for, then on any conflict.
+    fn refuse_if_unsafe(&self) -> Result<(), MergeError> {
+        if !self.damaged.is_empty() {
+            return Err(MergeError::Input(format!(
+                "records or logs that cannot be vouched for; nothing was merged:\n{}",
+                self.damaged.join("\n")
+            )));
+        }
+        if !self.conflicts.is_empty() {
+            return Err(MergeError::Input(format!(
+                "conflicting results (the same cell with different contents); nothing was \
+                 merged. Keep one of each pair (delete the other file) and merge again:\n{}",
+                self.conflicts.join("\n")
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Per cell, in grid order: which folder's record to take, and what stands in the way.
+fn plan(
+    cells: &[CellId],
+    out: &Path,
+    out_canonical: &Path,
+    sources: &[&PathBuf],
+    record: &ExperimentRecord,
+) -> Result<Plan, MergeError> {
+    let mut plan = Plan::default();
+    for cell in cells {
+        let pool = candidates(cell, out, sources, record, &mut plan);
+        if let Some(step) = choose(cell, &pool, out_canonical, &mut plan)? {
+            plan.steps.push(step);
+        }
+    }
+    Ok(plan)
+}
+
+/// The folders' records of `cell` that may be merged: the final ones if any is final, else
+/// the failed ones. Damaged records and those of another configuration go into `plan`.
+fn candidates(
+    cell: &CellId,
+    out: &Path,
+    sources: &[&PathBuf],
+    record: &ExperimentRecord,
+    plan: &mut Plan,
+) -> Vec<Candidate> {
+    let file = Store::cell_file(cell);
+    let mut pool: Vec<Candidate> = Vec::new();
+    for dir in std::iter::once(&out.to_path_buf()).chain(sources.iter().copied()) {
+        let path = dir.join(&file);
+        // Absent: nothing to merge; anything else that is not a readable regular file (a
+        // directory where the record belongs) is refused, not skipped.
+        let bytes = match crate::files::read_bytes(&path, crate::files::TEXT_LIMIT) {
+            Ok(b) => b,
+            Err(crate::files::ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
                 continue;
             }
-            match stored {
-                Stored::Valid(r) if r.experiment == record.experiment => pool.push(Candidate {
-                    dir: dir.clone(),
-                    bytes,
-                    is_final: r.is_final(),
-                    log_sha256: r.log_sha256,
-                }),
-                _ => ignored.push((path, "a record of another configuration".to_owned())),
+            Err(e) => {
+                plan.damaged.push(format!("  {}: {e}", path.display()));
+                continue;
             }
-        }
-        let any_final = pool.iter().any(|c| c.is_final);
-        pool.retain(|c| c.is_final == any_final);
-        let Some(first) = pool.first() else {
-            continue;
         };
-        for other in &pool[1..] {
-            if other.bytes != first.bytes {
-                conflicts.push(format!(
-                    "  {}: {} and {} differ",
-                    cell.key(),
-                    first.dir.join(&file).display(),
-                    other.dir.join(&file).display()
-                ));
-            }
+        let stored = Stored::judge(&bytes, &record.config_hash, cell);
+        if let Some(why) = stored.refusal(dir) {
+            plan.damaged.push(format!("  {}: {why}", path.display()));
+            continue;
         }
-        // The log goes with the record: every folder with this record must have the same log.
-        let with_log: Vec<(&Candidate, PathBuf)> = pool
-            .iter()
-            .map(|c| (c, log_path(&c.dir.join("logs"), &cell.key())))
-            .filter(|(_, p)| p.exists())
-            .collect();
-        for (_, other) in with_log.iter().skip(1) {
-            if !same_file_content(&with_log[0].1, other)? {
-                conflicts.push(format!(
-                    "  {}: {} and {} differ",
-                    cell.key(),
-                    with_log[0].1.display(),
-                    other.display()
-                ));
-            }
+        match stored {
+            Stored::Valid(r) if r.experiment == record.experiment => pool.push(Candidate {
+                dir: dir.clone(),
+                bytes,
+                is_final: r.is_final(),
+                log_sha256: r.log_sha256,
+            }),
+            _ => plan
+                .ignored
+                .push((path, "a record of another configuration".to_owned())),
         }
-        let chosen = with_log.first().map_or(first, |(c, _)| *c);
-        // The log goes with its record: it must be the one the record names (unless the
-        // folder carries no logs at all, as a clone of committed results does not).
-        if let Some(want) = &chosen.log_sha256
-            && chosen.dir.join("logs").is_dir()
-        {
-            let log = log_path(&chosen.dir.join("logs"), &cell.key());
-            if store::file_sha256(&log).ok().as_ref() != Some(want) {
-                damaged.push(format!(
-                    "  {}: missing or not the log its record {} names (sha256); re-run the \
-                     experiment on {} to regenerate it, or restore the file",
-                    log.display(),
-                    chosen.dir.join(&file).display(),
-                    chosen.dir.display()
-                ));
-            }
-        }
-        let from_out = canonical(&chosen.dir) == out_canonical;
-        steps.push(Step {
-            cell: cell.clone(),
-            from: (!from_out).then(|| chosen.dir.clone()),
-        });
     }
-    if !damaged.is_empty() {
-        return Err(MergeError::Input(format!(
-            "records or logs that cannot be vouched for; nothing was merged:\n{}",
-            damaged.join("\n")
-        )));
-    }
-    if !conflicts.is_empty() {
-        return Err(MergeError::Input(format!(
-            "conflicting results (the same cell with different contents); nothing was merged. \
-             Keep one of each pair (delete the other file) and merge again:\n{}",
-            conflicts.join("\n")
-        )));
-    }
+    let any_final = pool.iter().any(|c| c.is_final);
+    pool.retain(|c| c.is_final == any_final);
+    pool
+}
 
-    let store = Store::open(out, &record, false)?;
+/// The candidate whose record (and log) `cell` gets, or `None` when no folder has one.
+/// Records or logs that differ between folders are conflicts, a log that is not the one its
+/// record names is damage: both go into `plan`.
+fn choose(
+    cell: &CellId,
+    pool: &[Candidate],
+    out_canonical: &Path,
+    plan: &mut Plan,
+) -> Result<Option<Step>, MergeError> {
+    let file = Store::cell_file(cell);
+    let Some(first) = pool.first() else {
+        return Ok(None);
+    };
+    for other in &pool[1..] {
+        if other.bytes != first.bytes {
+            plan.conflicts.push(format!(
+                "  {}: {} and {} differ",
+                cell.key(),
+                first.dir.join(&file).display(),
+                other.dir.join(&file).display()
+            ));
+        }
+    }
+    // The log goes with the record: every folder with this record must have the same log.
+    let with_log: Vec<(&Candidate, PathBuf)> = pool
+        .iter()
+        .map(|c| (c, log_path(&c.dir.join("logs"), &cell.key())))
+        .filter(|(_, p)| p.exists())
+        .collect();
+    for (_, other) in with_log.iter().skip(1) {
+        if !same_file_content(&with_log[0].1, other)? {
+            plan.conflicts.push(format!(
+                "  {}: {} and {} differ",
+                cell.key(),
+                with_log[0].1.display(),
+                other.display()
+            ));
+        }
+    }
+    let chosen = with_log.first().map_or(first, |(c, _)| *c);
+    // The log goes with its record: it must be the one the record names (unless the
+    // folder carries no logs at all, as a clone of committed results does not).
+    if let Some(want) = &chosen.log_sha256
+        && chosen.dir.join("logs").is_dir()
+    {
+        let log = log_path(&chosen.dir.join("logs"), &cell.key());
+        if store::file_sha256(&log).ok().as_ref() != Some(want) {
+            plan.damaged.push(format!(
+                "  {}: missing or not the log its record {} names (sha256); re-run the \
+                 experiment on {} to regenerate it, or restore the file",
+                log.display(),
+                chosen.dir.join(&file).display(),
+                chosen.dir.display()
+            ));
+        }
+    }
+    let from_out = canonical(&chosen.dir) == out_canonical;
+    Ok(Some(Step {
+        cell: cell.clone(),
+        from: (!from_out).then(|| chosen.dir.clone()),
+    }))
+}
+
+/// Copies each step's record and log into `store`; returns how many records were copied.
+fn copy_steps(store: &Store, steps: &[Step]) -> Result<usize, MergeError> {
     let mut copied = 0;
-    for step in &steps {
+    for step in steps {
         let Some(from) = &step.from else {
             continue;
         };
@@ -279,15 +365,25 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
         store::atomic_write(&store.cell_path(&step.cell), &bytes)?;
         copied += 1;
     }
-    let records: Vec<_> = cells.iter().map(|c| store.load(c)).collect();
-    store.write_summary(&cells, &records, &learning_summaries(&cells, &records))?;
+    Ok(copied)
+}
+
+/// The merge's counts from the records `out` holds now.
+fn report(
+    out: &Path,
+    record: &ExperimentRecord,
+    cells: &[CellId],
+    records: &[Option<store::CellRecord>],
+    copied: usize,
+    ignored: Vec<(PathBuf, String)>,
+) -> MergeReport {
     let count = |s: Status| {
         records
             .iter()
             .filter(|r| r.as_ref().is_some_and(|r| r.status == s))
             .count()
     };
-    Ok(MergeReport {
+    MergeReport {
         out: out.to_owned(),
         experiment: record.experiment.clone(),
         config_hash: record.config_hash.clone(),
@@ -298,10 +394,10 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, MergeError> 
         diverged: count(Status::Diverged),
         missing: cells
             .iter()
-            .zip(&records)
+            .zip(records)
             .filter(|(_, r)| r.is_none())
             .map(|(c, _)| c.clone())
             .collect(),
         ignored,
-    })
+    }
 }

@@ -293,8 +293,18 @@ pub fn ensemble(
     plots_skipped: Option<&str>,
 ) -> String {
     let mut md = String::new();
-    let n = &doc.null_distribution;
-    let p = &doc.permutation_baseline;
+    overview(&mut md, data, doc);
+    null_distribution_section(&mut md, doc);
+    design_rules_section(&mut md, doc);
+    predictors_section(&mut md, doc);
+    vocabularies_section(&mut md, doc);
+    verdicts_by_k(&mut md, doc);
+    plots_section(&mut md, plots_skipped);
+    md
+}
+
+/// The title and the list of what the report rests on (units, source, amendments).
+fn overview(md: &mut String, data: &EnsembleData, doc: &EnsembleDocument) {
     let _ = writeln!(
         md,
         "# The vocabulary ensemble: does Table 2 depend on the vocabularies?\n"
@@ -341,59 +351,88 @@ pub fn ensemble(
         }
         md.push('\n');
     }
+}
 
+/// Section 1: the headline verdict on Table 2, the null distribution's figures, and its power.
+fn null_distribution_section(md: &mut String, doc: &EnsembleDocument) {
+    let n = &doc.null_distribution;
     let _ = writeln!(md, "## 1. Table 2 against the null distribution\n");
     let _ = writeln!(md, "{}\n", table2_sentence(doc));
     let _ = writeln!(md, "| | value |");
     let _ = writeln!(md, "|---|---|");
-    let _ = writeln!(
-        md,
-        "| ordered six-sets with the paper's Co and Flx ranks | {} ({}, {} evaluated) |",
-        n.consistent_sets, n.method, n.sets
-    );
-    let _ = writeln!(
-        md,
-        "| mean ρ over the nine emergent columns: median [5%, 95%] | {} [{}, {}] |",
-        num(n.mean_rho.median, 3),
-        num(n.mean_rho.p05, 3),
-        num(n.mean_rho.p95, 3)
-    );
-    let _ = writeln!(
-        md,
-        "| maximum, and the first set attaining it (as V1–V6) | {} ({}) |",
-        num(n.mean_rho.max, 3),
-        n.best_set.join(", ")
-    );
-    let _ = writeln!(
-        md,
-        "| share of sets with mean ρ ≥ 0.5 | {} |",
-        percent(n.share_mean_rho_ge_0_5)
-    );
-    let _ = writeln!(
-        md,
-        "| equal ranks of 54 (at most 52: see docs/ensemble-results.md): median [5%, 95%], max | {} [{}, {}], {} |",
-        num(n.equal_ranks.median, 1),
-        num(n.equal_ranks.p05, 1),
-        num(n.equal_ranks.p95, 1),
-        num(n.equal_ranks.max, 0)
-    );
-    let _ = writeln!(
-        md,
-        "| our V1–V6: mean ρ, equal ranks, percentile in the null distribution | {}, {}, {} |",
-        num(n.ours_mean_rho, 3),
-        n.ours_equal_ranks
-            .map_or_else(|| "–".to_owned(), |e| e.to_string()),
-        percent(n.ours_percentile)
-    );
-    let _ = writeln!(
-        md,
-        "| permutation baseline ({} draws of random ranks): median, 95th, 99.9th percentile, share ≥ 0.5 | {}, {}, {}, {} |",
-        p.draws,
-        num(p.median, 3),
-        num(p.p95, 3),
-        num(p.p999, 3),
-        percent(p.share_mean_rho_ge_0_5)
-    );
+    for (label, value) in null_distribution_rows(doc) {
+        let _ = writeln!(md, "| {label} | {value} |");
+    }
+    column_rho_medians(md, n);
+    table2_power(md, n);
+}
+
+/// Section 1's two-column table, as (label, value) rows.
+fn null_distribution_rows(doc: &EnsembleDocument) -> [(String, String); 7] {
+    let n = &doc.null_distribution;
+    let p = &doc.permutation_baseline;
+    [
+        (
+            "ordered six-sets with the paper's Co and Flx ranks".to_owned(),
+            format!("{} ({}, {} evaluated)", n.consistent_sets, n.method, n.sets),
+        ),
+        (
+            "mean ρ over the nine emergent columns: median [5%, 95%]".to_owned(),
+            format!(
+                "{} [{}, {}]",
+                num(n.mean_rho.median, 3),
+                num(n.mean_rho.p05, 3),
+                num(n.mean_rho.p95, 3)
+            ),
+        ),
+        (
+            "maximum, and the first set attaining it (as V1–V6)".to_owned(),
+            format!("{} ({})", num(n.mean_rho.max, 3), n.best_set.join(", ")),
+        ),
+        (
+            "share of sets with mean ρ ≥ 0.5".to_owned(),
+            percent(n.share_mean_rho_ge_0_5),
+        ),
+        (
+            "equal ranks of 54 (at most 52: see docs/ensemble-results.md): median [5%, 95%], max"
+                .to_owned(),
+            format!(
+                "{} [{}, {}], {}",
+                num(n.equal_ranks.median, 1),
+                num(n.equal_ranks.p05, 1),
+                num(n.equal_ranks.p95, 1),
+                num(n.equal_ranks.max, 0)
+            ),
+        ),
+        (
+            "our V1–V6: mean ρ, equal ranks, percentile in the null distribution".to_owned(),
+            format!(
+                "{}, {}, {}",
+                num(n.ours_mean_rho, 3),
+                n.ours_equal_ranks
+                    .map_or_else(|| "–".to_owned(), |e| e.to_string()),
+                percent(n.ours_percentile)
+            ),
+        ),
+        (
+            format!(
+                "permutation baseline ({} draws of random ranks): median, 95th, 99.9th \
+                 percentile, share ≥ 0.5",
+                p.draws
+            ),
+            format!(
+                "{}, {}, {}, {}",
+                num(p.median, 3),
+                num(p.p95, 3),
+                num(p.p999, 3),
+                percent(p.share_mean_rho_ge_0_5)
+            ),
+        ),
+    ]
+}
+
+/// Section 1's one-row table of the median ρ of each emergent column.
+fn column_rho_medians(md: &mut String, n: &super::null::NullDistribution) {
     let _ = writeln!(md, "\nMedian ρ per column over the sets:\n");
     let _ = writeln!(
         md,
@@ -414,9 +453,10 @@ pub fn ensemble(
             .collect::<Vec<_>>()
             .join(" | ")
     );
+}
 
-    table2_power(&mut md, n);
-
+/// Section 2: the rules' verdicts, per head, their power, and the results without verdict.
+fn design_rules_section(md: &mut String, doc: &EnsembleDocument) {
     let _ = writeln!(md, "\n## 2. The paper's design rules\n");
     let _ = writeln!(
         md,
@@ -426,6 +466,14 @@ pub fn ensemble(
          under Bonferroni intervals (14 rules).\n",
         super::rules::REPLICATES
     );
+    rules_table(md, doc);
+    rules_per_head(md, doc);
+    rules_power(md, doc);
+    side_results(md, &doc.side_results);
+}
+
+/// Section 2's main table: one row per rule with its estimate and verdicts.
+fn rules_table(md: &mut String, doc: &EnsembleDocument) {
     let _ = writeln!(
         md,
         "| rule | claim | statistic | estimate [95%] | min. effect | verdict | Bonferroni | precondition |"
@@ -452,6 +500,10 @@ pub fn ensemble(
             r.precondition
         );
     }
+}
+
+/// Section 2's per-head estimates of the rules whose statistic is a mean over heads.
+fn rules_per_head(md: &mut String, doc: &EnsembleDocument) {
     let _ = writeln!(
         md,
         "\nPer head, where a rule's statistic is a mean over heads:\n"
@@ -473,21 +525,25 @@ pub fn ensemble(
             cell("R")
         );
     }
-    rules_power(&mut md, doc);
-    let s = &doc.side_results;
+}
+
+/// "O …; V …; R …; pooled …": a marginal estimate per head and pooled.
+fn marginal(m: &std::collections::BTreeMap<String, Estimate>) -> String {
+    ["O", "V", "R", "pooled"]
+        .iter()
+        .map(|k| {
+            format!(
+                "{k} {}",
+                m.get(*k).map_or("–".to_owned(), |e| estimate(e, 3))
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Section 2's list of results reported without a verdict.
+fn side_results(md: &mut String, s: &super::rules::SideResults) {
     let _ = writeln!(md, "\nReported without verdict:\n");
-    let marginal = |m: &std::collections::BTreeMap<String, Estimate>| {
-        ["O", "V", "R", "pooled"]
-            .iter()
-            .map(|k| {
-                format!(
-                    "{k} {}",
-                    m.get(*k).map_or("–".to_owned(), |e| estimate(e, 3))
-                )
-            })
-            .collect::<Vec<_>>()
-            .join("; ")
-    };
     let _ = writeln!(
         md,
         "- Marginal ρ(Co, LP goodness), all strata together: {}.",
@@ -537,7 +593,10 @@ pub fn ensemble(
             .collect::<Vec<_>>()
             .join(", ")
     );
+}
 
+/// Section 3: the regressions of each emergent column on size, Co and Flx.
+fn predictors_section(md: &mut String, doc: &EnsembleDocument) {
     let _ = writeln!(md, "\n## 3. What predicts the emergent columns\n");
     let _ = writeln!(
         md,
@@ -570,7 +629,10 @@ pub fn ensemble(
             num(f.co_flx_correlation, 3)
         );
     }
+}
 
+/// Section 4: one row per vocabulary, then the vocabularies left out.
+fn vocabularies_section(md: &mut String, doc: &EnsembleDocument) {
     let _ = writeln!(md, "\n## 4. Per vocabulary\n");
     let _ = writeln!(
         md,
@@ -586,68 +648,76 @@ pub fn ensemble(
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for v in &doc.vocabularies {
-        let per = |f: &dyn Fn(&super::units::HeadRow) -> String| {
-            ["O", "V", "R"]
-                .iter()
-                .map(|h| v.heads.get(*h).map_or("–".to_owned(), f))
-                .collect::<Vec<_>>()
-                .join(" / ")
-        };
-        let _ = writeln!(
-            md,
-            "| {}{} | {} | {:.3} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            v.name,
-            if v.sampled { "" } else { " (hand-built)" },
-            v.size,
-            v.co,
-            v.flx,
-            v.stratum.as_deref().unwrap_or("–"),
-            per(&|h| format!("{:.1}", h.bdi)),
-            per(&|h| format!("{:.1} ({:.0})", h.lp_mean_episodes, h.lp_median_episodes)),
-            per(&|h| num(h.rob, 2)),
-            v.position_stable.sequences,
-            v.form_stable.sequences,
-            v.form_and_position_stable.sequences,
-            num(v.form_and_position_stable.step_flx, 3)
-        );
+        vocabulary_row(md, v);
     }
-    if !doc.incomplete.is_empty() {
-        let _ = writeln!(md, "\nLeft out (incomplete):\n");
-        for (name, why) in doc.incomplete.iter().take(20) {
-            let _ = writeln!(md, "- {name}: {why}");
-        }
-        if doc.incomplete.len() > 20 {
-            let _ = writeln!(md, "- … and {} more", doc.incomplete.len() - 20);
-        }
+    left_out(md, doc);
+}
+
+/// Section 4's row of one vocabulary.
+fn vocabulary_row(md: &mut String, v: &super::units::VocabularyRow) {
+    let per = |f: &dyn Fn(&super::units::HeadRow) -> String| {
+        ["O", "V", "R"]
+            .iter()
+            .map(|h| v.heads.get(*h).map_or("–".to_owned(), f))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    let _ = writeln!(
+        md,
+        "| {}{} | {} | {:.3} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        v.name,
+        if v.sampled { "" } else { " (hand-built)" },
+        v.size,
+        v.co,
+        v.flx,
+        v.stratum.as_deref().unwrap_or("–"),
+        per(&|h| format!("{:.1}", h.bdi)),
+        per(&|h| format!("{:.1} ({:.0})", h.lp_mean_episodes, h.lp_median_episodes)),
+        per(&|h| num(h.rob, 2)),
+        v.position_stable.sequences,
+        v.form_stable.sequences,
+        v.form_and_position_stable.sequences,
+        num(v.form_and_position_stable.step_flx, 3)
+    );
+}
+
+/// Section 4's list of incomplete vocabularies (the first 20, then a count).
+fn left_out(md: &mut String, doc: &EnsembleDocument) {
+    if doc.incomplete.is_empty() {
+        return;
     }
+    let _ = writeln!(md, "\nLeft out (incomplete):\n");
+    for (name, why) in doc.incomplete.iter().take(20) {
+        let _ = writeln!(md, "- {name}: {why}");
+    }
+    if doc.incomplete.len() > 20 {
+        let _ = writeln!(md, "- … and {} more", doc.incomplete.len() - 20);
+    }
+}
 
-    verdicts_by_k(&mut md, doc);
-
+/// The links to the plots, or why they were skipped.
+fn plots_section(md: &mut String, plots_skipped: Option<&str>) {
     let _ = writeln!(md, "\n## Plots\n");
-    match plots_skipped {
-        Some(why) => {
-            let _ = writeln!(md, "Skipped: {why}");
-        }
-        None => {
-            for (file, what) in [
-                (
-                    "ensemble_null_rho",
-                    "mean ρ over the null distribution and the permutation baseline",
-                ),
-                ("ensemble_bdi_lp", "BDI against LP per head"),
-                ("ensemble_flx_bdi", "Flx against BDI per head"),
-                (
-                    "ensemble_rules_forest",
-                    "the rules' estimates in units of their minimum effect",
-                ),
-                (
-                    "ensemble_by_k",
-                    "the null distribution's median and maximum and every verdict as K grows",
-                ),
-            ] {
-                let _ = writeln!(md, "- [{what}](plots/{file}.svg)");
-            }
-        }
+    if let Some(why) = plots_skipped {
+        let _ = writeln!(md, "Skipped: {why}");
+        return;
     }
-    md
+    for (file, what) in [
+        (
+            "ensemble_null_rho",
+            "mean ρ over the null distribution and the permutation baseline",
+        ),
+        ("ensemble_bdi_lp", "BDI against LP per head"),
+        ("ensemble_flx_bdi", "Flx against BDI per head"),
+        (
+            "ensemble_rules_forest",
+            "the rules' estimates in units of their minimum effect",
+        ),
+        (
+            "ensemble_by_k",
+            "the null distribution's median and maximum and every verdict as K grows",
+        ),
+    ] {
+        let _ = writeln!(md, "- [{what}](plots/{file}.svg)");
+    }
 }

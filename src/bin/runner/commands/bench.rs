@@ -1,6 +1,6 @@
 //! `runner bench ...`: benchmarks that print ratios against baselines measured in the same run.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Subcommand;
 use minidog::bench;
@@ -120,76 +120,12 @@ pub enum BenchCommand {
 
 pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
     match command {
-        BenchCommand::All { full_grid, json } => {
-            let b = bench::all(full_grid.as_deref())?;
-            if *json {
-                outln!("{}", serde_json::to_string(&b)?);
-            } else {
-                outln!("bench all: each figure against its own baseline, measured in this run");
-                outln!(
-                    "  {:<10} {:<52} {:>14} {:>16} {:>4}",
-                    "benchmark",
-                    "figure",
-                    "value",
-                    "target",
-                    "met"
-                );
-                for t in &b.targets {
-                    outln!(
-                        "  {:<10} {:<52} {:>14.3} {:>16} {:>4}",
-                        t.benchmark,
-                        t.figure,
-                        t.value,
-                        t.target,
-                        if t.met { "yes" } else { "NO" }
-                    );
-                }
-                if let Some(f) = &b.full_grid {
-                    outln!(
-                        "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls as defined \
-                         ({:.0}/s per core), {} simulated ({:.0}/s per core), efficiency {:.3} \
-                         against a bare loop at {:.0} steps/s",
-                        f.experiment,
-                        f.cells,
-                        f.jobs,
-                        f.wall_s,
-                        f.mj_steps,
-                        f.steps_per_s_per_core,
-                        f.simulated_mj_steps,
-                        f.simulated_steps_per_s_per_core,
-                        f.efficiency,
-                        f.raw_steps_per_s
-                    );
-                }
-            }
-        }
+        BenchCommand::All { full_grid, json } => all(full_grid.as_deref(), *json),
         BenchCommand::Logging {
             experiment,
             rounds,
             json,
-        } => {
-            let b = bench::logging(experiment, *rounds)?;
-            if *json {
-                outln!("{}", serde_json::to_string(&b)?);
-            } else {
-                outln!(
-                    "bench logging: {} ({} cells), {} alternating rounds, fastest of each",
-                    b.experiment,
-                    b.cells,
-                    b.rounds
-                );
-                outln!(
-                    "  logging none {:.1} s, {} {:.1} s: {:+.1}% (target <= +10%), {} bytes of logs; \
-                     identical results: {}",
-                    b.none_s,
-                    b.level,
-                    b.logged_s,
-                    100.0 * b.extra,
-                    b.log_bytes,
-                    b.identical
-                );
-            }
-        }
+        } => logging(experiment, *rounds, *json),
         BenchCommand::Ensemble {
             experiment,
             count,
@@ -198,109 +134,16 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
             episodes,
             full_learning,
             json,
-        } => {
-            let (seeds, episodes) = if *full_learning {
-                (None, None)
-            } else {
-                (Some(seeds.unwrap_or(2)), Some(episodes.unwrap_or(30)))
-            };
-            let b = bench::ensemble(experiment, *count, *head, seeds, episodes)?;
-            if *json {
-                outln!("{}", serde_json::to_string(&b)?);
-            } else {
-                outln!(
-                    "bench ensemble: {} vocabularies of {} on {} flat ({} seeds x {} episodes, \
-                     {} jobs)",
-                    b.count,
-                    b.experiment,
-                    b.head,
-                    b.learning_seeds,
-                    b.learning_episodes,
-                    b.jobs
-                );
-                outln!(
-                    "  {:<8} {:>12} {:>12} {:>7} {:>9} {:>9} {:>7}",
-                    "vocab",
-                    "shared",
-                    "alone",
-                    "ratio",
-                    "shared s",
-                    "alone s",
-                    "ratio"
-                );
-                for c in &b.vocabularies {
-                    outln!(
-                        "  {:<8} {:>12} {:>12} {:>7.3} {:>9.2} {:>9.2} {:>7.3}{}",
-                        c.vocabulary,
-                        c.shared_steps,
-                        c.lone_steps,
-                        c.shared_steps as f64 / c.lone_steps as f64,
-                        c.shared_wall_s,
-                        c.lone_wall_s,
-                        c.shared_wall_s / c.lone_wall_s,
-                        if c.identical { "" } else { "  RESULTS DIFFER" }
-                    );
-                }
-                outln!(
-                    "  whole run: shared / sum of lone runs {:.3} (mj_step calls), {:.3} (wall); \
-                     knockdowns {} steps once",
-                    b.step_ratio,
-                    b.wall_ratio,
-                    b.knockdown_steps
-                );
-                outln!(
-                    "  marginal cost of vocabulary {} / alone: {:.3} (steps), {:.3} (wall); \
-                     last tenth {:.3} / {:.3}; target <= {} at K = 50: {}",
-                    b.count,
-                    b.marginal_step_ratio,
-                    b.marginal_wall_ratio,
-                    b.marginal_step_ratio_last_tenth,
-                    b.marginal_wall_ratio_last_tenth,
-                    b.target,
-                    if b.met { "met" } else { "not met" }
-                );
-                outln!(
-                    "  store: {} hits, {} misses, {} records, peak {:.0} MiB; identical \
-                     results: {}; peak RSS {}",
-                    b.store.hits,
-                    b.store.misses,
-                    b.store.records,
-                    b.store.peak_bytes as f64 / (1 << 20) as f64,
-                    b.identical,
-                    b.peak_rss_bytes.map_or("unknown".into(), |r| format!(
-                        "{:.0} MiB",
-                        r as f64 / (1 << 20) as f64
-                    ))
-                );
-            }
-        }
-        BenchCommand::Grid { experiment, json } => {
-            let b = bench::grid(experiment)?;
-            if *json {
-                outln!("{}", serde_json::to_string(&b)?);
-            } else {
-                outln!("bench grid: {} ({} cells)", b.experiment, b.cells);
-                outln!(
-                    "  raw mj_step loop   1 thread {:.0} steps/s, 2 threads {:.0} steps/s: \
-                     scaling {:.3}",
-                    b.raw_1_steps_per_s,
-                    b.raw_2_steps_per_s,
-                    b.raw_scaling
-                );
-                outln!(
-                    "  grid               --jobs 1 {:.1} s, --jobs 2 {:.1} s: scaling {:.3}",
-                    b.grid_1_s,
-                    b.grid_2_s,
-                    b.grid_scaling
-                );
-                outln!(
-                    "  ratio              {:.3} of the raw scaling (target >= 0.95); \
-                     identical results: {}",
-                    b.ratio,
-                    b.identical
-                );
-            }
-        }
+        } => ensemble(
+            experiment,
+            *count,
+            *head,
+            *seeds,
+            *episodes,
+            *full_learning,
+            *json,
+        ),
+        BenchCommand::Grid { experiment, json } => grid(experiment, *json),
         BenchCommand::Learn {
             vocabulary,
             head,
@@ -308,125 +151,346 @@ pub fn run(command: &BenchCommand) -> Result<(), AnyError> {
             cache_seeds,
             cache_episodes,
             json,
-        } => {
-            let r = bench::learn(
-                vocabulary,
-                *head,
-                (*episodes).max(1),
-                (*cache_seeds).max(1),
-                (*cache_episodes).max(1),
-            )?;
-            let b = &r.speed;
-            if *json {
-                outln!("{}", serde_json::to_string(&r)?);
-            } else {
-                outln!(
-                    "bench learn: {vocabulary} on the {head} head, flat, {} episodes",
-                    b.episodes
-                );
-                outln!("  episodes per second     {:.2}", b.episodes_per_s);
-                outln!(
-                    "  share outside mj_step   {:.3} (target <= 0.05)",
-                    b.share_outside_mj_step
-                );
-                outln!("  learner share           {:.3}", b.share_learner);
-                outln!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
-                let c = &r.cache;
-                outln!(
-                    "  transition cache ({} seeds x {} episodes): mj_step calls {:.3}, wall {:.3} \
-                     of uncached, identical results: {}, {} entries",
-                    c.seeds,
-                    c.episodes,
-                    c.step_ratio,
-                    c.wall_ratio,
-                    c.identical,
-                    c.entries
-                );
-            }
-        }
+        } => learn(
+            vocabulary,
+            *head,
+            *episodes,
+            *cache_seeds,
+            *cache_episodes,
+            *json,
+        ),
         BenchCommand::Search {
             vocabulary,
             head,
             depth,
             json,
-        } => {
-            let b = if vocabulary == "all" {
-                bench::search_all(*head, *depth as usize)?
-            } else {
-                bench::search(vocabulary, *head, *depth as usize)?
-            };
-            if *json {
-                outln!("{}", serde_json::to_string(&b)?);
-            } else {
-                outln!(
-                    "bench search: tree search vs naive replay, {} head, flat, depth {}",
-                    b.head,
-                    b.depth
-                );
-                outln!(
-                    "  {:<10} {:>10} {:>10} {:>11} {:>10} {:>12} {:>9}",
-                    "vocabulary",
-                    "tree",
-                    "naive",
-                    "step ratio",
-                    "wall ratio",
-                    "vs pruned",
-                    "identical"
-                );
-                let rows = if b.per_vocabulary.is_empty() {
-                    std::slice::from_ref(&b)
-                } else {
-                    &b.per_vocabulary[..]
-                };
-                let row = |r: &bench::SearchBench| {
-                    outln!(
-                        "  {:<10} {:>10} {:>10} {:>11.3} {:>10.3} {:>12.3} {:>9}",
-                        r.vocabulary,
-                        r.tree_steps,
-                        r.naive_steps,
-                        r.step_ratio,
-                        r.wall_ratio,
-                        r.pruned_step_ratio,
-                        r.identical
-                    )
-                };
-                rows.iter().for_each(row);
-                if !b.per_vocabulary.is_empty() {
-                    row(&b);
-                }
-                outln!(
-                    "  (mj_step calls; target: step ratio <= 0.4 with identical solutions; \
-                     \"vs pruned\": against a naive replay that also skips extensions of solutions)"
-                );
-            }
-        }
+        } => search(vocabulary, *head, *depth, *json),
         &BenchCommand::Step {
             blocks,
             ticks,
             json,
-        } => {
-            let b = bench::step(blocks.max(1), ticks.max(1))?;
-            if json {
-                outln!("{}", serde_json::to_string(&b)?);
-            } else {
-                outln!(
-                    "bench step: {} rounds of {} steps, best round each",
-                    b.blocks,
-                    b.steps_per_block
-                );
-                outln!("  raw mj_step loop   {:>10.0} steps/s", b.raw_steps_per_s);
-                outln!(
-                    "  our wrapper        {:>10.0} steps/s",
-                    b.wrapper_steps_per_s
-                );
-                outln!("  ratio              {:>10.3}   (target >= 0.97)", b.ratio);
-                outln!(
-                    "  snapshot+restore   {:>10.3}   of one step",
-                    b.snapshot_restore_over_step
-                );
-                outln!("  same trajectory    {:>10}", b.identical_trajectories);
-            }
-        }
+        } => step(blocks, ticks, json),
     }
+}
+
+/// Prints a measurement as one JSON line (`--json`).
+fn print_json(value: &impl serde::Serialize) -> Result<(), AnyError> {
+    outln!("{}", serde_json::to_string(value)?);
+    Ok(())
+}
+
+/// `bench all`: every benchmark, then the table of targets.
+fn all(full_grid: Option<&Path>, json: bool) -> Result<(), AnyError> {
+    let b = bench::all(full_grid)?;
+    if json {
+        return print_json(&b);
+    }
+    outln!("bench all: each figure against its own baseline, measured in this run");
+    outln!(
+        "  {:<10} {:<52} {:>14} {:>16} {:>4}",
+        "benchmark",
+        "figure",
+        "value",
+        "target",
+        "met"
+    );
+    for t in &b.targets {
+        outln!(
+            "  {:<10} {:<52} {:>14.3} {:>16} {:>4}",
+            t.benchmark,
+            t.figure,
+            t.value,
+            t.target,
+            if t.met { "yes" } else { "NO" }
+        );
+    }
+    if let Some(f) = &b.full_grid {
+        outln!(
+            "  full grid {}: {} cells, {} jobs, {:.1} s, {} mj_step calls as defined \
+             ({:.0}/s per core), {} simulated ({:.0}/s per core), efficiency {:.3} \
+             against a bare loop at {:.0} steps/s",
+            f.experiment,
+            f.cells,
+            f.jobs,
+            f.wall_s,
+            f.mj_steps,
+            f.steps_per_s_per_core,
+            f.simulated_mj_steps,
+            f.simulated_steps_per_s_per_core,
+            f.efficiency,
+            f.raw_steps_per_s
+        );
+    }
+    Ok(())
+}
+
+/// `bench logging`: the grid with and without MCAP logging.
+fn logging(experiment: &Path, rounds: usize, json: bool) -> Result<(), AnyError> {
+    let b = bench::logging(experiment, rounds)?;
+    if json {
+        return print_json(&b);
+    }
+    outln!(
+        "bench logging: {} ({} cells), {} alternating rounds, fastest of each",
+        b.experiment,
+        b.cells,
+        b.rounds
+    );
+    outln!(
+        "  logging none {:.1} s, {} {:.1} s: {:+.1}% (target <= +10%), {} bytes of logs; \
+         identical results: {}",
+        b.none_s,
+        b.level,
+        b.logged_s,
+        100.0 * b.extra,
+        b.log_bytes,
+        b.identical
+    );
+    Ok(())
+}
+
+/// `bench ensemble`: vocabularies sharing one transition store against each alone; with
+/// `full_learning` the experiment's own seeds and episodes.
+fn ensemble(
+    experiment: &Path,
+    count: usize,
+    head: Head,
+    seeds: Option<usize>,
+    episodes: Option<usize>,
+    full_learning: bool,
+    json: bool,
+) -> Result<(), AnyError> {
+    let (seeds, episodes) = if full_learning {
+        (None, None)
+    } else {
+        (Some(seeds.unwrap_or(2)), Some(episodes.unwrap_or(30)))
+    };
+    let b = bench::ensemble(experiment, count, head, seeds, episodes)?;
+    if json {
+        return print_json(&b);
+    }
+    print_ensemble(&b);
+    Ok(())
+}
+
+/// `bench ensemble`'s text: a row per vocabulary, then the whole run and the store.
+fn print_ensemble(b: &bench::EnsembleBench) {
+    outln!(
+        "bench ensemble: {} vocabularies of {} on {} flat ({} seeds x {} episodes, \
+         {} jobs)",
+        b.count,
+        b.experiment,
+        b.head,
+        b.learning_seeds,
+        b.learning_episodes,
+        b.jobs
+    );
+    outln!(
+        "  {:<8} {:>12} {:>12} {:>7} {:>9} {:>9} {:>7}",
+        "vocab",
+        "shared",
+        "alone",
+        "ratio",
+        "shared s",
+        "alone s",
+        "ratio"
+    );
+    for c in &b.vocabularies {
+        outln!(
+            "  {:<8} {:>12} {:>12} {:>7.3} {:>9.2} {:>9.2} {:>7.3}{}",
+            c.vocabulary,
+            c.shared_steps,
+            c.lone_steps,
+            c.shared_steps as f64 / c.lone_steps as f64,
+            c.shared_wall_s,
+            c.lone_wall_s,
+            c.shared_wall_s / c.lone_wall_s,
+            if c.identical { "" } else { "  RESULTS DIFFER" }
+        );
+    }
+    outln!(
+        "  whole run: shared / sum of lone runs {:.3} (mj_step calls), {:.3} (wall); \
+         knockdowns {} steps once",
+        b.step_ratio,
+        b.wall_ratio,
+        b.knockdown_steps
+    );
+    outln!(
+        "  marginal cost of vocabulary {} / alone: {:.3} (steps), {:.3} (wall); \
+         last tenth {:.3} / {:.3}; target <= {} at K = 50: {}",
+        b.count,
+        b.marginal_step_ratio,
+        b.marginal_wall_ratio,
+        b.marginal_step_ratio_last_tenth,
+        b.marginal_wall_ratio_last_tenth,
+        b.target,
+        if b.met { "met" } else { "not met" }
+    );
+    outln!(
+        "  store: {} hits, {} misses, {} records, peak {:.0} MiB; identical \
+         results: {}; peak RSS {}",
+        b.store.hits,
+        b.store.misses,
+        b.store.records,
+        b.store.peak_bytes as f64 / (1 << 20) as f64,
+        b.identical,
+        b.peak_rss_bytes.map_or("unknown".into(), |r| format!(
+            "{:.0} MiB",
+            r as f64 / (1 << 20) as f64
+        ))
+    );
+}
+
+/// `bench grid`: the grid's 2-thread speedup against the raw loop's.
+fn grid(experiment: &Path, json: bool) -> Result<(), AnyError> {
+    let b = bench::grid(experiment)?;
+    if json {
+        return print_json(&b);
+    }
+    outln!("bench grid: {} ({} cells)", b.experiment, b.cells);
+    outln!(
+        "  raw mj_step loop   1 thread {:.0} steps/s, 2 threads {:.0} steps/s: \
+         scaling {:.3}",
+        b.raw_1_steps_per_s,
+        b.raw_2_steps_per_s,
+        b.raw_scaling
+    );
+    outln!(
+        "  grid               --jobs 1 {:.1} s, --jobs 2 {:.1} s: scaling {:.3}",
+        b.grid_1_s,
+        b.grid_2_s,
+        b.grid_scaling
+    );
+    outln!(
+        "  ratio              {:.3} of the raw scaling (target >= 0.95); \
+         identical results: {}",
+        b.ratio,
+        b.identical
+    );
+    Ok(())
+}
+
+/// `bench learn`: learning speed, then cached against uncached learning.
+fn learn(
+    vocabulary: &str,
+    head: Head,
+    episodes: usize,
+    cache_seeds: usize,
+    cache_episodes: usize,
+    json: bool,
+) -> Result<(), AnyError> {
+    let r = bench::learn(
+        vocabulary,
+        head,
+        episodes.max(1),
+        cache_seeds.max(1),
+        cache_episodes.max(1),
+    )?;
+    let b = &r.speed;
+    if json {
+        return print_json(&r);
+    }
+    outln!(
+        "bench learn: {vocabulary} on the {head} head, flat, {} episodes",
+        b.episodes
+    );
+    outln!("  episodes per second     {:.2}", b.episodes_per_s);
+    outln!(
+        "  share outside mj_step   {:.3} (target <= 0.05)",
+        b.share_outside_mj_step
+    );
+    outln!("  learner share           {:.3}", b.share_learner);
+    outln!("  Robot vs raw mj_step    {:.3}", b.robot_step_ratio);
+    let c = &r.cache;
+    outln!(
+        "  transition cache ({} seeds x {} episodes): mj_step calls {:.3}, wall {:.3} \
+         of uncached, identical results: {}, {} entries",
+        c.seeds,
+        c.episodes,
+        c.step_ratio,
+        c.wall_ratio,
+        c.identical,
+        c.entries
+    );
+    Ok(())
+}
+
+/// `bench search`: the prefix-tree search against naive replay, one vocabulary or all.
+fn search(vocabulary: &str, head: Head, depth: u64, json: bool) -> Result<(), AnyError> {
+    let b = if vocabulary == "all" {
+        bench::search_all(head, depth as usize)?
+    } else {
+        bench::search(vocabulary, head, depth as usize)?
+    };
+    if json {
+        return print_json(&b);
+    }
+    outln!(
+        "bench search: tree search vs naive replay, {} head, flat, depth {}",
+        b.head,
+        b.depth
+    );
+    outln!(
+        "  {:<10} {:>10} {:>10} {:>11} {:>10} {:>12} {:>9}",
+        "vocabulary",
+        "tree",
+        "naive",
+        "step ratio",
+        "wall ratio",
+        "vs pruned",
+        "identical"
+    );
+    let rows = if b.per_vocabulary.is_empty() {
+        std::slice::from_ref(&b)
+    } else {
+        &b.per_vocabulary[..]
+    };
+    rows.iter().for_each(print_search_row);
+    if !b.per_vocabulary.is_empty() {
+        print_search_row(&b);
+    }
+    outln!(
+        "  (mj_step calls; target: step ratio <= 0.4 with identical solutions; \
+         \"vs pruned\": against a naive replay that also skips extensions of solutions)"
+    );
+    Ok(())
+}
+
+/// One row of `bench search`'s table (a vocabulary, or the totals).
+fn print_search_row(r: &bench::SearchBench) {
+    outln!(
+        "  {:<10} {:>10} {:>10} {:>11.3} {:>10.3} {:>12.3} {:>9}",
+        r.vocabulary,
+        r.tree_steps,
+        r.naive_steps,
+        r.step_ratio,
+        r.wall_ratio,
+        r.pruned_step_ratio,
+        r.identical
+    );
+}
+
+/// `bench step`: our stepping wrapper against a raw mj_step loop.
+fn step(blocks: u32, ticks: u64, json: bool) -> Result<(), AnyError> {
+    let b = bench::step(blocks.max(1), ticks.max(1))?;
+    if json {
+        return print_json(&b);
+    }
+    outln!(
+        "bench step: {} rounds of {} steps, best round each",
+        b.blocks,
+        b.steps_per_block
+    );
+    outln!("  raw mj_step loop   {:>10.0} steps/s", b.raw_steps_per_s);
+    outln!(
+        "  our wrapper        {:>10.0} steps/s",
+        b.wrapper_steps_per_s
+    );
+    outln!("  ratio              {:>10.3}   (target >= 0.97)", b.ratio);
+    outln!(
+        "  snapshot+restore   {:>10.3}   of one step",
+        b.snapshot_restore_over_step
+    );
+    outln!("  same trajectory    {:>10}", b.identical_trajectories);
     Ok(())
 }

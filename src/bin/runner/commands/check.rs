@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::Args;
 use minidog::experiment::Experiment;
 use minidog::experiment::plan::shard::{MAX_SHARDS, Shard, Stage};
-use minidog::experiment::schedule;
+use minidog::experiment::schedule::{self, CheckReport};
 
 use super::run::parse_stage;
 use super::{AnyError, cell_computer, default_out};
@@ -57,38 +57,63 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         args.stage,
         &cores,
     )?;
-    let per_core = r.core_steps_per_s;
-    let g = &exp.grid;
     if args.json {
-        let value = serde_json::json!({
-            "experiment": exp.name,
-            "config_hash": r.config_hash,
-            "cells": r.selected.len(),
-            "grid_cells": r.cells,
-            "models": r.models,
-            "jobs": r.jobs,
-            "simulated_steps": r.steps,
-            "phases": r.phases,
-            "steps_per_s": r.steps_per_s,
-            "estimated_wall_s": r.wall_seconds,
-            "complete": r.done,
-            "shard": shard.to_string(),
-            "stage": args.stage.map(|s| s.number()),
-            "core_steps_per_s": r.core_steps_per_s,
-            "cluster": r.cluster.iter().map(|(e, wall)| serde_json::json!({
-                "cores": e.cores,
-                "estimated_wall_s": wall,
-                "stage_steps": e.stage_steps,
-                "two_stage_steps": e.two_stage_steps(),
-                "two_stage_total_steps": e.stage_total_steps,
-                "whole_group_steps": e.group_steps,
-                "whole_group_total_steps": e.group_total_steps,
-            })).collect::<Vec<_>>(),
-        });
+        let value = check_json(&exp, &r, shard, args.stage);
         outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(ExitCode::SUCCESS);
     }
     outln!("{}: valid", args.experiment.display());
+    print_grid(&exp, &r);
+    print_selection(&r, shard, args.stage);
+    outln!("  models       {} compiled", r.models);
+    print_estimate(&r);
+    print_cluster(&r);
+    outln!(
+        "  results      {} ({} of {} cells complete for this configuration)",
+        out.display(),
+        r.done,
+        r.cells
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--json`: the check's figures as one object.
+fn check_json(
+    exp: &Experiment,
+    r: &CheckReport,
+    shard: Shard,
+    stage: Option<Stage>,
+) -> serde_json::Value {
+    serde_json::json!({
+        "experiment": exp.name,
+        "config_hash": r.config_hash,
+        "cells": r.selected.len(),
+        "grid_cells": r.cells,
+        "models": r.models,
+        "jobs": r.jobs,
+        "simulated_steps": r.steps,
+        "phases": r.phases,
+        "steps_per_s": r.steps_per_s,
+        "estimated_wall_s": r.wall_seconds,
+        "complete": r.done,
+        "shard": shard.to_string(),
+        "stage": stage.map(|s| s.number()),
+        "core_steps_per_s": r.core_steps_per_s,
+        "cluster": r.cluster.iter().map(|(e, wall)| serde_json::json!({
+            "cores": e.cores,
+            "estimated_wall_s": wall,
+            "stage_steps": e.stage_steps,
+            "two_stage_steps": e.two_stage_steps(),
+            "two_stage_total_steps": e.stage_total_steps,
+            "whole_group_steps": e.group_steps,
+            "whole_group_total_steps": e.group_total_steps,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// The experiment's name, seed and hash, and the grid's size.
+fn print_grid(exp: &Experiment, r: &CheckReport) {
+    let g = &exp.grid;
     outln!(
         "  experiment   {}, seed {}, config hash {}",
         exp.name,
@@ -102,29 +127,38 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
         g.heads.len(),
         g.grounds.len()
     );
-    if !shard.is_whole() || args.stage.is_some() {
-        let keys: Vec<String> = r.selected.iter().map(|c| c.key()).collect();
-        let what = match (shard.is_whole(), args.stage) {
-            (false, None) => format!("shard        {shard}"),
-            (false, Some(s)) => format!("shard        {shard} of stage {s}"),
-            (true, Some(s)) => format!("stage        {s}"),
-            (true, None) => unreachable!(),
-        };
-        outln!(
-            "  {what}: {} cells: {}",
-            keys.len(),
-            if keys.is_empty() {
-                if args.stage.is_some() {
-                    "none (fewer cells in the stage than shards)".to_owned()
-                } else {
-                    "none (fewer groups than shards)".to_owned()
-                }
-            } else {
-                keys.join(", ")
-            }
-        );
+}
+
+/// The cells of the shard or stage asked for (nothing for the whole grid).
+fn print_selection(r: &CheckReport, shard: Shard, stage: Option<Stage>) {
+    if shard.is_whole() && stage.is_none() {
+        return;
     }
-    outln!("  models       {} compiled", r.models);
+    let keys: Vec<String> = r.selected.iter().map(|c| c.key()).collect();
+    let what = match (shard.is_whole(), stage) {
+        (false, None) => format!("shard        {shard}"),
+        (false, Some(s)) => format!("shard        {shard} of stage {s}"),
+        (true, Some(s)) => format!("stage        {s}"),
+        (true, None) => unreachable!(),
+    };
+    outln!(
+        "  {what}: {} cells: {}",
+        keys.len(),
+        if keys.is_empty() {
+            if stage.is_some() {
+                "none (fewer cells in the stage than shards)".to_owned()
+            } else {
+                "none (fewer groups than shards)".to_owned()
+            }
+        } else {
+            keys.join(", ")
+        }
+    );
+}
+
+/// The work to simulate and the time it takes here: from the step model where the cell
+/// computer has one, else from its simulated seconds.
+fn print_estimate(r: &CheckReport) {
     if r.steps > 0 {
         let phases: Vec<String> = r
             .phases
@@ -160,6 +194,11 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
     } else {
         outln!("  simulations  not estimated by this build's cell computer");
     }
+}
+
+/// One line per `--cores` count: the two-stage run's and whole groups' wall time.
+fn print_cluster(r: &CheckReport) {
+    let per_core = r.core_steps_per_s;
     for (e, wall) in &r.cluster {
         let m = |n: u64| n as f64 / 1e6;
         if per_core > 0.0 {
@@ -188,13 +227,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, AnyError> {
             );
         }
     }
-    outln!(
-        "  results      {} ({} of {} cells complete for this configuration)",
-        out.display(),
-        r.done,
-        r.cells
-    );
-    Ok(ExitCode::SUCCESS)
 }
 
 /// A step count in millions with `decimals`, or as a power of ten once that would be a long

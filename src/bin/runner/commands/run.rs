@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use clap::Args;
 use minidog::experiment::plan::shard::{Shard, Stage};
-use minidog::experiment::schedule::{self, RunOptions};
+use minidog::experiment::schedule::{self, Problem, RunOptions, RunReport};
 use minidog::experiment::{Experiment, Status};
 
 use super::{AnyError, cell_computer, default_out, write_report};
@@ -135,17 +135,7 @@ fn select_shard(flag: Option<Shard>) -> Result<Shard, AnyError> {
 
 pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
     let shard = select_shard(args.shard)?;
-    let mut exp = Experiment::load(path)?;
-    let mut out = default_out(&exp, &args.out);
-    if let Some(seed) = args.seed {
-        exp.seed = seed;
-        if args.out.is_none() {
-            out = Path::new("results").join(format!("{}_seed{seed}", exp.name));
-        }
-    }
-    if args.no_sensitivity {
-        exp.search.sensitivity = false;
-    }
+    let (exp, out) = load_experiment(path, args)?;
     let computer = cell_computer(&exp, args.share_memory)?;
     let cancel = Arc::new(AtomicBool::new(false));
     let stopped_by = stop_on_signals(
@@ -166,116 +156,10 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
         blocks: args.in_blocks.map(|n| n as usize),
     };
     let report = schedule::run(&exp, computer.as_ref(), &opts)?;
-    let a = report.accounting;
-    let diverged = report
-        .problems
-        .iter()
-        .filter(|p| p.status == Status::Diverged)
-        .count();
-    let mut name = exp.name.clone();
-    if !report.shard.is_whole() {
-        name += &format!(", shard {}", report.shard);
-    }
-    if let Some(stage) = report.stage {
-        name += &format!(", stage {stage}");
-    }
-    // The simulated work of this run, on the same line (scripts read one summary line).
-    let work = if report.computed > 0 {
-        let busy = a
-            .busy_share
-            .map(|b| format!(", workers busy {:.0}% of the time", 100.0 * b))
-            .unwrap_or_default();
-        format!(
-            " in {:.1} s on {} workers, {:.2} M mj_step calls simulated, efficiency {:.2} \
-             against a bare mj_step loop on {} threads at {:.0} steps/s{busy}",
-            a.wall_s,
-            a.jobs,
-            a.simulated_steps as f64 / 1e6,
-            a.efficiency,
-            a.jobs,
-            a.raw_steps_per_s
-        )
-    } else {
-        String::new()
-    };
-    // Cells known only by their compact line (docs/ensemble-results.md) are kept too.
-    let compact = if report.from_compact > 0 {
-        format!(" ({} of them as compact lines)", report.from_compact)
-    } else {
-        String::new()
-    };
-    // Every cell kept, nothing simulated (a fresh clone's committed results, say): how to
-    // simulate them after all.
-    // Not when a cell failed: then not every cell was kept.
-    let failed = report.problems.iter().any(|p| p.status == Status::Failed);
-    let resimulate = if report.computed == 0 && report.reused > 0 && report.missing == 0 && !failed
-    {
-        "; nothing was simulated, every cell was kept: to re-simulate, add --fresh (replaces \
-         these results) or --out DIR (a new folder)"
-    } else {
-        ""
-    };
-    outln!(
-        "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier \
-         runs{compact}, {} computed now{work}); results in {}{resimulate}",
-        name,
-        report.ok,
-        report.total,
-        report.failed(),
-        diverged,
-        report.missing,
-        report.reused,
-        report.computed,
-        report.out.display()
-    );
-    if !report.problems.is_empty() {
-        let w = report
-            .problems
-            .iter()
-            .map(|p| p.cell.key().len())
-            .max()
-            .unwrap_or(4)
-            .max(4);
-        outln!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
-        for p in &report.problems {
-            // One row per cell: a multi-line reason (MuJoCo's) is joined.
-            let reason: Vec<&str> = p
-                .reason
-                .lines()
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .collect();
-            outln!(
-                "  {:<w$}  {:<8}  {}, {}",
-                p.cell.key(),
-                p.status.name(),
-                reason.join("; "),
-                p.file.display()
-            );
-        }
-    }
-    if let Some(e) = &report.store_failure {
-        eprintln!(
-            "error: {e}\nno new cells were started after that; make room (or fix the folder) and \
-             resume with: {}",
-            resume_command(path, args, report.shard)
-        );
-    }
-    if let Some(e) = &report.summary_error {
-        eprintln!("error: the summaries could not be written: {e}");
-    }
-    // A shard leaves the report to `runner merge` (the array's dependent job): shards that
-    // finish at different times would otherwise race to write it.
-    let mut report_failed = false;
-    // Stage 1 leaves the grid's slope cells to stage 2, which writes the report.
-    if !report.interrupted
-        && report.shard.is_whole()
-        && report.stage != Some(Stage::One)
-        && let Err(e) = write_report(&report.out)
-    {
-        eprintln!("error: report: {e}");
-        report_failed = true;
-    }
+    print_summary(&exp.name, &report);
+    print_problems(&report.problems);
+    print_errors(&report, path, args);
+    let report_failed = !write_report_unless_partial(&report);
     if report.interrupted {
         eprintln!(
             "interrupted: {} of {} cells not done; resume with: {}",
@@ -298,6 +182,160 @@ pub fn run(path: &Path, args: &RunArgs) -> Result<ExitCode, AnyError> {
             ExitCode::from(1)
         },
     )
+}
+
+/// The experiment with `--seed` and `--no-sensitivity` applied, and its results folder
+/// (`--out`, else the default, which a seed changes).
+fn load_experiment(path: &Path, args: &RunArgs) -> Result<(Experiment, PathBuf), AnyError> {
+    let mut exp = Experiment::load(path)?;
+    let mut out = default_out(&exp, &args.out);
+    if let Some(seed) = args.seed {
+        exp.seed = seed;
+        if args.out.is_none() {
+            out = Path::new("results").join(format!("{}_seed{seed}", exp.name));
+        }
+    }
+    if args.no_sensitivity {
+        exp.search.sensitivity = false;
+    }
+    Ok((exp, out))
+}
+
+/// The one summary line of a run (scripts read it): counts, the simulated work, the folder.
+fn print_summary(experiment: &str, report: &RunReport) {
+    let diverged = report
+        .problems
+        .iter()
+        .filter(|p| p.status == Status::Diverged)
+        .count();
+    let name = run_name(experiment, report);
+    let work = work_clause(report);
+    // Cells known only by their compact line (docs/ensemble-results.md) are kept too.
+    let compact = if report.from_compact > 0 {
+        format!(" ({} of them as compact lines)", report.from_compact)
+    } else {
+        String::new()
+    };
+    let resimulate = resimulate_hint(report);
+    outln!(
+        "{}: {} of {} cells ok, {} failed, {} diverged, {} not done ({} kept from earlier \
+         runs{compact}, {} computed now{work}); results in {}{resimulate}",
+        name,
+        report.ok,
+        report.total,
+        report.failed(),
+        diverged,
+        report.missing,
+        report.reused,
+        report.computed,
+        report.out.display()
+    );
+}
+
+/// "name, shard 2/8, stage 1": the experiment and the part of the grid that ran.
+fn run_name(experiment: &str, report: &RunReport) -> String {
+    let mut name = experiment.to_owned();
+    if !report.shard.is_whole() {
+        name += &format!(", shard {}", report.shard);
+    }
+    if let Some(stage) = report.stage {
+        name += &format!(", stage {stage}");
+    }
+    name
+}
+
+/// The simulated work of this run, for the summary line (empty when nothing was computed).
+fn work_clause(report: &RunReport) -> String {
+    if report.computed == 0 {
+        return String::new();
+    }
+    let a = report.accounting;
+    let busy = a
+        .busy_share
+        .map(|b| format!(", workers busy {:.0}% of the time", 100.0 * b))
+        .unwrap_or_default();
+    format!(
+        " in {:.1} s on {} workers, {:.2} M mj_step calls simulated, efficiency {:.2} \
+         against a bare mj_step loop on {} threads at {:.0} steps/s{busy}",
+        a.wall_s,
+        a.jobs,
+        a.simulated_steps as f64 / 1e6,
+        a.efficiency,
+        a.jobs,
+        a.raw_steps_per_s
+    )
+}
+
+/// Every cell kept, nothing simulated (a fresh clone's committed results, say): how to
+/// simulate them after all. Not when a cell failed: then not every cell was kept.
+fn resimulate_hint(report: &RunReport) -> &'static str {
+    let failed = report.problems.iter().any(|p| p.status == Status::Failed);
+    if report.computed == 0 && report.reused > 0 && report.missing == 0 && !failed {
+        "; nothing was simulated, every cell was kept: to re-simulate, add --fresh (replaces \
+         these results) or --out DIR (a new folder)"
+    } else {
+        ""
+    }
+}
+
+/// The table of failed and diverged cells, one row each, if there are any.
+fn print_problems(problems: &[Problem]) {
+    if problems.is_empty() {
+        return;
+    }
+    let w = problems
+        .iter()
+        .map(|p| p.cell.key().len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    outln!("\n  {:<w$}  {:<8}  reason, file", "cell", "status");
+    for p in problems {
+        // One row per cell: a multi-line reason (MuJoCo's) is joined.
+        let reason: Vec<&str> = p
+            .reason
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        outln!(
+            "  {:<w$}  {:<8}  {}, {}",
+            p.cell.key(),
+            p.status.name(),
+            reason.join("; "),
+            p.file.display()
+        );
+    }
+}
+
+/// A store failure (with how to resume) and a summary that could not be written, on stderr.
+fn print_errors(report: &RunReport, path: &Path, args: &RunArgs) {
+    if let Some(e) = &report.store_failure {
+        eprintln!(
+            "error: {e}\nno new cells were started after that; make room (or fix the folder) and \
+             resume with: {}",
+            resume_command(path, args, report.shard)
+        );
+    }
+    if let Some(e) = &report.summary_error {
+        eprintln!("error: the summaries could not be written: {e}");
+    }
+}
+
+/// Writes the report of a whole, uninterrupted run; false if that failed (said on stderr).
+/// A shard leaves the report to `runner merge` (the array's dependent job): shards that
+/// finish at different times would otherwise race to write it. Stage 1 leaves the grid's
+/// slope cells to stage 2, which writes the report.
+fn write_report_unless_partial(report: &RunReport) -> bool {
+    if !report.interrupted
+        && report.shard.is_whole()
+        && report.stage != Some(Stage::One)
+        && let Err(e) = write_report(&report.out)
+    {
+        eprintln!("error: report: {e}");
+        return false;
+    }
+    true
 }
 
 /// The first SIGINT (Ctrl-C) or SIGTERM (what Slurm and Kubernetes send at a time limit or on
