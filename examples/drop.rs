@@ -1,6 +1,6 @@
 //! Drop test: releases the robot just above flat ground in uniformly random orientations, the
 //! motors holding random angles, and counts where it comes to rest. It shows which rest states a
-//! head shape allows at all, independent of any push or gait (tests/knockdown.rs does the same).
+//! head shape allows at all, independent of any push or gait (tests/it/knockdown.rs does the same).
 //!
 //! `cargo run --release --example drop <head> <drops> [leg_deg] [spine_deg] [seed]`: leg and
 //! spine angles uniform in ±leg_deg / ±spine_deg (default 0: all motors mid). V=1 prints each rest.

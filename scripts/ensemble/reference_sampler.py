@@ -4,7 +4,7 @@ A check of the pre-registered sampling steps, not part of the runner:
 
     python3 scripts/ensemble/reference_sampler.py K SEED
 
-prints one line per vocabulary, `E0001 <motor strings in action order>`; tests/ensemble_sample.rs
+prints one line per vocabulary, `E0001 <motor strings in action order>`; tests/it/ensemble_sample.rs
 compares it with `runner ensemble sample --count K --seed SEED`.
 """
 import sys, itertools

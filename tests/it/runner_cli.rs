@@ -1,12 +1,10 @@
 //! `runner <experiment.yaml>` and `runner check` as a user meets them, with the fake cell
 //! computer (`RUNNER_FAKE_CELLS`, test-only): output streams, exit codes, resume and the config
-//! guard. Interruptions (SIGKILL, Ctrl-C) are in tests/crash_resume.rs.
-
-mod common;
+//! guard. Interruptions (SIGKILL, Ctrl-C) are in tests/it/crash_resume.rs.
 
 use std::path::Path;
 
-use common::{EXPERIMENT, output, runner, with_line, write_experiment};
+use crate::common::{EXPERIMENT, output, runner, with_line, write_experiment};
 
 #[test]
 fn check_validates_and_estimates_without_running() {

@@ -1,7 +1,7 @@
 //! The worked examples of docs/standing.md: what the stand judgement decides, and how long it
 //! settles before deciding.
 
-mod common;
+use crate::common;
 
 use minidog::robot::gait::GaitParams;
 use minidog::robot::servo::ServoParams;

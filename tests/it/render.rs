@@ -189,7 +189,7 @@ fn data_of_another_model_is_refused() {
 
 /// Figures for docs: frames a second at 320×240 and the size of a 120-frame GIF. Writes the GIF
 /// and a PNG of its first frame under the target's tmp folder.
-/// `cargo test --test render -- --ignored --nocapture`
+/// `cargo test --test it render::figures_320x240 -- --ignored --nocapture`
 #[test]
 #[ignore]
 fn figures_320x240() {

@@ -3,14 +3,12 @@
 //! and what would be valid, and must leave every file in the folder as it was (no results, no
 //! logs, no MUJOCO_LOG.TXT, no empty results folder).
 
-mod common;
-
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{EXPERIMENT, VOCABULARIES, with_line};
+use crate::common::{self, EXPERIMENT, VOCABULARIES, with_line};
 
 /// One bad input: the files to write (over the default `exp.yaml` and `vocabularies.yaml`), the
 /// arguments, and what stderr must contain.

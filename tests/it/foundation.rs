@@ -3,6 +3,8 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use crate::common;
+
 use minidog::mujoco::{self, Data, Model};
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::{MjcfSource, ModelError, PhysicsOverrides, RobotModel};
@@ -129,9 +131,14 @@ fn resident_kib() -> u64 {
 }
 
 /// Thousands of MuJoCo errors: each is an `Err`, the process survives with flat memory, a
-/// healthy simulation keeps stepping, and no MUJOCO_LOG.TXT is written.
+/// healthy simulation keeps stepping, and no MUJOCO_LOG.TXT is written. The memory is the
+/// process's, so the test runs alone in a child process: beside it, the other tests' threads
+/// would count too.
 #[test]
 fn forced_mujoco_errors_are_contained() {
+    if !common::alone("foundation::forced_mujoco_errors_are_contained") {
+        return;
+    }
     let boxes: String = (0..8)
         .map(|i| {
             format!(

@@ -1,11 +1,9 @@
 //! Experiment files: every bad value is reported with file, line, column, the value and what is
 //! valid; the shipped grids parse; the config hash ignores layout and worker count.
 
-mod common;
-
 use std::path::Path;
 
-use common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
+use crate::common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid;

@@ -1,14 +1,12 @@
 //! The scheduler, store and resume, with the fake cell computer: bitwise-identical results for
 //! any worker count, completion order and interruption; failures isolated; configs guarded.
 
-mod common;
-
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use common::{EXPERIMENT, assert_same_tree, with_line, write_experiment};
+use crate::common::{EXPERIMENT, assert_same_tree, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid::{self, RunOptions, RunReport};

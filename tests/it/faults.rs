@@ -3,13 +3,12 @@
 //! the outcome is reported (exit code 1 and the failure table), MuJoCo writes no
 //! MUJOCO_LOG.TXT, and nothing corrupt ever counts as done.
 
-mod common;
-
 use std::path::Path;
 use std::process::Command;
 
-use common::{
-    assert_mcap_complete, assert_same_tree, complete_records, output, runner, write_experiment,
+use crate::common::{
+    self, assert_mcap_complete, assert_same_tree, complete_records, output, runner,
+    write_experiment,
 };
 use minidog::experiment::grid::{self, RunOptions};
 use minidog::experiment::paper::PaperCells;

@@ -6,13 +6,11 @@
 //! uninterrupted run's. The grid uses the fake computer (fast, logs real robot frames); one test
 //! (ignored by default: slow) interrupts the real computer on a tiny experiment.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{
+use crate::common::{
     assert_mcap_complete, assert_same_tree, complete_records, output, runner, with_line,
     write_experiment,
 };
@@ -272,7 +270,7 @@ fn sigterm_exits_within_the_grace_period_when_a_cell_does_not_stop() {
 /// no learning): killed once the flat cell is stored, resumed; the slope cell then replays the
 /// flat record as read back from disk, and the files equal an uninterrupted run's. About 80 s
 /// in the dev profile (the flat cell's knockdowns dominate), so not part of `cargo test`:
-/// `cargo test --test crash_resume -- --ignored`.
+/// `cargo test --test it crash_resume:: -- --ignored`.
 #[test]
 #[ignore = "about 80 s; run with --ignored"]
 fn the_real_computer_resumes_identically_after_sigkill() {

@@ -2,11 +2,9 @@
 //! bitwise, its cells computed inside a larger ensemble, with the run's transition store
 //! roomy or so small that it forgets most of what it simulated.
 
-mod common;
-
 use std::path::Path;
 
-use common::{output, runner};
+use crate::common::{self, output, runner};
 
 /// The tests' V1 and V2 (common::VOCABULARIES) and a third, C: they share some primitives
 /// (`000000`, `----xx`, `0000x+`, `+-+-x+`) and differ in others, so their searches and learners

@@ -6,14 +6,12 @@
 //! the fake computer (12 cells, seconds); the report tests use a copy of the committed
 //! results/knockdown_seeds_seed2 (no simulation).
 
-mod common;
-
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{assert_same_tree, output, runner, tree, with_line, write_experiment};
+use crate::common::{self, assert_same_tree, output, runner, tree, with_line, write_experiment};
 
 /// 12 cells, 2 workers; each cell sleeps 5–15 ms and logs 10 gait ticks twice.
 const SPEC: &str = "sleep_ms=5,log_ticks=10";

@@ -1,9 +1,8 @@
 //! The prefix-tree search with snapshots finds exactly what naive replay of every sequence finds.
 
 use std::collections::BTreeMap;
-mod common;
 
-use common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
+use crate::common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
 
 use minidog::robot::Robot;
 use minidog::robot::gait::GaitParams;

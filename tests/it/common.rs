@@ -1,7 +1,5 @@
 //! Shared helpers for the runner's tests: experiment folders and folder comparison.
 
-#![allow(dead_code)]
-
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -238,4 +236,32 @@ pub fn original_flat() -> std::sync::Arc<minidog::robot::model::RobotModel> {
         )
         .unwrap(),
     )
+}
+
+/// Marks the child process [`alone`] starts, naming the one test it runs.
+const ALONE: &str = "MINIDOG_TEST_ALONE";
+
+/// For a test that needs the process to itself (one that measures the process's resident
+/// memory, which the tests running beside it in other threads change): `true` in a child process
+/// of this test binary that runs only `test` (its full name, `module::function`), where the test
+/// then does its work; anywhere else it starts that child, asserts that it ran the one test and
+/// passed, and returns `false`.
+pub fn alone(test: &str) -> bool {
+    if std::env::var_os(ALONE).is_some_and(|v| v == test) {
+        return true;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", test, "--test-threads=1"])
+        .env(ALONE, test)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && stdout.contains("test result: ok. 1 passed;"),
+        "{test}, alone in a child process ({}):\n{stdout}\n{stderr}",
+        out.status
+    );
+    false
 }

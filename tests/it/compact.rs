@@ -6,13 +6,11 @@
 //! re-simulates a sample byte for byte, writes nothing, names the first difference of a tampered
 //! line and refuses bad input with exit code 2. The grid is run once and copied.
 
-mod common;
-
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use common::{output, runner, tree, write_experiment};
+use crate::common::{self, output, runner, tree, write_experiment};
 use minidog::experiment::compact::seal;
 
 const EXPERIMENT: &str = "\

@@ -1,6 +1,6 @@
 //! `runner ensemble sample`: the sampled vocabularies file as a user meets it (docs/ensemble.md).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

@@ -1,12 +1,10 @@
 //! The real cell computer on the smoke grid: it completes, and its results are byte-identical
 //! for one and two worker threads.
 
-mod common;
-
 use std::path::Path;
 use std::process::Command;
 
-use common::assert_same_tree;
+use crate::common::assert_same_tree;
 
 fn run(out: &Path, jobs: &str) -> (i32, String) {
     let smoke = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/smoke.yaml");

@@ -1,9 +1,7 @@
 //! Q(λ) learning on the real MiniDog6M: deterministic, well-formed, and agreeing with the search
 //! on what a successful sequence is.
 
-mod common;
-
-use common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
+use crate::common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
 
 use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,

@@ -3,12 +3,10 @@
 //! before anything is written, and `runner check` answers within seconds. Every command runs
 //! as a child process with a deadline, so a regression that hangs fails instead of stalling CI.
 
-mod common;
-
 use std::path::Path;
 use std::time::Duration;
 
-use common::{with_line, write_experiment};
+use crate::common::{self, with_line, write_experiment};
 
 /// The longest any command here may take (debug build, two shared cores): a refusal needs a
 /// few compiled models and at most a bounded probe of the simulation speed.

@@ -6,13 +6,11 @@
 //! keeps each key on its chunks' shards; stage 2 without its prerequisites stops at once with a
 //! message; stage-1 and stage-2 shards give byte for byte the single-machine run.
 
-mod common;
-
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use common::{EXPERIMENT, assert_same_tree, tree, with_line, write_experiment};
+use crate::common::{EXPERIMENT, assert_same_tree, tree, with_line, write_experiment};
 use minidog::experiment::Experiment;
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid::{self, Plan};

@@ -2,7 +2,7 @@
 //! reproduction (`results/full_grid/`), identical, then with one value, one cell or one line
 //! changed, and folders that are not results.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -1,17 +1,15 @@
 //! Fuzzing (proptest) of the experiment loader and the vocabulary parser: arbitrary bytes, and
 //! mutations of valid files, never panic — they load or return an error.
 //!
-//! `cargo test --test fuzz_config` runs 4096 cases per property; set `PROPTEST_CASES` for a
-//! longer run, e.g. `PROPTEST_CASES=1000000 cargo test --test fuzz_config -- --nocapture`,
+//! `cargo test --test it fuzz_config::` runs 4096 cases per property; set `PROPTEST_CASES` for
+//! a longer run, e.g. `PROPTEST_CASES=1000000 cargo test --test it fuzz_config:: -- --nocapture`,
 //! which prints the executions of each property (docs/reliability.md).
-
-mod common;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use common::{EXPERIMENT, VOCABULARIES, write_experiment};
+use crate::common::{EXPERIMENT, VOCABULARIES, write_experiment};
 use minidog::experiment::Experiment;
 use minidog::primitives::Vocabularies;
 use proptest::prelude::*;

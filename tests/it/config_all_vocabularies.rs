@@ -2,11 +2,9 @@
 //! same experiment (and config hash) as listing them; other values are refused with their
 //! location and what is valid, and listed names keep theirs.
 
-mod common;
-
 use std::path::Path;
 
-use common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
+use crate::common::{EXPERIMENT, VOCABULARIES, with_line, write_experiment};
 use minidog::experiment::config::Experiment;
 use minidog::experiment::fake::FakeCells;
 use minidog::experiment::grid;
