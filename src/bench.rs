@@ -3,7 +3,9 @@
 //! each side keeps its best block.
 
 mod ensemble;
+mod learn;
 pub use ensemble::{EnsembleBench, VocabularyCost, ensemble};
+pub use learn::{CacheBench, LearnBench, LearnReport, learn, learning_cache, learning_speed};
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -45,49 +47,17 @@ fn original_on_flat() -> Result<Arc<RobotModel>, crate::robot::model::ModelError
 /// `ticks` control ticks each.
 pub fn step(blocks: u32, ticks: u64) -> Result<StepBench, Box<dyn std::error::Error>> {
     let model = original_on_flat()?;
-    let gait = GaitParams::builtin();
-    let servo = ServoParams::default();
-
-    // Both sides simulate the same trajectory: a recording pass captures the ctrl our servo
-    // model writes each tick, and the raw loop replays it with bare mj_step calls.
-    let mut wrapper = Robot::new(model.clone(), servo)?;
-    wrapper.advance(0.5)?;
-    let start_state = wrapper.snapshot();
-    let start_time = wrapper.time();
-    let mut recorded = Vec::with_capacity(ticks as usize);
-    for _ in 0..ticks {
-        wrapper.set_targets(gait.targets(wrapper.time() - start_time));
-        wrapper.tick()?;
-        recorded.push(wrapper.data().ctrl().to_vec());
-    }
-    let reference_end = wrapper.data().qpos().to_vec();
-    let mut raw_data = mujoco::Data::new(model.model.clone())?;
-    let steps_per_tick = (servo.control_period_s / model.model.timestep()).round() as usize;
-
-    let (mut best_raw, mut best_wrapper) = (f64::INFINITY, f64::INFINITY);
-    let mut identical = true;
-    for _ in 0..blocks {
-        wrapper.restore(&start_state)?;
-        raw_data.restore(&wrapper.data().snapshot())?;
-        let start = Instant::now();
-        for ctrl in &recorded {
-            raw_data.ctrl_mut().copy_from_slice(ctrl);
-            raw_data.step_raw_loop(steps_per_tick)?;
-        }
-        best_raw = best_raw.min(start.elapsed().as_secs_f64());
-        identical &= raw_data.qpos() == reference_end.as_slice();
-
-        let start = Instant::now();
-        for _ in 0..ticks {
-            wrapper.set_targets(gait.targets(wrapper.time() - start_time));
-            wrapper.tick()?;
-        }
-        best_wrapper = best_wrapper.min(start.elapsed().as_secs_f64());
-        identical &= wrapper.data().qpos() == reference_end.as_slice();
-    }
-    let steps = ticks * steps_per_tick as u64;
-    let raw_steps_per_s = steps as f64 / best_raw;
-    let wrapper_steps_per_s = steps as f64 / best_wrapper;
+    let race = raw_against_robot(
+        &model,
+        ServoParams::default(),
+        &GaitParams::builtin(),
+        ticks as usize,
+        blocks,
+    )?;
+    let mut raw_data = race.raw;
+    let steps = race.steps;
+    let raw_steps_per_s = steps as f64 / race.raw_s;
+    let wrapper_steps_per_s = steps as f64 / race.robot_s;
 
     // mj_getState + mj_setState against plain steps, on the same data, interleaved.
     let mut snap = raw_data.snapshot();
@@ -111,7 +81,76 @@ pub fn step(blocks: u32, ticks: u64) -> Result<StepBench, Box<dyn std::error::Er
         snapshot_restore_over_step: best_snap / best_step,
         steps_per_block: steps,
         blocks,
-        identical_trajectories: identical,
+        identical_trajectories: race.identical,
+    })
+}
+
+/// [`raw_against_robot`]'s measurement.
+struct SteppingRace {
+    /// The best block of the bare `mj_step` loop, and of `Robot::tick`, s.
+    raw_s: f64,
+    robot_s: f64,
+    /// mj_step calls per block.
+    steps: u64,
+    /// Both sides ended every block in the bitwise-same state (the comparison is fair).
+    identical: bool,
+    /// The bare loop's data, as its last block left it.
+    raw: mujoco::Data,
+}
+
+/// Our stepping path against a raw `mj_step` loop on the same trajectory: the gait runs for
+/// `ticks` control ticks through `Robot::tick` from 0.5 s after the spawn, recording the ctrl
+/// the servo model writes each tick, and a bare `mj_step` loop replays those controls from the
+/// same state; `blocks` alternating rounds, each side keeping its best. `runner bench step`
+/// and `runner bench learn` (the robot's share of the learner's time) measure it.
+fn raw_against_robot(
+    model: &Arc<RobotModel>,
+    servo: ServoParams,
+    gait: &GaitParams,
+    ticks: usize,
+    blocks: u32,
+) -> mujoco::Result<SteppingRace> {
+    let mut wrapper = Robot::new(model.clone(), servo)?;
+    wrapper.advance(0.5)?;
+    let start_state = wrapper.snapshot();
+    let start_time = wrapper.time();
+    let mut recorded = Vec::with_capacity(ticks);
+    for _ in 0..ticks {
+        wrapper.set_targets(gait.targets(wrapper.time() - start_time));
+        wrapper.tick()?;
+        recorded.push(wrapper.data().ctrl().to_vec());
+    }
+    let reference_end = wrapper.data().qpos().to_vec();
+    let mut raw_data = mujoco::Data::new(model.model.clone())?;
+    let steps_per_tick = wrapper.steps_per_tick();
+
+    let (mut best_raw, mut best_wrapper) = (f64::INFINITY, f64::INFINITY);
+    let mut identical = true;
+    for _ in 0..blocks {
+        wrapper.restore(&start_state)?;
+        raw_data.restore(&wrapper.data().snapshot())?;
+        let start = Instant::now();
+        for ctrl in &recorded {
+            raw_data.ctrl_mut().copy_from_slice(ctrl);
+            raw_data.step_raw_loop(steps_per_tick)?;
+        }
+        best_raw = best_raw.min(start.elapsed().as_secs_f64());
+        identical &= raw_data.qpos() == reference_end.as_slice();
+
+        let start = Instant::now();
+        for _ in 0..ticks {
+            wrapper.set_targets(gait.targets(wrapper.time() - start_time));
+            wrapper.tick()?;
+        }
+        best_wrapper = best_wrapper.min(start.elapsed().as_secs_f64());
+        identical &= wrapper.data().qpos() == reference_end.as_slice();
+    }
+    Ok(SteppingRace {
+        raw_s: best_raw,
+        robot_s: best_wrapper,
+        steps: (ticks * steps_per_tick) as u64,
+        identical,
+        raw: raw_data,
     })
 }
 
@@ -287,61 +326,6 @@ pub fn search(
         });
     }
     Ok(totals.bench(vocabulary, head, depth, Vec::new()))
-}
-
-/// `runner bench learn`'s two measurements.
-#[derive(Debug, Clone, Serialize)]
-pub struct LearnReport {
-    #[serde(flatten)]
-    pub speed: crate::learning::LearnBench,
-    pub cache: crate::learning::CacheBench,
-    /// The initial states' and start bank's knockdowns, simulated and as defined.
-    pub initial_states: PhaseTotals,
-}
-
-/// `runner bench learn`: episodes per second, the share of time outside mj_step, and what the
-/// transition cache saves on `cache_seeds` × `cache_episodes` of learning with evaluations.
-pub fn learn(
-    vocabulary: &str,
-    head: Head,
-    episodes: usize,
-    cache_seeds: usize,
-    cache_episodes: usize,
-) -> Result<LearnReport, Box<dyn std::error::Error>> {
-    use crate::cell::{self, CellSettings};
-    use crate::learning::{self, LearningParams};
-    use crate::primitives::Vocabularies;
-
-    let vocabularies = Vocabularies::builtin();
-    let vocab = vocabularies
-        .get(vocabulary)
-        .ok_or_else(|| format!("unknown vocabulary '{vocabulary}'"))?;
-    let settings = CellSettings::default();
-    let gait = GaitParams::builtin();
-    let (model, _) = cell::load_models(&MjcfSource::builtin(), head, Ground::FLAT, false)?;
-    let prepared = cell::initial_states_and_bank(&model, &gait, &settings, 1, true)?;
-    let bank = prepared.bank.expect("asked for a bank");
-    let task = cell::learning_task(
-        vocab,
-        &model,
-        &gait,
-        &settings,
-        &bank,
-        &prepared.states,
-        crate::primitives::Stop::NEVER,
-    );
-    let params = LearningParams {
-        parallel: false,
-        ..LearningParams::default()
-    };
-    Ok(LearnReport {
-        speed: learning::bench(&task, &params, episodes, 3)?,
-        cache: learning::bench_cache(&task, &params, cache_seeds, cache_episodes)?,
-        initial_states: PhaseTotals {
-            simulated: crate::cell::PhaseSteps::knockdowns(prepared.simulated),
-            as_defined: crate::cell::PhaseSteps::knockdowns(prepared.as_defined),
-        },
-    })
 }
 
 /// `runner bench grid`: the grid's 2-thread speedup against a raw 2-thread mj_step loop's.

@@ -267,7 +267,6 @@ fn replay_from(
     sequences: &[Vec<usize>],
     sim: &Simulation<'_>,
 ) -> mujoco::Result<(Vec<bool>, u64, u64)> {
-    use rayon::prelude::*;
     let settings = sim.settings;
     let exec = executor(settings.hold_s, sim.stop);
     let commands = |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors);
@@ -276,26 +275,22 @@ fn replay_from(
         groups.entry(sequence.first().copied()).or_default().push(i);
     }
     let groups: Vec<Vec<usize>> = groups.into_values().collect();
-    let replayed = groups
-        .par_iter()
-        .with_max_len(1)
-        .map(|members| {
-            let group: Vec<Vec<usize>> = members.iter().map(|&i| sequences[i].clone()).collect();
-            replay_all(
-                || robot_at(model, settings.servo, state),
-                vocabulary.primitives(),
-                &exec,
-                &commands,
-                &group,
-                &settings.criteria,
-                sim.gait,
-                Some(sim.store),
-            )
-        })
-        .collect();
+    let replayed = in_parallel(&groups, |members| {
+        let group: Vec<Vec<usize>> = members.iter().map(|&i| sequences[i].clone()).collect();
+        replay_all(
+            || robot_at(model, settings.servo, state),
+            vocabulary.primitives(),
+            &exec,
+            &commands,
+            &group,
+            &settings.criteria,
+            sim.gait,
+            Some(sim.store),
+        )
+    })?;
     let mut ran = vec![false; sequences.len()];
     let (mut logical, mut simulated) = (0, 0);
-    for (members, replays) in groups.iter().zip(first_error(replayed)?) {
+    for (members, replays) in groups.iter().zip(replayed) {
         for (&i, ok) in members.iter().zip(replays.ran) {
             ran[i] = ok;
         }
@@ -305,10 +300,40 @@ fn replay_from(
     Ok((ran, logical, simulated))
 }
 
-/// The first error in order, else every value: parallel work reports the error a sequential
-/// run would have met first, whichever thread met one first.
-fn first_error<T, E>(results: Vec<Result<T, E>>) -> Result<Vec<T>, E> {
+/// `f` of every item, each a parallel task on the current rayon pool, in the items' order; or
+/// the first error in that order: parallel work reports the error a sequential run would have
+/// met first, whichever thread met one first.
+fn in_parallel<I: Sync, T: Send, E: Send>(
+    items: &[I],
+    f: impl Fn(&I) -> Result<T, E> + Sync + Send,
+) -> Result<Vec<T>, E> {
+    use rayon::prelude::*;
+    let results: Vec<Result<T, E>> = items.par_iter().with_max_len(1).map(f).collect();
     results.into_iter().collect()
+}
+
+/// Every fallen position's result: for each one `initial` has a state for (reachable), `f` of
+/// the position and its state, each a parallel task ([`in_parallel`]); the others unreachable.
+/// With what else `f` returned, in [`Posture::FALLEN`] order.
+fn per_position<'i, X: Send, E: Send>(
+    initial: &'i BTreeMap<Posture, InitialState>,
+    f: impl Fn(Posture, &'i InitialState) -> Result<(PositionResult, X), E> + Sync + Send,
+) -> Result<(BTreeMap<Posture, PositionResult>, Vec<X>), E> {
+    let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
+        .iter()
+        .filter_map(|p| initial.get(p).map(|s| (*p, s)))
+        .collect();
+    let computed = in_parallel(&reachable, |&(posture, state)| f(posture, state))?;
+    let mut positions: BTreeMap<Posture, PositionResult> = Posture::FALLEN
+        .iter()
+        .map(|&p| (p, PositionResult::unreachable()))
+        .collect();
+    let mut extras = Vec::with_capacity(computed.len());
+    for (&(posture, _), (result, extra)) in reachable.iter().zip(computed) {
+        positions.insert(posture, result);
+        extras.push(extra);
+    }
+    Ok((positions, extras))
 }
 
 /// How a cell simulates: the gait the judge runs, the cell's settings, the run's store of
@@ -353,7 +378,6 @@ pub fn search_cell(
         store,
         stop,
     } = *sim;
-    use rayon::prelude::*;
     let hold = settings.hold_s;
     let exec = executor(hold, stop);
     let spec = SearchSpec {
@@ -372,78 +396,49 @@ pub fn search_cell(
     } else {
         "search"
     });
-    let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
-        .iter()
-        .filter_map(|p| initial.get(p).map(|s| (*p, s)))
-        .collect();
-    // (position, its result, its as-defined and simulated steps)
-    let searched = reachable
-        .par_iter()
-        .with_max_len(1)
-        .map(|&(posture, state)| {
-            let found = tree_search_parallel(|| robot_at(model, settings.servo, state), &spec)?;
-            let mut defined = PhaseSteps {
-                search: found.steps,
-                ..PhaseSteps::default()
-            };
-            let mut simulated = PhaseSteps {
-                search: found.simulated_steps,
-                ..PhaseSteps::default()
-            };
-            let dt_stable = match half_dt.filter(|_| sensitivity) {
-                Some(half) => {
-                    let (ran, logical, simulated_here) =
-                        replay_from(half, state, vocabulary, &found.solutions, sim)?;
-                    defined.half_dt = logical;
-                    simulated.half_dt = simulated_here;
-                    let mut tally = Tally::default();
-                    ran.into_iter().for_each(|ok| tally.add(ok));
-                    Some(tally)
-                }
-                None => None,
-            };
-            let result = PositionResult {
-                reachable: true,
-                tried: found.tried,
-                solutions: found
-                    .solutions
-                    .iter()
-                    .map(|s| names(vocabulary, s))
-                    .collect(),
-                knockdown_trial: Some(state.trial),
-                dt_stable,
-            };
-            Ok::<_, mujoco::Error>((posture, result, defined, simulated))
-        })
-        .collect();
+    // Each position's result with its as-defined and simulated steps.
+    let (positions, spent) = per_position(initial, |_, state| {
+        let found = tree_search_parallel(|| robot_at(model, settings.servo, state), &spec)?;
+        let mut defined = PhaseSteps {
+            search: found.steps,
+            ..PhaseSteps::default()
+        };
+        let mut simulated = PhaseSteps {
+            search: found.simulated_steps,
+            ..PhaseSteps::default()
+        };
+        let dt_stable = match half_dt.filter(|_| sensitivity) {
+            Some(half) => {
+                let (ran, logical, simulated_here) =
+                    replay_from(half, state, vocabulary, &found.solutions, sim)?;
+                defined.half_dt = logical;
+                simulated.half_dt = simulated_here;
+                let mut tally = Tally::default();
+                ran.into_iter().for_each(|ok| tally.add(ok));
+                Some(tally)
+            }
+            None => None,
+        };
+        let result = PositionResult {
+            reachable: true,
+            tried: found.tried,
+            solutions: found
+                .solutions
+                .iter()
+                .map(|s| names(vocabulary, s))
+                .collect(),
+            knockdown_trial: Some(state.trial),
+            dt_stable,
+        };
+        Ok::<_, mujoco::Error>((result, (defined, simulated)))
+    })?;
     let mut steps = PhaseSteps::default();
     let mut simulated = PhaseSteps::default();
-    let mut positions: BTreeMap<Posture, PositionResult> = Posture::FALLEN
-        .iter()
-        .map(|&p| (p, PositionResult::unreachable()))
-        .collect();
-    for (posture, result, defined, sim) in first_error(searched)? {
+    for (defined, sim) in spent {
         steps.add(&defined);
         simulated.add(&sim);
-        positions.insert(posture, result);
     }
-    let dt_stable_share = {
-        let mut total = Tally::default();
-        positions
-            .values()
-            .filter_map(|p| p.dt_stable)
-            .for_each(|t| total.merge(t));
-        total.share()
-    };
-    let doc = finish(
-        vocabulary,
-        model,
-        positions,
-        settings,
-        steps,
-        dt_stable_share,
-        None,
-    )?;
+    let doc = finish(vocabulary, model, positions, settings, steps, None)?;
     Ok((doc, simulated))
 }
 
@@ -458,57 +453,44 @@ pub fn replay_cell(
     mut phase: impl FnMut(&str),
 ) -> Result<(CellDocument, PhaseSteps), AnalysisError> {
     let settings = sim.settings;
-    use rayon::prelude::*;
     phase("slope replays");
-    let reachable: Vec<(Posture, &InitialState)> = Posture::FALLEN
-        .iter()
-        .filter_map(|p| initial.get(p).map(|s| (*p, s)))
-        .collect();
-    let replayed = reachable
-        .par_iter()
-        .with_max_len(1)
-        .map(|&(posture, state)| {
-            let flat_solutions = flat
-                .initial_positions
-                .get(&posture)
-                .map(|p| p.solutions.as_slice())
-                .unwrap_or(&[]);
-            let sequences: Vec<Vec<usize>> = flat_solutions
-                .iter()
-                .map(|s| indices_of(vocabulary, s))
-                .collect();
-            let (ran, logical, simulated_here) =
-                replay_from(model, state, vocabulary, &sequences, sim)?;
-            Ok::<_, mujoco::Error>((posture, state, flat_solutions, ran, logical, simulated_here))
-        })
-        .collect();
-    let mut steps = PhaseSteps::default();
-    let mut simulated = PhaseSteps::default();
-    let mut robustness = Tally::default();
-    let mut positions: BTreeMap<Posture, PositionResult> = Posture::FALLEN
-        .iter()
-        .map(|&p| (p, PositionResult::unreachable()))
-        .collect();
-    for (posture, state, flat_solutions, ran, logical, sim) in first_error(replayed)? {
-        steps.slope_replays += logical;
-        simulated.slope_replays += sim;
+    // Each position's result with its replays' tally and their logical and simulated steps.
+    let (positions, spent) = per_position(initial, |posture, state| {
+        let flat_solutions = flat
+            .initial_positions
+            .get(&posture)
+            .map(|p| p.solutions.as_slice())
+            .unwrap_or(&[]);
+        let sequences: Vec<Vec<usize>> = flat_solutions
+            .iter()
+            .map(|s| indices_of(vocabulary, s))
+            .collect();
+        let (ran, logical, simulated_here) =
+            replay_from(model, state, vocabulary, &sequences, sim)?;
+        let mut tally = Tally::default();
         let mut valid = Vec::new();
         for (sequence, ok) in flat_solutions.iter().zip(ran) {
-            robustness.add(ok);
+            tally.add(ok);
             if ok {
                 valid.push(sequence.clone());
             }
         }
-        positions.insert(
-            posture,
-            PositionResult {
-                reachable: true,
-                tried: flat_solutions.len() as u64,
-                solutions: valid,
-                knockdown_trial: Some(state.trial),
-                dt_stable: None,
-            },
-        );
+        let result = PositionResult {
+            reachable: true,
+            tried: flat_solutions.len() as u64,
+            solutions: valid,
+            knockdown_trial: Some(state.trial),
+            dt_stable: None,
+        };
+        Ok::<_, mujoco::Error>((result, (tally, logical, simulated_here)))
+    })?;
+    let mut steps = PhaseSteps::default();
+    let mut simulated = PhaseSteps::default();
+    let mut robustness = Tally::default();
+    for (tally, logical, sim) in spent {
+        robustness.merge(tally);
+        steps.slope_replays += logical;
+        simulated.slope_replays += sim;
     }
     let doc = finish(
         vocabulary,
@@ -516,21 +498,30 @@ pub fn replay_cell(
         positions,
         settings,
         steps,
-        None,
         Some(robustness),
     )?;
     Ok((doc, simulated))
 }
 
+/// The cell's document from its positions' results: its BDI, the share of solutions that keep
+/// at half the timestep over the positions that replayed them (none on a slope), and a slope
+/// cell's `robustness`.
 fn finish(
     vocabulary: &Vocabulary,
     model: &RobotModel,
     positions: BTreeMap<Posture, PositionResult>,
     settings: &CellSettings,
     steps: PhaseSteps,
-    dt_stable_share: Option<f64>,
     robustness: Option<Tally>,
 ) -> Result<CellDocument, AnalysisError> {
+    let dt_stable_share = {
+        let mut total = Tally::default();
+        positions
+            .values()
+            .filter_map(|p| p.dt_stable)
+            .for_each(|t| total.merge(t));
+        total.share()
+    };
     let set: SolutionSet = positions
         .iter()
         .filter(|(_, p)| p.reachable)

@@ -417,18 +417,8 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
             "seed_index": seed_index, "success": success, "evaluations": evaluations,
         })
     };
-    let record = |cell: &CellId, seed: u64, result: serde_json::Value| CellRecord {
-        format: FORMAT,
-        experiment: "x".into(),
-        config_hash: meta.config_hash.clone(),
-        cell: cell.clone(),
-        seed,
-        status: Status::Ok,
-        reason: None,
-        log: None,
-        log_sha256: None,
-        digest: None,
-        result,
+    let record = |cell: &CellId, seed: u64, result: serde_json::Value| {
+        CellRecord::unsealed("x", &meta.config_hash, cell, seed, Status::Ok, None, result)
     };
     let flat_result = serde_json::json!({
         "vocabulary": "V1", "head": "original", "ground": "flat", "bdi": 1.5,

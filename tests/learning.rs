@@ -7,8 +7,7 @@ use common::{POSTURES, execute_posture as execute, original_flat, posture_target
 
 use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
-    TransitionStore, bench, default_state, learn, learn_with, observing_store,
-    rank_learning_progress,
+    TransitionStore, default_state, learn, learn_with, observing_store, rank_learning_progress,
 };
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
@@ -201,7 +200,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     }
     assert!(checked >= 8, "{checked}");
 
-    let b = bench(&task, &params, 2, 1).unwrap();
+    let b = minidog::bench::learning_speed(&task, &params, 2, 1).unwrap();
     assert!(b.episodes_per_s > 0.0 && b.mj_steps > 0);
     assert!(b.identical_runs);
     assert!(b.robot_replay_s > 0.0 && b.robot_step_ratio > 0.0);

@@ -25,31 +25,6 @@ use crate::robot::sim::RobotSnapshot;
 use crate::robot::stand::{Achievement, StandCriteria};
 use crate::robot::{Motor, MotorTargets, Posture, Robot};
 
-/// A motor by name, for state specifications in experiment files.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MotorName {
-    FrontLeft,
-    FrontRight,
-    HindLeft,
-    HindRight,
-    Bend,
-    Twist,
-}
-
-impl MotorName {
-    pub fn motor(self) -> Motor {
-        match self {
-            MotorName::FrontLeft => Motor::FrontLeft,
-            MotorName::FrontRight => Motor::FrontRight,
-            MotorName::HindLeft => Motor::HindLeft,
-            MotorName::HindRight => Motor::HindRight,
-            MotorName::Bend => Motor::Bend,
-            MotorName::Twist => Motor::Twist,
-        }
-    }
-}
-
 /// One state variable the learner sees. Orientation comes from the ground normal in the torso
 /// frame n (a unit vector: upright n = +z).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -65,9 +40,9 @@ pub enum StateVar {
     NormalY,
     NormalZ,
     /// The commanded target of a motor; centres on its −, 0, + positions with 3 partitions.
-    Target(MotorName),
+    Target(Motor),
     /// The measured joint angle of a motor, same range as its target.
-    Angle(MotorName),
+    Angle(Motor),
 }
 
 /// A state variable and its number of RBF partitions.
@@ -85,8 +60,8 @@ pub fn default_state() -> Vec<StateDim> {
     vec![
         d(StateVar::Roll, 8),
         d(StateVar::Pitch, 5),
-        d(StateVar::Target(MotorName::Bend), 3),
-        d(StateVar::Target(MotorName::Twist), 3),
+        d(StateVar::Target(Motor::Bend), 3),
+        d(StateVar::Target(Motor::Twist), 3),
     ]
 }
 
@@ -102,7 +77,7 @@ impl StateDim {
                 Dimension::centred_on(-1.0, 1.0, p, false)
             }
             StateVar::Target(m) | StateVar::Angle(m) => {
-                let [lo, hi] = model.range[m.motor().index()];
+                let [lo, hi] = model.range[m.index()];
                 Dimension::centred_on(lo, hi, p, false)
             }
         }
@@ -119,8 +94,8 @@ impl StateDim {
             StateVar::NormalX => n().x,
             StateVar::NormalY => n().y,
             StateVar::NormalZ => n().z,
-            StateVar::Target(m) => robot.targets()[m.motor().index()],
-            StateVar::Angle(m) => robot.motor_angles()[m.motor().index()],
+            StateVar::Target(m) => robot.targets()[m.index()],
+            StateVar::Angle(m) => robot.motor_angles()[m.index()],
         }
     }
 }

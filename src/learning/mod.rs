@@ -28,8 +28,8 @@ use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
 use crate::robot::{Head, MotorTargets, Posture, Robot};
 pub use env::{
-    Ending, MotorName, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim,
-    StateVar, TaskSpec, default_state, observing_store,
+    Ending, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim, StateVar,
+    TaskSpec, default_state, observing_store,
 };
 pub use qlambda::{Environment, EpisodeStats, Mode, QLambda, QLambdaParams, Transition};
 pub use rbf::{Dimension, RbfError, RbfNetwork, SparseFeatures};
@@ -100,6 +100,27 @@ pub struct LearningTask<'a, A, E> {
     pub bank: &'a StartBank,
     /// The reachable initial positions: the greedy evaluation's starts.
     pub evaluation: &'a BTreeMap<Posture, InitialState>,
+}
+
+impl<'a, A, E> LearningTask<'a, A, E> {
+    /// What the environment needs of this task: `params`' state features and rewards, and
+    /// episodes that fail after `max_steps` actions.
+    pub(crate) fn spec<'s>(
+        &'s self,
+        params: &'s LearningParams,
+        max_steps: usize,
+    ) -> TaskSpec<'s, A, &'s E> {
+        TaskSpec {
+            actions: self.actions,
+            execute: &self.execute,
+            commands: self.commands,
+            criteria: self.criteria,
+            gait: self.gait,
+            state: &params.state,
+            rewards: params.rewards,
+            max_steps,
+        }
+    }
 }
 
 /// The greedy policy from one initial position.
@@ -234,10 +255,12 @@ fn check<A, E>(
     Ok(())
 }
 
-/// Called after each training episode with its wall time and its recorded decision steps.
-type EpisodeHook<'h> = &'h mut dyn FnMut(f64, Vec<env::Recorded>) -> Result<(), LearningError>;
+/// Called after each training episode with its wall time and its recorded decision steps (the
+/// benchmark's replay, [`crate::bench::learning_speed`]).
+pub(crate) type EpisodeHook<'h> =
+    &'h mut dyn FnMut(f64, Vec<env::Recorded>) -> Result<(), LearningError>;
 
-fn run_seed_inner<A, E>(
+pub(crate) fn run_seed_inner<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
     r: usize,
@@ -250,16 +273,7 @@ where
     check(task, params)?;
     let dims = params.state.iter().map(|d| d.dimension(task.model));
     let rbf = RbfNetwork::new(dims.collect())?;
-    let spec = TaskSpec {
-        actions: task.actions,
-        execute: &task.execute,
-        commands: task.commands,
-        criteria: task.criteria,
-        gait: task.gait,
-        state: &params.state,
-        rewards: params.rewards,
-        max_steps: params.max_steps,
-    };
+    let spec = task.spec(params, params.max_steps);
     let robot = Robot::new(task.model.clone(), task.servo)?;
     let steps0 = robot.steps();
     let mut env = StandUpEnv::new(robot, &spec);
@@ -488,195 +502,6 @@ fn summarise<A, E>(
         mj_steps: runs.iter().map(|r| r.mj_steps).sum(),
         runs,
     }
-}
-
-/// `runner bench learn`: learning speed, and how much of its time is not physics.
-#[derive(Debug, Clone, Serialize)]
-pub struct LearnBench {
-    /// Training episodes per second of wall time (one seed, one thread, no evaluations).
-    pub episodes_per_s: f64,
-    /// 1 − (1 − share_learner) · robot_step_ratio: all time outside mj_step. Target ≤ 0.05.
-    pub share_outside_mj_step: f64,
-    /// 1 − robot_replay_s / run_s: features, Q(λ) and the episode logic, against exactly the
-    /// same physics driven through `Robot` and the environment without learning.
-    pub share_learner: f64,
-    /// Raw `mj_step` time / `Robot` time for the same trajectory (the gait, controls recorded
-    /// from the servo model and replayed bare), as `bench::step` measures it.
-    pub robot_step_ratio: f64,
-    pub episodes: usize,
-    pub mj_steps: u64,
-    /// The learning run (sum over episodes of the best of `repeats`).
-    pub run_s: f64,
-    /// The run's decision steps replayed through the environment, without learning.
-    pub robot_replay_s: f64,
-    pub repeats: u32,
-    /// Every repeat learned exactly the same (the comparison is of the same work).
-    pub identical_runs: bool,
-}
-
-/// Times `episodes` training episodes of seed 0 against exactly the same physics without the
-/// learner: each episode's decision steps are recorded (start state, action) and replayed
-/// through the environment right after it ran, so load from other processes hits both alike;
-/// per episode the best of `repeats` counts. The `Robot` layer's own cost (servo model, ctrl,
-/// divergence checks) is measured apart, against a bare `mj_step` replay of recorded controls.
-pub fn bench<A, E>(
-    task: &LearningTask<'_, A, E>,
-    params: &LearningParams,
-    episodes: usize,
-    repeats: u32,
-) -> Result<LearnBench, LearningError>
-where
-    E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
-{
-    let params = LearningParams {
-        episodes,
-        eval_every: 0,
-        ..params.clone()
-    };
-    let spec = TaskSpec {
-        actions: task.actions,
-        execute: &task.execute,
-        commands: task.commands,
-        criteria: task.criteria,
-        gait: task.gait,
-        state: &params.state,
-        rewards: params.rewards,
-        max_steps: usize::MAX,
-    };
-    let mut replay = StandUpEnv::new(Robot::new(task.model.clone(), task.servo)?, &spec);
-    // Per episode: best run and replay times.
-    let mut best = vec![[f64::INFINITY; 2]; episodes];
-    let mut first: Option<SeedRun> = None;
-    let mut identical = true;
-    let mut mj_steps = 0;
-    for _ in 0..repeats.max(1) {
-        let mut episode = 0;
-        let mut hook = |run_s: f64, record: Vec<env::Recorded>| -> Result<(), LearningError> {
-            let t = Instant::now();
-            for step in &record {
-                replay.reset(&step.start)?;
-                replay.step(step.action)?;
-            }
-            let replay_s = t.elapsed().as_secs_f64();
-            let b = &mut best[episode];
-            b[0] = b[0].min(run_s);
-            b[1] = b[1].min(replay_s);
-            episode += 1;
-            Ok(())
-        };
-        let (run, _) = run_seed_inner(task, &params, 0, Some(&mut hook), None)?;
-        mj_steps = run.mj_steps;
-        match &first {
-            None => first = Some(run),
-            Some(f) => identical &= *f == run,
-        }
-    }
-    let run_s: f64 = best.iter().map(|b| b[0]).sum();
-    let robot_replay_s: f64 = best.iter().map(|b| b[1]).sum();
-    let share_learner = 1.0 - robot_replay_s / run_s;
-    let robot_step_ratio = robot_step_ratio(task, 500, 5 * repeats.max(1))?;
-    Ok(LearnBench {
-        episodes_per_s: episodes as f64 / run_s,
-        share_outside_mj_step: 1.0 - (1.0 - share_learner) * robot_step_ratio,
-        share_learner,
-        robot_step_ratio,
-        episodes,
-        mj_steps,
-        run_s,
-        robot_replay_s,
-        repeats: repeats.max(1),
-        identical_runs: identical,
-    })
-}
-
-/// `runner bench learn`'s cache part: the same `learn` with and without the
-/// [`TransitionStore`], in one run.
-#[derive(Debug, Clone, Serialize)]
-pub struct CacheBench {
-    pub seeds: usize,
-    pub episodes: usize,
-    /// mj_step calls made with the cache / without it.
-    pub step_ratio: f64,
-    /// Wall time with the cache / without it.
-    pub wall_ratio: f64,
-    /// Both learned exactly the same (the whole `LearningResult` compares equal).
-    pub identical: bool,
-    /// Entries the cache held at the end.
-    pub entries: usize,
-}
-
-/// Learns `seeds` × `episodes` (evaluations included) once with the cache and once without.
-pub fn bench_cache<A, E>(
-    task: &LearningTask<'_, A, E>,
-    params: &LearningParams,
-    seeds: usize,
-    episodes: usize,
-) -> Result<CacheBench, LearningError>
-where
-    A: Sync,
-    E: Fn(&mut Robot, &A) -> mujoco::Result<()> + Sync,
-{
-    let params = LearningParams {
-        seeds,
-        episodes,
-        parallel: false,
-        ..params.clone()
-    };
-    let t = Instant::now();
-    let uncached = learn_with(task, &params, "bench", None)?;
-    let uncached_s = t.elapsed().as_secs_f64();
-    let cache = observing_store(&params.state, TransitionStore::DEFAULT_BUDGET);
-    let t = Instant::now();
-    let cached = learn_with(task, &params, "bench", Some(&cache))?;
-    let cached_s = t.elapsed().as_secs_f64();
-    let made = cached.mj_steps - cache.saved_steps();
-    Ok(CacheBench {
-        seeds,
-        episodes,
-        step_ratio: made as f64 / uncached.mj_steps.max(1) as f64,
-        wall_ratio: cached_s / uncached_s,
-        identical: cached == uncached,
-        entries: cache.len(),
-    })
-}
-
-/// Bare `mj_step` time over `Robot::tick` time for `ticks` ticks of the gait, best of `blocks`
-/// alternating blocks each; both sides replay the same controls from the same state.
-fn robot_step_ratio<A, E>(
-    task: &LearningTask<'_, A, E>,
-    ticks: usize,
-    blocks: u32,
-) -> Result<f64, LearningError> {
-    let mut robot = Robot::new(task.model.clone(), task.servo)?;
-    robot.advance(0.5)?;
-    let start = robot.snapshot();
-    let t0 = robot.time();
-    let mut ctrl = Vec::with_capacity(ticks);
-    for _ in 0..ticks {
-        robot.set_targets(task.gait.targets(robot.time() - t0));
-        robot.tick()?;
-        ctrl.push(robot.data().ctrl().to_vec());
-    }
-    let steps_per_tick = (robot.tick_seconds() / task.model.model.timestep()).round() as usize;
-    let mut raw = mujoco::Data::new(task.model.model.clone())?;
-    let (mut best_raw, mut best_robot) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..blocks {
-        robot.restore(&start)?;
-        raw.restore(&robot.data().snapshot())?;
-        let t = Instant::now();
-        for c in &ctrl {
-            raw.ctrl_mut().copy_from_slice(c);
-            raw.step_raw_loop(steps_per_tick)?;
-        }
-        best_raw = best_raw.min(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        for _ in 0..ticks {
-            robot.set_targets(task.gait.targets(robot.time() - t0));
-            robot.tick()?;
-        }
-        best_robot = best_robot.min(t.elapsed().as_secs_f64());
-    }
-    Ok(best_raw / best_robot)
 }
 
 #[cfg(test)]

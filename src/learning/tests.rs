@@ -206,7 +206,8 @@ fn same_seed_same_curve_bitwise_in_parallel_too() {
 
 #[test]
 fn params_parse_from_the_documented_yaml() {
-    use super::{LearningParams, MotorName, StartSampling, StateVar};
+    use super::{LearningParams, StartSampling, StateVar};
+    use crate::robot::Motor;
     let yaml = "seeds: 3\nsampling: by_posture\nqlambda: { epsilon: 0.1 }\nstate:\n  \
                 - { var: roll, partitions: 8 }\n  - { var: pitch, partitions: 5 }\n  \
                 - { var: { target: twist }, partitions: 3 }\n";
@@ -214,7 +215,7 @@ fn params_parse_from_the_documented_yaml() {
     assert_eq!((p.seeds, p.episodes), (3, 150));
     assert_eq!(p.sampling, StartSampling::ByPosture);
     assert_eq!(p.state.len(), 3);
-    assert_eq!(p.state[2].var, StateVar::Target(MotorName::Twist));
+    assert_eq!(p.state[2].var, StateVar::Target(Motor::Twist));
     assert_eq!((p.qlambda.epsilon, p.qlambda.alpha), (0.1, 0.4));
     assert!(serde_saphyr::from_str::<LearningParams>("seedz: 3\n").is_err());
 }

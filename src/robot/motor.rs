@@ -2,8 +2,12 @@
 
 use std::fmt;
 
-/// The six motors, in the order used everywhere (postures, targets, logs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// The six motors, in the order used everywhere (postures, targets, logs). By name
+/// (`front_left`, …, `twist`) in experiment files (a learner's state features).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum Motor {
     FrontLeft,
     FrontRight,

@@ -553,6 +553,7 @@ pub fn read_compact(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::results::FORMAT;
 
     #[test]
     fn a_results_folder_has_one_runner_at_a_time() {

@@ -64,6 +64,33 @@ pub struct CellRecord {
 }
 
 impl CellRecord {
+    /// The record of `cell` in a run of `experiment` (config hash `config_hash`, the cell's seed
+    /// `seed`) with these parts, format [`FORMAT`], before it is stored: no log yet, no digest
+    /// ([`CellRecord::sealed`] adds it).
+    pub fn unsealed(
+        experiment: &str,
+        config_hash: &str,
+        cell: &CellId,
+        seed: u64,
+        status: Status,
+        reason: Option<String>,
+        result: serde_json::Value,
+    ) -> CellRecord {
+        CellRecord {
+            format: FORMAT,
+            experiment: experiment.to_owned(),
+            config_hash: config_hash.to_owned(),
+            cell: cell.clone(),
+            seed,
+            status,
+            reason,
+            result,
+            log: None,
+            log_sha256: None,
+            digest: None,
+        }
+    }
+
     /// Whether a stored record stands: failed cells are redone (their failure may be fixed).
     pub fn is_final(&self) -> bool {
         self.status != Status::Failed

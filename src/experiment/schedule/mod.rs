@@ -38,7 +38,7 @@ use super::plan::{
 use super::progress::{Progress, WorkerHandle};
 use super::results::compact::{self, OpaqueLine};
 use super::results::{
-    CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, FORMAT, ResultsFolder, Status, StoreError,
+    CellRecord, EXPERIMENT_FORMAT, ExperimentRecord, ResultsFolder, Status, StoreError,
 };
 
 #[derive(Debug, thiserror::Error)]
@@ -496,19 +496,8 @@ pub fn compute_record(
             ),
         },
     };
-    let mut rec = CellRecord {
-        format: FORMAT,
-        experiment: exp.name.clone(),
-        config_hash: hash.to_owned(),
-        cell: cell.clone(),
-        seed: cell_seed(exp.seed, cell),
-        status,
-        reason,
-        result,
-        log: None,
-        log_sha256: None,
-        digest: None,
-    };
+    let seed = cell_seed(exp.seed, cell);
+    let mut rec = CellRecord::unsealed(&exp.name, hash, cell, seed, status, reason, result);
     normalise_reason(&mut rec);
     ResultsFolder::as_stored(&rec)
 }

@@ -15,7 +15,7 @@ use super::{Run, RunAccounting, RunError, Selection, calibrate};
 use crate::experiment::computer::{CellContext, CellError, CellOutput, LogSlot};
 use crate::experiment::log::CellLog;
 use crate::experiment::progress::{Progress, WorkerHandle};
-use crate::experiment::results::{self as store, CellRecord, FORMAT, ResultsFolder, Status};
+use crate::experiment::results::{self as store, CellRecord, ResultsFolder, Status};
 
 /// What the workers leave.
 pub(super) struct Computed {
@@ -383,20 +383,16 @@ impl Workers<'_> {
         reason: Option<String>,
         result: serde_json::Value,
     ) -> CellRecord {
-        let cell = &self.run.plan.cells[i];
-        CellRecord {
-            format: FORMAT,
-            experiment: self.run.exp.name.clone(),
-            config_hash: self.run.hash.to_owned(),
-            cell: cell.id.clone(),
-            seed: cell.seed,
+        let (run, cell) = (self.run, &self.run.plan.cells[i]);
+        CellRecord::unsealed(
+            &run.exp.name,
+            run.hash,
+            &cell.id,
+            cell.seed,
             status,
             reason,
             result,
-            log: None,
-            log_sha256: None,
-            digest: None,
-        }
+        )
     }
 
     /// What a running cell may use.

@@ -10,30 +10,28 @@ use minidog::robot::gait::GaitParams;
 use minidog::robot::knockdown::{self, KnockdownParams};
 use minidog::robot::servo::ServoParams;
 
-use super::{AnyError, JobsArg, ModelArgs, Timings, load};
+use super::{AnyError, ModelArgs, SingleCellArgs, Timings, load};
 use minidog::cell::PhaseSteps;
 
 /// The histogram's row (and `counts` key) of the trials whose simulation diverged.
 const DIVERGED: &str = "Diverged";
 
 #[derive(Args)]
+#[command(
+    mut_arg("seed", |a| a.help("Base seed; trial i uses a seed derived from (seed, i)")),
+    mut_arg("json", |a| a.help("Print one JSON object instead of a table")),
+    mut_arg("allow_long_run", |a| a.help(
+        "Start even if the trials are estimated to take more than two days"
+    )),
+)]
 pub struct KnockdownArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Number of knockdown trials (a whole number; 1e4 is 10000).
     #[arg(long, default_value_t = 300, value_parser = whole_number)]
     trials: u64,
-    /// Base seed; trial i uses a seed derived from (seed, i).
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     #[command(flatten)]
-    jobs: JobsArg,
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    json: bool,
-    /// Start even if the trials are estimated to take more than two days.
-    #[arg(long)]
-    allow_long_run: bool,
+    common: SingleCellArgs,
 }
 
 /// A whole number, also written as `1e4`.
@@ -50,26 +48,27 @@ fn whole_number(text: &str) -> Result<u64, String> {
 pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
     let model = load(&args.model)?;
     let params = KnockdownParams::default();
-    if !args.allow_long_run {
+    if !args.common.allow_long_run {
         let servo = ServoParams::default();
         let c = Clock::new(model.model.timestep(), servo.control_period_s);
         let steps = cost::knockdown_steps(args.trials, &params, c);
         let advice = format!("Lower --trials (now {})", args.trials);
-        schedule::guard_command("knockdown", steps, args.jobs.jobs as usize, &model, &advice)?;
+        let threads = args.common.jobs.jobs as usize;
+        schedule::guard_command("knockdown", steps, threads, &model, &advice)?;
     }
     let clock = std::time::Instant::now();
-    let hist = args.jobs.install(|| {
+    let hist = args.common.jobs.install(|| {
         Ok(knockdown::histogram(
             &model,
             ServoParams::default(),
             &GaitParams::builtin(),
             &params,
             args.trials,
-            args.seed,
+            args.common.seed,
         )?)
     })?;
     let timings = Timings {
-        jobs: args.jobs.jobs,
+        jobs: args.common.jobs.jobs,
         simulated: PhaseSteps {
             knockdown: hist.simulated_steps,
             ..PhaseSteps::default()
@@ -80,7 +79,7 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
         },
         wall_s: vec![("knockdown", clock.elapsed().as_secs_f64())],
     };
-    if args.json {
+    if args.common.json {
         // A diverged trial is a row of the histogram (the rows sum to `trials`), not an error.
         let counts: serde_json::Map<String, serde_json::Value> = Posture::ALL
             .iter()
@@ -91,7 +90,7 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
             "head": args.model.head.name(),
             "ground": args.model.ground.name(),
             "trials": args.trials,
-            "seed": args.seed,
+            "seed": args.common.seed,
             "counts": counts,
             "diverged": hist.diverged,
             "unsettled": hist.unsettled,
@@ -104,7 +103,7 @@ pub fn run(args: &KnockdownArgs) -> Result<(), AnyError> {
             args.model.head,
             args.model.ground,
             args.trials,
-            args.seed
+            args.common.seed
         );
         let toppled = hist.toppled().max(1) as f64;
         for p in Posture::ALL {

@@ -8,9 +8,21 @@ use minidog::primitives::Vocabularies;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::model::MjcfSource;
 
-use super::{AnyError, JobsArg, ModelArgs, Timings, find_vocabulary};
+use super::{AnyError, ModelArgs, SingleCellArgs, Timings, find_vocabulary};
 
 #[derive(Args)]
+#[command(
+    mut_arg("seed", |a| a.help(
+        "Experiment seed (initial states, start bank and learner streams derive from it)"
+    )),
+    mut_arg("json", |a| a.help(
+        "Print the learning result as JSON, with `timings`: mj_step calls per phase, simulated \
+         and as defined, and wall seconds"
+    )),
+    mut_arg("allow_long_run", |a| a.help(
+        "Start even if the learning is estimated to take more than two days"
+    )),
+)]
 pub struct LearnArgs {
     /// Vocabulary name (V1..V6).
     #[arg(long)]
@@ -23,18 +35,8 @@ pub struct LearnArgs {
     /// Training episodes per run.
     #[arg(long, default_value_t = 150, value_parser = clap::value_parser!(u64).range(1..=100000))]
     episodes: u64,
-    /// Experiment seed (initial states, start bank and learner streams derive from it).
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     #[command(flatten)]
-    jobs: JobsArg,
-    /// Print the learning result as JSON, with `timings`: mj_step calls per phase, simulated
-    /// and as defined, and wall seconds.
-    #[arg(long)]
-    json: bool,
-    /// Start even if the learning is estimated to take more than two days.
-    #[arg(long)]
-    allow_long_run: bool,
+    common: SingleCellArgs,
 }
 
 pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
@@ -49,7 +51,7 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         args.model.ground,
         false,
     )?;
-    if !args.allow_long_run {
+    if !args.common.allow_long_run {
         let p = cost::phase_steps(&cost::Inputs {
             head: args.model.head,
             flat: args.model.ground.is_flat(),
@@ -70,12 +72,13 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
             "Lower --episodes (now {}) or --seeds (now {})",
             args.episodes, args.seeds
         );
-        let threads = args.jobs.jobs as usize;
+        let threads = args.common.jobs.jobs as usize;
         schedule::guard_command("learn", steps, threads, &model, &advice)?;
     }
-    let (knockdowns, (result, steps), walls) = args.jobs.install(|| {
+    let (knockdowns, (result, steps), walls) = args.common.jobs.install(|| {
         let clock = std::time::Instant::now();
-        let prepared = cell::initial_states_and_bank(&model, &gait, &settings, args.seed, true)?;
+        let prepared =
+            cell::initial_states_and_bank(&model, &gait, &settings, args.common.seed, true)?;
         let knockdown_s = clock.elapsed().as_secs_f64();
         let bank = prepared.bank.as_ref().expect("asked for a bank");
         let task = cell::learning_task(
@@ -90,7 +93,7 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         let params = LearningParams {
             seeds: args.seeds as usize,
             episodes: args.episodes as usize,
-            seed: args.seed,
+            seed: args.common.seed,
             ..LearningParams::default()
         };
         let cache =
@@ -101,7 +104,7 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
         Ok((knockdowns, learned, [knockdown_s, learn_s]))
     })?;
     let mut timings = Timings {
-        jobs: args.jobs.jobs,
+        jobs: args.common.jobs.jobs,
         simulated: PhaseSteps::knockdowns(knockdowns.1),
         as_defined: PhaseSteps::knockdowns(knockdowns.0),
         wall_s: vec![("initial_states", walls[0]), ("learning", walls[1])],
@@ -110,7 +113,7 @@ pub fn run(args: &LearnArgs) -> Result<(), AnyError> {
     timings.as_defined.evaluation = steps.evaluation_as_defined;
     timings.simulated.learning = steps.training_simulated;
     timings.simulated.evaluation = steps.evaluation_simulated;
-    if args.json {
+    if args.common.json {
         let mut value = serde_json::to_value(&result)?;
         value["timings"] = timings.json();
         outln!("{}", serde_json::to_string_pretty(&value)?);

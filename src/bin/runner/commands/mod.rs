@@ -128,6 +128,39 @@ pub struct JobsArg {
     pub jobs: u64,
 }
 
+/// The flags the single-cell commands (knockdown, learn, search) share. `--help` shows them
+/// after a command's own flags; a command shows one of its own between two of them with
+/// `display_order` [`SingleCellArgs::AFTER_SEED`] or [`SingleCellArgs::AFTER_JOBS`]. Each
+/// command words the help of `--seed`, `--json` and `--allow-long-run` for itself, with
+/// `mut_arg` in its `#[command]`.
+#[derive(Args)]
+pub struct SingleCellArgs {
+    /// The seed the command's random draws derive from.
+    #[arg(long, default_value_t = 1, display_order = SingleCellArgs::SEED)]
+    pub seed: u64,
+    #[command(flatten, next_display_order = SingleCellArgs::JOBS)]
+    pub jobs: JobsArg,
+    /// Print JSON instead of text.
+    #[arg(long, display_order = SingleCellArgs::JSON)]
+    pub json: bool,
+    /// Start even if the command is estimated to take more than two days.
+    #[arg(long, display_order = SingleCellArgs::ALLOW_LONG_RUN)]
+    pub allow_long_run: bool,
+}
+
+impl SingleCellArgs {
+    // Display orders in `--help`: after a command's own flags, which clap numbers from 0 in
+    // the order they are declared.
+    const SEED: usize = 100;
+    /// The `display_order` of a command's flag shown right after `--seed`.
+    pub const AFTER_SEED: usize = 101;
+    const JOBS: usize = 102;
+    /// The `display_order` of a command's flag shown right after `--jobs`.
+    pub const AFTER_JOBS: usize = 103;
+    const JSON: usize = 104;
+    const ALLOW_LONG_RUN: usize = 105;
+}
+
 /// An error that may cross the threads of a [`JobsArg`] pool.
 pub type SendError = Box<dyn std::error::Error + Send + Sync>;
 

@@ -13,9 +13,19 @@ use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::KnockdownSteps;
 use minidog::robot::model::{MjcfSource, RobotModel};
 
-use super::{AnyError, JobsArg, ModelArgs, Timings, find_vocabulary, positive_seconds};
+use super::{AnyError, ModelArgs, SingleCellArgs, Timings, find_vocabulary, positive_seconds};
 
 #[derive(Args)]
+#[command(
+    mut_arg("seed", |a| a.help("Experiment seed the initial states derive from")),
+    mut_arg("json", |a| a.help(
+        "Print the cell's JSON document, with `timings`: mj_step calls per phase, simulated and \
+         as defined, and wall seconds"
+    )),
+    mut_arg("allow_long_run", |a| a.help(
+        "Start even if the search is estimated to take more than two days"
+    )),
+)]
 pub struct SearchArgs {
     /// Vocabulary name (V1..V6 in experiments/vocabularies.yaml).
     #[arg(long)]
@@ -28,27 +38,22 @@ pub struct SearchArgs {
     /// Hold time of each primitive, s.
     #[arg(long, default_value_t = 0.75, value_parser = positive_seconds)]
     hold: f64,
-    /// Experiment seed the initial states derive from.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    #[command(flatten)]
+    common: SingleCellArgs,
     /// Start from the initial states exported in this file (`runner initial --json --out
     /// FILE`) instead of knocking the robot down: each state's sha256 is checked, and its head,
     /// ground, model, servo and gait must be this search's. The result is the search's from
     /// the seed the file was made with.
-    #[arg(long, value_name = "FILE", conflicts_with = "seed")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        conflicts_with = "seed",
+        display_order = SingleCellArgs::AFTER_SEED
+    )]
     from: Option<PathBuf>,
-    #[command(flatten)]
-    jobs: JobsArg,
     /// Skip the half-timestep replays of the solutions.
-    #[arg(long)]
+    #[arg(long, display_order = SingleCellArgs::AFTER_JOBS)]
     no_sensitivity: bool,
-    /// Print the cell's JSON document, with `timings`: mj_step calls per phase, simulated and
-    /// as defined, and wall seconds.
-    #[arg(long)]
-    json: bool,
-    /// Start even if the search is estimated to take more than two days.
-    #[arg(long)]
-    allow_long_run: bool,
 }
 
 pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
@@ -67,7 +72,7 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         args.model.ground,
         settings.sensitivity,
     )?;
-    if !args.allow_long_run {
+    if !args.common.allow_long_run {
         let inputs = |flat| cost::Inputs {
             head: args.model.head,
             flat,
@@ -90,15 +95,17 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
             args.depth,
             schedule::value_text(args.hold)
         );
-        let threads = args.jobs.jobs as usize;
+        let threads = args.common.jobs.jobs as usize;
         schedule::guard_command("search", steps.total() as f64, threads, &model, &advice)?;
     }
-    let quiet = args.json;
-    let (prepared, (doc, searched), walls) = args.jobs.install(|| {
+    let quiet = args.common.json;
+    let (prepared, (doc, searched), walls) = args.common.jobs.install(|| {
         let clock = std::time::Instant::now();
         let prepared = match &args.from {
             Some(path) => from_export(path, &model, &gait, &settings)?,
-            None => cell::initial_states_and_bank(&model, &gait, &settings, args.seed, false)?,
+            None => {
+                cell::initial_states_and_bank(&model, &gait, &settings, args.common.seed, false)?
+            }
         };
         let knockdown_s = clock.elapsed().as_secs_f64();
         let searched = cell::search_cell(
@@ -122,7 +129,7 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         Ok((prepared, searched, [knockdown_s, search_s]))
     })?;
     let mut timings = Timings {
-        jobs: args.jobs.jobs,
+        jobs: args.common.jobs.jobs,
         simulated: searched,
         as_defined: doc.steps,
         wall_s: vec![("initial_states", walls[0]), ("search", walls[1])],
@@ -133,7 +140,7 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
     timings
         .simulated
         .add(&PhaseSteps::knockdowns(prepared.simulated));
-    if args.json {
+    if args.common.json {
         let mut value = serde_json::to_value(&doc)?;
         value["steps"] = serde_json::to_value(timings.as_defined)?;
         value["timings"] = timings.json();
