@@ -1,37 +1,31 @@
-//! Writing a film: GIF with the pure-Rust encoder, MP4 through ffmpeg; a temporary file renamed
-//! into place, so an interrupted film leaves no half-written file under its name.
+//! Writing a film: a GIF with the pure-Rust encoder, written atomically (an interrupted film
+//! leaves no half-written file under its name); an MP4 through ffmpeg, which writes the file
+//! itself.
 
-use std::io::Write;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
+use crate::experiment::results::atomic_write_via;
 use crate::mujoco::render::Image;
 
-/// Writes through `write` into a temporary file beside `path`, then renames it.
+/// Writes `path` through `write`, which writes the whole film, with the results' atomic
+/// write ([`atomic_write_via`]: a temporary file beside it, synced, renamed; removed on any
+/// failure), after making its folder.
 pub fn write_atomically(
     path: &Path,
-    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<(), String>,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<(), String>,
 ) -> Result<(), String> {
-    let shown = path.display();
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    let tmp = path.with_file_name(name);
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let mut out = std::io::BufWriter::new(file);
-    let written = write(&mut out).and_then(|()| out.flush().map_err(|e| e.to_string()));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(format!("{shown}: {e}"));
-    }
-    // A failed rename (the target is a directory, say) leaves no .partial behind either.
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("{shown}: {e}")
-    })?;
-    Ok(())
+    atomic_write_via(path, |tmp| {
+        let mut out = BufWriter::new(File::create(tmp).map_err(|e| e.to_string())?);
+        write(&mut out)?;
+        out.flush().map_err(|e| e.to_string())
+    })
+    .map_err(|e| e.to_string())
 }
 
 /// Whether `ffmpeg` runs (MP4 films need it).
