@@ -82,3 +82,26 @@ fn share_text(x: f64) -> String {
         format!("{x}")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::results::SUMMARY_FILES;
+
+    /// The generic folder knows the computer's summary files by name only (for `--fresh` and
+    /// the folder check): these names must be among them.
+    #[test]
+    fn the_learning_summaries_are_among_the_folder_s_summary_files() {
+        let names: Vec<&str> = learning_summaries(&[], &[])
+            .iter()
+            .map(|f| f.name)
+            .collect();
+        assert_eq!(names, [LEARNING_CURVES, LEARNING_EVALUATIONS]);
+        for name in names {
+            assert!(
+                SUMMARY_FILES.contains(&name),
+                "{name} not in {SUMMARY_FILES:?}"
+            );
+        }
+    }
+}
