@@ -269,7 +269,9 @@ pub fn search(
     depth: usize,
 ) -> Result<SearchBench, Box<dyn std::error::Error>> {
     use crate::cell::{self, CellSettings};
-    use crate::primitives::{NamedPrimitive, Vocabularies, commanded_targets, execute};
+    use crate::primitives::{
+        NamedPrimitive, StandUpTask, Vocabularies, commanded_targets, execute,
+    };
     use crate::search::{Naive, SearchSpec, naive_search, tree_search};
 
     let vocabularies = Vocabularies::builtin();
@@ -287,12 +289,14 @@ pub fn search(
     let hold = settings.hold_s;
     let exec = |r: &mut Robot, p: &NamedPrimitive| execute(r, &p.motors, hold);
     let spec = SearchSpec {
-        actions: vocab.primitives(),
-        execute: exec,
-        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+        task: StandUpTask {
+            actions: vocab.primitives(),
+            execute: exec,
+            commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+            criteria: settings.criteria,
+            gait: &gait,
+        },
         depth,
-        criteria: settings.criteria,
-        gait: &gait,
         record_end_states: false,
         store: None,
     };

@@ -12,7 +12,8 @@ use crate::diversity::{self, SolutionSet, Weights};
 use crate::learning::{LearningTask, StartBank};
 use crate::mujoco;
 use crate::primitives::{
-    NamedPrimitive, Stop, TransitionStore, Vocabulary, commanded_targets, execute, indices,
+    NamedPrimitive, StandUpTask, Stop, TransitionStore, Vocabulary, commanded_targets, execute,
+    indices,
 };
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{
@@ -268,8 +269,13 @@ fn replay_from(
     sim: &Simulation<'_>,
 ) -> mujoco::Result<(Vec<bool>, u64, u64)> {
     let settings = sim.settings;
-    let exec = executor(settings.hold_s, sim.stop);
-    let commands = |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors);
+    let task = StandUpTask {
+        actions: vocabulary.primitives(),
+        execute: executor(settings.hold_s, sim.stop),
+        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+        criteria: settings.criteria,
+        gait: sim.gait,
+    };
     let mut groups: BTreeMap<Option<usize>, Vec<usize>> = BTreeMap::new();
     for (i, sequence) in sequences.iter().enumerate() {
         groups.entry(sequence.first().copied()).or_default().push(i);
@@ -279,12 +285,8 @@ fn replay_from(
         let group: Vec<Vec<usize>> = members.iter().map(|&i| sequences[i].clone()).collect();
         replay_all(
             || robot_at(model, settings.servo, state),
-            vocabulary.primitives(),
-            &exec,
-            &commands,
+            &task,
             &group,
-            &settings.criteria,
-            sim.gait,
             Some(sim.store),
         )
     })?;
@@ -381,12 +383,14 @@ pub fn search_cell(
     let hold = settings.hold_s;
     let exec = executor(hold, stop);
     let spec = SearchSpec {
-        actions: vocabulary.primitives(),
-        execute: exec,
-        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+        task: StandUpTask {
+            actions: vocabulary.primitives(),
+            execute: exec,
+            commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+            criteria: settings.criteria,
+            gait,
+        },
         depth: settings.depth,
-        criteria: settings.criteria,
-        gait,
         record_end_states: false,
         store: Some(store),
     };
@@ -644,11 +648,13 @@ pub fn learning_task<'a>(
     LearningTask {
         model,
         servo: settings.servo,
-        gait,
-        criteria: settings.criteria,
-        actions: vocabulary.primitives(),
-        execute: executor(hold, stop),
-        commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+        task: StandUpTask {
+            actions: vocabulary.primitives(),
+            execute: executor(hold, stop),
+            commands: |r: &Robot, p: &NamedPrimitive| commanded_targets(r, &p.motors),
+            criteria: settings.criteria,
+            gait,
+        },
         bank,
         evaluation: initial,
     }

@@ -12,6 +12,7 @@ pub mod cell;
 pub mod diversity;
 pub mod experiment;
 pub mod files;
+pub mod interval;
 pub mod learning;
 pub mod mujoco;
 pub mod ops;

@@ -13,27 +13,24 @@ use serde::{Deserialize, Serialize};
 
 use crate::diversity::Sequence;
 use crate::mujoco;
+use crate::primitives::task::StandUpTask;
 use crate::primitives::transitions::{Path, TransitionStore};
-use crate::robot::gait::GaitParams;
-use crate::robot::stand::{Achievement, StandCriteria};
+use crate::robot::stand::Achievement;
 use crate::robot::{Head, MotorTargets, Posture, Robot};
 
 /// Executes `sequence` (action indices) from the robot's current state and judges it.
-pub fn replay<A, E>(
+pub fn replay<A, E, C>(
     robot: &mut Robot,
-    actions: &[A],
-    execute: &E,
+    task: &StandUpTask<'_, A, E, C>,
     sequence: &[usize],
-    criteria: &StandCriteria,
-    gait: &GaitParams,
 ) -> mujoco::Result<bool>
 where
     E: Fn(&mut Robot, &A) -> mujoco::Result<()>,
 {
     for &a in sequence {
-        execute(robot, &actions[a])?;
+        task.execute(robot, a)?;
     }
-    Ok(criteria.judge(robot, gait)? == Achievement::Running)
+    Ok(task.criteria.judge(robot, task.gait)? == Achievement::Running)
 }
 
 /// What [`replay_all`] found: per sequence (in the order given) whether it ran, and its cost.
@@ -50,22 +47,18 @@ pub struct Replays {
 /// Replays every sequence from one start and judges it, as [`replay`] does, one decision step
 /// at a time through a [`TransitionStore`] (`store`, or one of this call's own): a step some
 /// earlier sequence, search or learner already took from this start with the same commanded
-/// targets (`commands`, which must be what `execute` commands) is not simulated again. The
+/// targets (the task's `commands`, which must be what its `execute` commands) is not
+/// simulated again. The
 /// simulation is deterministic and snapshots restore bitwise, so every outcome is what
 /// replaying that sequence alone from `start()` gives. Intermediate steps are judged too (the
 /// store's records are whole decision steps); their judgement is not used, the replay goes on
 /// from the state right after the primitive, and `logical_steps` counts what a lone replay
 /// spends. A replay whose simulation diverges did not stand the robot up: a failure, not an
 /// error; any other MuJoCo error is an error.
-#[allow(clippy::too_many_arguments)]
 pub fn replay_all<A, E, C>(
     start: impl Fn() -> mujoco::Result<Robot>,
-    actions: &[A],
-    execute: &E,
-    commands: &C,
+    task: &StandUpTask<'_, A, E, C>,
     sequences: &[Vec<usize>],
-    criteria: &StandCriteria,
-    gait: &GaitParams,
     store: Option<&TransitionStore>,
 ) -> mujoco::Result<Replays>
 where
@@ -96,7 +89,7 @@ where
             // Nothing to execute: judge the start itself.
             let mut robot = start()?;
             let before = robot.steps();
-            let judged = criteria.judge(&mut robot, gait);
+            let judged = task.criteria.judge(&mut robot, task.gait);
             let spent = robot.steps() - before;
             out.logical_steps += spent;
             out.simulated_steps += spent;
@@ -106,14 +99,8 @@ where
         let mut failed = None;
         for (d, &a) in prefix.iter().chain([&last]).enumerate() {
             path.sync(&mut robot)?;
-            let targets = commands(&robot, &actions[a]).map(f64::to_bits);
-            let record = path.step(
-                &mut robot,
-                targets,
-                |r| execute(r, &actions[a]),
-                criteria,
-                gait,
-            )?;
+            let targets = task.targets(&robot, a);
+            let record = task.step_along(&mut path, &mut robot, a, targets)?;
             out.logical_steps += record.execute_steps;
             if record.after.is_none() {
                 failed = Some(record.outcome.clone());

@@ -13,6 +13,7 @@
 use rayon::prelude::*;
 
 use crate::mujoco;
+use crate::primitives::task::StandUpTask;
 use crate::primitives::transitions::{Path, TargetBits, TransitionStore};
 use crate::robot::gait::GaitParams;
 use crate::robot::stand::{Achievement, StandCriteria};
@@ -35,23 +36,14 @@ pub struct SearchOutcome {
     pub end_states: Vec<(Vec<usize>, Vec<u64>)>,
 }
 
-/// Settings shared by tree search and naive replay.
+/// Settings shared by tree search and naive replay: the task, and how far and how to search it.
 pub struct SearchSpec<'a, A, E, C> {
-    pub actions: &'a [A],
-    /// Executes one action: commands its targets, then holds them.
-    pub execute: E,
-    /// The targets `execute` would command from the robot's current state. Two actions that
-    /// command the same targets from the same state are the same action there (execution
-    /// depends on nothing else), so the tree search simulates the first and mirrors its
-    /// subtree for the second: Don't-Care primitives often coincide this way.
-    pub commands: C,
+    pub task: StandUpTask<'a, A, E, C>,
     pub depth: usize,
-    pub criteria: StandCriteria,
-    pub gait: &'a GaitParams,
     pub record_end_states: bool,
     /// Decision steps shared with other searches, replays and learners of the same settings
-    /// (keyed by `commands`, which must be the targets `execute` commands); `None`: a store of
-    /// this search's own.
+    /// (keyed by the task's `commands`, which must be the targets its `execute` commands);
+    /// `None`: a store of this search's own.
     pub store: Option<&'a TransitionStore>,
 }
 
@@ -179,9 +171,8 @@ fn commands_at<A, E, C>(robot: &Robot, spec: &SearchSpec<'_, A, E, C>) -> Vec<Ta
 where
     C: Fn(&Robot, &A) -> MotorTargets,
 {
-    spec.actions
-        .iter()
-        .map(|a| (spec.commands)(robot, a).map(f64::to_bits))
+    (0..spec.task.actions.len())
+        .map(|index| spec.task.targets(robot, index))
         .collect()
 }
 
@@ -266,14 +257,9 @@ where
     ) -> mujoco::Result<()> {
         let spec = self.spec;
         let level = self.prefix.len();
-        let action = &spec.actions[index];
-        let record = self.path.step(
-            robot,
-            targets,
-            |r| (spec.execute)(r, action),
-            &spec.criteria,
-            spec.gait,
-        )?;
+        let record = spec
+            .task
+            .step_along(&mut self.path, robot, index, targets)?;
         self.out.steps += record.steps();
         let achieved = record.outcome.clone()?;
         self.out.tried += 1;
@@ -338,7 +324,8 @@ where
 {
     let start_steps = robot.steps();
     let initial = robot.snapshot();
-    let n = spec.actions.len();
+    let task = &spec.task;
+    let n = task.actions.len();
     let mut out = SearchOutcome::empty();
     let mut solved: Vec<Vec<usize>> = Vec::new();
     for length in 1..=spec.depth {
@@ -354,13 +341,13 @@ where
             }
             robot.restore(&initial)?;
             for &a in &sequence {
-                (spec.execute)(robot, &spec.actions[a])?;
+                task.execute(robot, a)?;
             }
             out.tried += 1;
             if spec.record_end_states {
                 out.end_states.push((sequence.clone(), qpos_bits(robot)));
             }
-            if is_solution(robot, &spec.criteria, spec.gait)? && !extends_solution {
+            if is_solution(robot, &task.criteria, task.gait)? && !extends_solution {
                 solved.push(sequence);
             }
         }

@@ -145,8 +145,13 @@ where
     let run_s: f64 = best.iter().map(|b| b[0]).sum();
     let robot_replay_s: f64 = best.iter().map(|b| b[1]).sum();
     let share_learner = 1.0 - robot_replay_s / run_s;
-    let race =
-        super::raw_against_robot(task.model, task.servo, task.gait, 500, 5 * repeats.max(1))?;
+    let race = super::raw_against_robot(
+        task.model,
+        task.servo,
+        task.task.gait,
+        500,
+        5 * repeats.max(1),
+    )?;
     let robot_step_ratio = race.raw_s / race.robot_s;
     Ok(LearnBench {
         episodes_per_s: episodes as f64 / run_s,

@@ -15,15 +15,16 @@ use serde::{Deserialize, Serialize};
 use super::qlambda::{Environment, Transition};
 use super::rbf::Dimension;
 use crate::mujoco;
-use crate::primitives::transitions::{Path, TransitionStore, decision_step};
+use crate::primitives::task::StandUpTask;
+use crate::primitives::transitions::{Path, TransitionStore};
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::{Divergences, InitialState, Knockdowns};
 use crate::robot::knockdown::KnockdownParams;
 use crate::robot::model::RobotModel;
 use crate::robot::servo::ServoParams;
 use crate::robot::sim::RobotSnapshot;
-use crate::robot::stand::{Achievement, StandCriteria};
-use crate::robot::{Motor, MotorTargets, Posture, Robot};
+use crate::robot::stand::Achievement;
+use crate::robot::{Motor, Posture, Robot};
 
 /// One state variable the learner sees. Orientation comes from the ground normal in the torso
 /// frame n (a unit vector: upright n = +z).
@@ -259,14 +260,10 @@ pub enum Ending {
     SimFailure,
 }
 
-/// What the environment needs besides the robot. `execute` has the search's signature.
+/// What the environment needs besides the robot: the task (whose `execute` has the search's
+/// signature), what the learner observes and is rewarded, and when an episode fails.
 pub struct TaskSpec<'a, A, E> {
-    pub actions: &'a [A],
-    pub execute: E,
-    /// The targets `execute` commands from the robot's state (the cache's key).
-    pub commands: fn(&Robot, &A) -> MotorTargets,
-    pub criteria: StandCriteria,
-    pub gait: &'a GaitParams,
+    pub task: StandUpTask<'a, A, E>,
     pub state: &'a [StateDim],
     pub rewards: Rewards,
     /// Actions per episode before it fails.
@@ -376,7 +373,7 @@ where
         }
     }
 
-    /// One decision step ([`decision_step`]), through the store when there is one: `None`
+    /// One decision step ([`crate::primitives::decision_step`]), through the store when there is one: `None`
     /// achievement is a MuJoCo failure (divergence or error), which ends the episode.
     fn act_stored(&mut self, action: usize) -> mujoco::Result<Option<Achievement>> {
         self.observation = None;
@@ -384,30 +381,15 @@ where
             Some(path) if self.record.is_none() => path,
             _ => {
                 // Unstored (benchmark recording, or no store): the same decision step.
-                let spec = self.spec;
-                let primitive = &spec.actions[action];
-                let record = decision_step(
-                    &mut self.robot,
-                    |r| (spec.execute)(r, primitive),
-                    &spec.criteria,
-                    spec.gait,
-                    None,
-                )?;
+                let record = self.spec.task.step_unstored(&mut self.robot, action)?;
                 return Ok(record.outcome.ok());
             }
         };
-        let spec = self.spec;
-        let primitive = &spec.actions[action];
+        let task = &self.spec.task;
         path.sync(&mut self.robot)?;
-        let targets = (spec.commands)(&self.robot, primitive).map(f64::to_bits);
+        let targets = task.targets(&self.robot, action);
         let replayed = path.replayed;
-        let record = path.step(
-            &mut self.robot,
-            targets,
-            |r| (spec.execute)(r, primitive),
-            &spec.criteria,
-            spec.gait,
-        )?;
+        let record = task.step_along(path, &mut self.robot, action, targets)?;
         self.replayed_steps += path.replayed - replayed;
         match record.outcome {
             Ok(Achievement::Fallen) => {
@@ -434,7 +416,7 @@ where
     type Error = mujoco::Error;
 
     fn num_actions(&self) -> usize {
-        self.spec.actions.len()
+        self.spec.task.actions.len()
     }
 
     fn observe(&self, out: &mut Vec<f64>) {

@@ -19,14 +19,13 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::mujoco;
+use crate::primitives::task::StandUpTask;
 pub use crate::primitives::transitions::TransitionStore;
-use crate::robot::gait::GaitParams;
 use crate::robot::initial::InitialState;
 use crate::robot::knockdown::trial_seed;
 use crate::robot::model::RobotModel;
 use crate::robot::servo::ServoParams;
-use crate::robot::stand::StandCriteria;
-use crate::robot::{Head, MotorTargets, Posture, Robot};
+use crate::robot::{Head, Posture, Robot};
 pub use env::{
     Ending, Rewards, StandUpEnv, StartBank, StartSampling, StartState, StateDim, StateVar,
     TaskSpec, default_state, observing_store,
@@ -89,13 +88,9 @@ pub enum LearningError {
 pub struct LearningTask<'a, A, E> {
     pub model: &'a Arc<RobotModel>,
     pub servo: ServoParams,
-    pub gait: &'a GaitParams,
-    pub criteria: StandCriteria,
-    pub actions: &'a [A],
-    pub execute: E,
-    /// The targets `execute` commands from the robot's state: the transition cache's key, so
-    /// actions that command the same targets share their steps (as the search mirrors them).
-    pub commands: fn(&Robot, &A) -> MotorTargets,
+    /// The actions and how they run; its `commands` key the transition cache, so actions that
+    /// command the same targets share their steps (as the search mirrors them).
+    pub task: StandUpTask<'a, A, E>,
     /// Where training episodes start.
     pub bank: &'a StartBank,
     /// The reachable initial positions: the greedy evaluation's starts.
@@ -111,11 +106,7 @@ impl<'a, A, E> LearningTask<'a, A, E> {
         max_steps: usize,
     ) -> TaskSpec<'s, A, &'s E> {
         TaskSpec {
-            actions: self.actions,
-            execute: &self.execute,
-            commands: self.commands,
-            criteria: self.criteria,
-            gait: self.gait,
+            task: self.task.by_ref(),
             state: &params.state,
             rewards: params.rewards,
             max_steps,
@@ -238,7 +229,7 @@ fn check<A, E>(
     task: &LearningTask<'_, A, E>,
     params: &LearningParams,
 ) -> Result<(), LearningError> {
-    if task.actions.is_empty() {
+    if task.task.actions.is_empty() {
         return Err(LearningError::Empty("at least one action"));
     }
     if task.bank.is_empty() {
@@ -283,7 +274,7 @@ where
     if hook.is_some() {
         env.record = Some(Vec::new());
     }
-    let mut q = QLambda::new(rbf, task.actions.len(), params.qlambda);
+    let mut q = QLambda::new(rbf, task.task.actions.len(), params.qlambda);
     let (mut explore, mut starts) = generators(params.seed, r);
     let n = params.episodes;
     let mut run = SeedRun {

@@ -30,6 +30,8 @@ use std::sync::{Arc, Once};
 
 use bindings as ffi;
 
+use crate::interval::Interval;
+
 /// The MuJoCo version the committed bindings were generated from (`mjVERSION_HEADER`).
 pub const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
 
@@ -232,126 +234,105 @@ const MAX_ITERATIONS: c_int = 10_000;
 /// each of its simulations to allocate.
 pub const MAX_ARENA_BYTES: u64 = 1 << 30;
 
-/// The values an `<option>` number may take; every bound also excludes NaN and infinities.
-#[derive(Debug, Clone, Copy)]
-enum Range {
-    /// Above 0, at most this.
-    Positive(f64),
-    /// 0 or more, at most this.
-    NonNegative(f64),
-    /// At most this in size, either sign.
-    Magnitude(f64),
-}
-
-impl Range {
-    fn admits(self, v: f64) -> bool {
-        match self {
-            Range::Positive(max) => v > 0.0 && v <= max,
-            Range::NonNegative(max) => (0.0..=max).contains(&v),
-            Range::Magnitude(max) => v.abs() <= max,
-        }
-    }
-}
-
 /// The range rules of `<option>`'s real-valued attributes, in the order they are checked:
 /// (attribute, its values, their range, what is valid). A single value is a slice of one,
 /// borrowed from `o`.
-fn real_option_rules(o: &ffi::mjOption) -> [(&'static str, &[f64], Range, &'static str); 16] {
+fn real_option_rules(o: &ffi::mjOption) -> [(&'static str, &[f64], Interval, &'static str); 16] {
     [
         (
             "timestep",
             std::slice::from_ref(&o.timestep),
-            Range::Positive(MAX_TIMESTEP_S),
+            TIMESTEP_RANGE,
             "a positive, finite number of seconds, at most 1",
         ),
         (
             "impratio",
             std::slice::from_ref(&o.impratio),
-            Range::Positive(1e6),
+            Interval::positive(1e6),
             "a positive, finite ratio (MuJoCo's default: 1)",
         ),
         (
             "tolerance",
             std::slice::from_ref(&o.tolerance),
-            Range::NonNegative(1.0),
+            Interval::non_negative(1.0),
             "from 0 to 1 (MuJoCo's default: 1e-8)",
         ),
         (
             "ls_tolerance",
             std::slice::from_ref(&o.ls_tolerance),
-            Range::NonNegative(1.0),
+            Interval::non_negative(1.0),
             "from 0 to 1 (MuJoCo's default: 0.01)",
         ),
         (
             "noslip_tolerance",
             std::slice::from_ref(&o.noslip_tolerance),
-            Range::NonNegative(1.0),
+            Interval::non_negative(1.0),
             "from 0 to 1 (MuJoCo's default: 1e-6)",
         ),
         (
             "ccd_tolerance",
             std::slice::from_ref(&o.ccd_tolerance),
-            Range::NonNegative(1.0),
+            Interval::non_negative(1.0),
             "from 0 to 1 (MuJoCo's default: 1e-6)",
         ),
         (
             "sleep_tolerance",
             std::slice::from_ref(&o.sleep_tolerance),
-            Range::NonNegative(1e6),
+            Interval::non_negative(1e6),
             "a finite number, 0 or more",
         ),
         (
             "gravity",
             &o.gravity,
-            Range::Magnitude(1000.0),
+            Interval::magnitude(1000.0),
             "three finite numbers, m/s², each at most 1000 in size",
         ),
         (
             "wind",
             &o.wind,
-            Range::Magnitude(1000.0),
+            Interval::magnitude(1000.0),
             "three finite numbers, m/s, each at most 1000 in size",
         ),
         (
             "magnetic",
             &o.magnetic,
-            Range::Magnitude(1e6),
+            Interval::magnitude(1e6),
             "three finite numbers",
         ),
         (
             "density",
             std::slice::from_ref(&o.density),
-            Range::NonNegative(1e5),
+            Interval::non_negative(1e5),
             "from 0 to 1e5 kg/m³ (air: 1.2, water: 1000)",
         ),
         (
             "viscosity",
             std::slice::from_ref(&o.viscosity),
-            Range::NonNegative(1e4),
+            Interval::non_negative(1e4),
             "from 0 to 1e4 Pa·s (air: 1.8e-5, water: 0.0009)",
         ),
         (
             "o_margin",
             std::slice::from_ref(&o.o_margin),
-            Range::NonNegative(1e3),
+            Interval::non_negative(1e3),
             "a finite distance, 0 or more, m",
         ),
         (
             "o_solref",
             &o.o_solref,
-            Range::Magnitude(1e10),
+            Interval::magnitude(1e10),
             "two finite numbers",
         ),
         (
             "o_solimp",
             &o.o_solimp,
-            Range::Magnitude(1e10),
+            Interval::magnitude(1e10),
             "five finite numbers",
         ),
         (
             "o_friction",
             &o.o_friction,
-            Range::NonNegative(1e10),
+            Interval::non_negative(1e10),
             "five finite numbers, 0 or more",
         ),
     ]
@@ -435,6 +416,8 @@ fn check_count_options(o: &ffi::mjOption) -> std::result::Result<(), OptionProbl
 /// experiment's `physics.timestep` alike: one second, far above any stable step of MiniDog6M
 /// (0.002 s), and small enough that a step never runs unbounded.
 pub const MAX_TIMESTEP_S: f64 = 1.0;
+/// The timesteps the runner accepts: above 0, at most [`MAX_TIMESTEP_S`].
+pub const TIMESTEP_RANGE: Interval = Interval::positive(MAX_TIMESTEP_S);
 
 /// An owned, compiled MuJoCo model. Immutable once shared; auto-reset is always disabled.
 pub struct Model {

@@ -8,11 +8,13 @@ pub mod execute;
 pub mod grammar;
 pub mod indices;
 pub mod primitive;
+pub mod task;
 pub mod transitions;
 pub mod vocabulary;
 
 pub use execute::{Stop, commanded_targets, execute, execute_observed};
 pub use indices::{IndexTable, PrimitiveIndices, Ratio, VocabularyIndices};
 pub use primitive::{Level, NamedPrimitive, Primitive, PrimitiveError};
+pub use task::StandUpTask;
 pub use transitions::{Path, StartId, StepRecord, StoreStats, TransitionStore, decision_step};
 pub use vocabulary::{Vocabularies, Vocabulary, VocabularyError};

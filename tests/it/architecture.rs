@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 /// rooms (`experiment::config`, `::plan`, …) each on its own.
 const LAYERS: &[(&str, usize)] = &[
     ("files", 0),
+    ("interval", 0),
     ("mujoco", 1),
     ("robot", 2),
     ("primitives", 3),

@@ -7,6 +7,7 @@ use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
     TransitionStore, default_state, learn, learn_with, observing_store, rank_learning_progress,
 };
+use minidog::primitives::StandUpTask;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
 use minidog::robot::knockdown::KnockdownParams;
@@ -37,13 +38,15 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     assert!(bank.states.iter().all(|s| s.posture != Posture::Upright));
 
     let task = LearningTask {
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute,
+            commands: posture_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         model: &model,
         servo,
-        gait: &gait,
-        criteria: StandCriteria::default(),
-        actions: &POSTURES,
-        execute,
-        commands: posture_targets,
         bank: &bank,
         evaluation: &canonical,
     };
@@ -143,12 +146,14 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     let found = tree_search(
         &mut robot,
         &SearchSpec {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
+            task: StandUpTask {
+                actions: &POSTURES,
+                execute,
+                commands: posture_targets,
+                criteria: StandCriteria::default(),
+                gait: &gait,
+            },
             depth: 2,
-            criteria: StandCriteria::default(),
-            gait: &gait,
             record_end_states: false,
             store: None,
         },
@@ -156,11 +161,13 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     .unwrap();
     let state = default_state();
     let spec = TaskSpec {
-        actions: &POSTURES,
-        execute,
-        commands: posture_targets,
-        criteria: StandCriteria::default(),
-        gait: &gait,
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute,
+            commands: posture_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         state: &state,
         rewards: Default::default(),
         max_steps: 2,

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 
 use crate::common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
 
+use minidog::primitives::StandUpTask;
 use minidog::robot::Robot;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
@@ -24,12 +25,14 @@ fn tree_search_equals_naive_replay() {
         canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
     assert!(!initial.is_empty());
     let spec = SearchSpec {
-        actions: &POSTURES,
-        execute,
-        commands: posture_targets,
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute,
+            commands: posture_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         depth: 3,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: true,
         store: None,
     };
@@ -86,26 +89,30 @@ fn coinciding_primitives_are_simulated_once() {
     let servo = ServoParams::default();
     let exec = |r: &mut Robot, p: &Primitive| execute_primitive(r, p, 0.6);
     let spec = SearchSpec {
-        actions: &actions,
-        execute: exec,
-        commands: commanded_targets,
+        task: StandUpTask {
+            actions: &actions,
+            execute: exec,
+            commands: commanded_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         depth: 3,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: true,
         store: None,
     };
     // The same walk with every action told apart: what the tree would cost without mirroring.
     let distinct = SearchSpec {
-        commands: |_: &Robot, p: &Primitive| {
-            let i = actions.iter().position(|a| a == p).unwrap();
-            [i as f64; 6]
+        task: StandUpTask {
+            actions: &actions,
+            execute: exec,
+            commands: |_: &Robot, p: &Primitive| {
+                let i = actions.iter().position(|a| a == p).unwrap();
+                [i as f64; 6]
+            },
+            criteria: StandCriteria::default(),
+            gait: &gait,
         },
-        actions: &actions,
-        execute: exec,
         depth: 3,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: true,
         store: None,
     };
@@ -163,12 +170,14 @@ fn shared_prefix_replays_equal_lone_replays() {
     // Some solutions (so that both outcomes occur), shared prefixes, a duplicate, a sequence
     // that is a prefix of another, and an unsorted order.
     let spec = SearchSpec {
-        actions: &POSTURES,
-        execute,
-        commands: posture_targets,
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute,
+            commands: posture_targets,
+            criteria,
+            gait: &gait,
+        },
         depth: 2,
-        criteria,
-        gait: &gait,
         record_end_states: false,
         store: None,
     };
@@ -182,21 +191,11 @@ fn shared_prefix_replays_equal_lone_replays() {
     ];
     sequences.extend(solutions.iter().cloned());
     sequences.push(vec![0, 2, 1]);
-    let shared = replay_all(
-        fresh,
-        &POSTURES,
-        &execute,
-        &posture_targets,
-        &sequences,
-        &criteria,
-        &gait,
-        None,
-    )
-    .unwrap();
+    let shared = replay_all(fresh, &spec.task, &sequences, None).unwrap();
     let mut lone_steps = 0;
     for (sequence, &ran) in sequences.iter().zip(&shared.ran) {
         let mut robot = fresh().unwrap();
-        let ok = replay(&mut robot, &POSTURES, &execute, sequence, &criteria, &gait).unwrap();
+        let ok = replay(&mut robot, &spec.task, sequence).unwrap();
         lone_steps += robot.steps();
         assert_eq!(ran, ok, "{posture}: {sequence:?}");
     }
@@ -258,12 +257,14 @@ fn parallel_search_equals_tree_search() {
     let states: Vec<_> = initial.iter().take(3).collect();
     assert!(states.len() >= 2, "{} initial states", states.len());
     let spec = SearchSpec {
-        actions: &POSTURES,
-        execute,
-        commands: posture_targets,
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute,
+            commands: posture_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         depth: 3,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: true,
         store: None,
     };
@@ -318,12 +319,14 @@ fn parallel_search_mirrors_coinciding_first_actions() {
     let gait = GaitParams::builtin();
     let servo = ServoParams::default();
     let spec = SearchSpec {
-        actions: &actions,
-        execute: |r: &mut Robot, p: &Primitive| execute_primitive(r, p, 0.6),
-        commands: commanded_targets,
+        task: StandUpTask {
+            actions: &actions,
+            execute: |r: &mut Robot, p: &Primitive| execute_primitive(r, p, 0.6),
+            commands: commanded_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         depth: 3,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: true,
         store: None,
     };
@@ -370,20 +373,22 @@ fn parallel_search_reports_the_first_error_in_action_order() {
     let (_, start) = initial.iter().next().expect("an initial state");
     let failing = POSTURES.len() - 1;
     let spec = SearchSpec {
-        actions: &POSTURES,
-        execute: |r: &mut Robot, p: &[i8; 6]| {
-            if *p == POSTURES[failing] {
-                let at = r.ticks();
-                return Err(minidog::mujoco::Error::Mujoco(format!(
-                    "failed at tick {at}"
-                )));
-            }
-            execute(r, p)
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute: |r: &mut Robot, p: &[i8; 6]| {
+                if *p == POSTURES[failing] {
+                    let at = r.ticks();
+                    return Err(minidog::mujoco::Error::Mujoco(format!(
+                        "failed at tick {at}"
+                    )));
+                }
+                execute(r, p)
+            },
+            commands: posture_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
         },
-        commands: posture_targets,
         depth: 2,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: false,
         store: None,
     };
@@ -408,12 +413,14 @@ fn depth_zero_tries_nothing() {
     let model = original_flat();
     let gait = GaitParams::builtin();
     let spec = SearchSpec {
-        actions: &POSTURES,
-        execute,
-        commands: posture_targets,
+        task: StandUpTask {
+            actions: &POSTURES,
+            execute,
+            commands: posture_targets,
+            criteria: StandCriteria::default(),
+            gait: &gait,
+        },
         depth: 0,
-        criteria: StandCriteria::default(),
-        gait: &gait,
         record_end_states: true,
         store: None,
     };

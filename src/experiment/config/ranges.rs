@@ -10,24 +10,13 @@
 
 use std::fmt;
 
-/// One end of a range of numbers.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum End {
-    /// The end value itself is valid.
-    Closed(f64),
-    /// Values must be beyond it (e.g. a frequency above 0).
-    Open(f64),
-}
+pub use crate::interval::{End, Interval, num};
 
 /// What a field holds and which values are valid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rule {
-    /// One number between `lo` and `hi`, in `unit`.
-    Real {
-        unit: &'static str,
-        lo: End,
-        hi: End,
-    },
+    /// One number in `range`, in `unit`.
+    Real { unit: &'static str, range: Interval },
     /// A duration in seconds: at least one control tick (shorter ones would simulate nothing),
     /// at most `max`.
     Duration { max: f64 },
@@ -59,7 +48,10 @@ pub struct Field {
 }
 
 const fn real(unit: &'static str, lo: End, hi: End) -> Rule {
-    Rule::Real { unit, lo, hi }
+    Rule::Real {
+        unit,
+        range: Interval { lo, hi },
+    }
 }
 
 use End::{Closed, Open};
@@ -263,47 +255,11 @@ pub fn rule(path: &str) -> Option<&'static Field> {
     FIELDS.iter().find(|f| f.path == path)
 }
 
-/// A number as people write it: `0.5`, `1000000`, `1e-300`.
-pub fn num(v: f64) -> String {
-    if v == v.trunc() && v.abs() < 1e15 {
-        format!("{v:.0}")
-    } else {
-        // Debug switches to exponents for tiny and huge values (Display would print 1e-300
-        // as 300 digits).
-        format!("{v:?}")
-    }
-}
-
-/// `lo`..`hi` in words, e.g. "above 0 up to 20 Hz".
-fn between(unit: &str, lo: End, hi: End) -> String {
-    let lo = match lo {
-        Closed(v) => format!("from {}", num(v)),
-        Open(v) => format!("above {}", num(v)),
-    };
-    let hi = match hi {
-        Closed(v) => format!("to {}", num(v)),
-        Open(v) => format!("below {}", num(v)),
-    };
-    format!("{lo} {hi} {unit}")
-}
-
-fn within(v: f64, lo: End, hi: End) -> bool {
-    let above = match lo {
-        Closed(l) => v >= l,
-        Open(l) => v > l,
-    };
-    let below = match hi {
-        Closed(h) => v <= h,
-        Open(h) => v < h,
-    };
-    v.is_finite() && above && below
-}
-
 impl Rule {
     /// What is valid, after "valid: ". `tick` is one control tick, s.
     pub fn valid(&self, tick: f64) -> String {
         match *self {
-            Rule::Real { unit, lo, hi } => format!("a number {}", between(unit, lo, hi)),
+            Rule::Real { unit, range } => format!("a number {}", range.words(unit)),
             Rule::Duration { max } => format!(
                 "at least one control tick ({} s, servo.control_period_s) and at most {} s",
                 num(tick),
@@ -350,8 +306,8 @@ impl Rule {
             return Err("is not a finite number".into());
         }
         match (*self, value) {
-            (Rule::Real { lo, hi, .. }, Value::Number(v)) => {
-                if within(*v, lo, hi) {
+            (Rule::Real { range, .. }, Value::Number(v)) => {
+                if range.admits(*v) {
                     Ok(())
                 } else {
                     Err("is out of range".into())
@@ -376,7 +332,8 @@ impl Rule {
                     Err("is not a range: low is above high".into())
                 }
                 [Value::Number(a), Value::Number(b)] => {
-                    if within(*a, Closed(lo), Closed(hi)) && within(*b, Closed(lo), Closed(hi)) {
+                    let range = Interval::closed(lo, hi);
+                    if range.admits(*a) && range.admits(*b) {
                         Ok(())
                     } else {
                         Err("is out of range".into())
@@ -386,8 +343,8 @@ impl Rule {
             },
             (Rule::Speeds { linear, angular }, Value::List(items)) => match items.as_slice() {
                 [Value::Number(a), Value::Number(b)] => {
-                    if within(*a, Closed(0.0), Closed(linear))
-                        && within(*b, Closed(0.0), Closed(angular))
+                    if Interval::non_negative(linear).admits(*a)
+                        && Interval::non_negative(angular).admits(*b)
                     {
                         Ok(())
                     } else {

@@ -132,8 +132,8 @@ impl<'de> Deserialize<'de> for Seconds {
     }
 }
 
-/// `physics.timestep`: the range of `<option timestep>` ([`crate::mujoco::MAX_TIMESTEP_S`]), so
-/// one quantity has one range whichever file sets it.
+/// `physics.timestep`: the range of `<option timestep>` ([`crate::mujoco::TIMESTEP_RANGE`]),
+/// so one quantity has one range whichever file sets it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
 pub(super) struct Timestep(pub(super) f64);
@@ -146,7 +146,7 @@ impl<'de> Deserialize<'de> for Timestep {
              (MiniDog6M uses 0.002)"
         );
         let v = finite_number(d, &what)?;
-        if !(v > 0.0 && v <= max) {
+        if !crate::mujoco::TIMESTEP_RANGE.admits(v) {
             let why = if v <= 0.0 {
                 "is not positive"
             } else {
