@@ -306,7 +306,7 @@ pub struct StandUpEnv<'s, 'a, 'c, A, E> {
     /// The observation after the last step, when it came from the store.
     observation: Option<Vec<f64>>,
     /// mj_step calls that the store's records stood in for.
-    replayed_steps: u64,
+    reused_steps: u64,
 }
 
 impl<'s, 'a, 'c, A, E> StandUpEnv<'s, 'a, 'c, A, E>
@@ -323,7 +323,7 @@ where
             store: None,
             path: None,
             observation: None,
-            replayed_steps: 0,
+            reused_steps: 0,
         }
     }
 
@@ -356,7 +356,7 @@ where
     /// mj_step calls spent on this environment's episodes, counting those the store's records
     /// stood in for: what simulating every step would have cost, whatever the store held.
     pub fn simulated_steps(&self) -> u64 {
-        self.robot.steps() + self.replayed_steps
+        self.robot.steps() + self.reused_steps
     }
 
     /// How the last episode ended (None while it runs).
@@ -388,9 +388,9 @@ where
         let task = &self.spec.task;
         path.sync(&mut self.robot)?;
         let targets = task.targets(&self.robot, action);
-        let replayed = path.replayed;
+        let reused = path.reused;
         let record = task.step_along(path, &mut self.robot, action, targets)?;
-        self.replayed_steps += path.replayed - replayed;
+        self.reused_steps += path.reused - reused;
         match record.outcome {
             Ok(Achievement::Fallen) => {
                 // The next step starts from here, and the learner observes it now.

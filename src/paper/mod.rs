@@ -13,8 +13,10 @@ pub mod cost;
 pub mod summaries;
 
 use crate::cell::{self, CellDocument, CellSettings, PhaseSteps};
-use crate::experiment::log::recipe::{Moment, Recipe, RecipeStep, SequenceHeader};
-use crate::experiment::log::{CellLog, FrameScalars, NoteLevel};
+use crate::experiment::log::CellLog;
+use crate::experiment::log::recipe::{
+    EpisodeScalars, Recipe, RecipeError, RecipeStep, SequenceHeader, SequenceLogError, log_sequence,
+};
 use crate::experiment::results::{CellRecord, SummaryFile};
 use crate::experiment::schedule::once::HelpingOnce;
 use crate::experiment::{
@@ -24,7 +26,6 @@ use crate::experiment::{
 use crate::learning::{self, LearningParams, LearningResult, StartBank, TransitionStore};
 use crate::primitives::{Vocabularies, Vocabulary};
 use crate::robot::initial::InitialState;
-use crate::robot::knockdown::KnockdownPhase;
 use crate::robot::model::{PhysicsOverrides, RobotModel};
 use crate::robot::{Head, Posture, Robot};
 
@@ -308,60 +309,12 @@ impl PaperCells {
                 "knockdown trial {} → {posture} (run-up, push, fall, rest)",
                 state.trial
             );
-            log.begin_sequence(id, &label, header.to_json())?;
-            let mut failure = None;
-            let mut last_phase = None;
-            let run = recipe.run(&mut robot, |r, moment| {
-                let Moment::Knockdown(tick) = moment else {
-                    return;
-                };
-                let push = match tick.phase {
-                    KnockdownPhase::Pushed { force } | KnockdownPhase::Nudged { force } => {
-                        Some(force)
-                    }
-                    _ => None,
-                };
-                let phase = std::mem::discriminant(&tick.phase);
-                let mut notes = Vec::new();
-                if last_phase != Some(phase) {
-                    notes.push(match tick.phase {
-                        KnockdownPhase::Spawn => "settling at the spawn pose, motors at mid".into(),
-                        KnockdownPhase::Running => "running the gait".into(),
-                        KnockdownPhase::Pushed { force } => format!(
-                            "push on the head: {:.1} N, world ({:.1}, {:.1}, {:.1})",
-                            nalgebra::Vector3::from(force).norm(),
-                            force[0],
-                            force[1],
-                            force[2]
-                        ),
-                        KnockdownPhase::AfterPush => "push over, running on".into(),
-                        KnockdownPhase::Settling => "holding the targets until still".into(),
-                        KnockdownPhase::Nudged { .. } => {
-                            "nudged sideways: a rest must survive it".into()
-                        }
-                    });
+            log_sequence(&mut log, id, &label, &header, &mut robot).map_err(|e| match e {
+                SequenceLogError::Log(e) => CellError::from(e),
+                SequenceLogError::Recipe(e) => {
+                    CellError::failed(format!("logging knockdown trial: {e}"))
                 }
-                last_phase = Some(phase);
-                if tick.fall_detected {
-                    notes.push("fall detected: the reflex sets every motor to mid".to_owned());
-                }
-                let scalars = FrameScalars {
-                    push,
-                    ..FrameScalars::default()
-                };
-                for note in notes {
-                    if failure.is_none() {
-                        failure = log.note(NoteLevel::Info, &note).err();
-                    }
-                }
-                if failure.is_none() {
-                    failure = log.frame(r, &scalars).err();
-                }
-            });
-            if let Some(e) = failure {
-                return Err(e.into());
-            }
-            run.map_err(|e| CellError::failed(format!("logging knockdown trial: {e}")))?;
+            })?;
             steps += robot.steps();
             if robot.snapshot().digest() != state.state.digest() {
                 return Err(CellError::failed(format!(
@@ -370,8 +323,6 @@ impl PaperCells {
                     state.trial
                 )));
             }
-            log.note(NoteLevel::Info, &format!("at rest: {posture}"))?;
-            log.end_sequence();
         }
         Ok(steps)
     }
@@ -407,12 +358,8 @@ impl PaperCells {
                     })
                     .collect();
                 let label = format!("{posture}: {}", sequence.join(" → "));
-                let scalars = |_, index| FrameScalars {
-                    primitive: Some(index),
-                    ..FrameScalars::default()
-                };
                 steps += self.replay_logged(
-                    &mut log, id, &label, vocabulary, model, state, &actions, scalars,
+                    &mut log, id, &label, vocabulary, model, state, &actions, None,
                 )?;
                 id += 1;
             }
@@ -460,26 +407,33 @@ impl PaperCells {
                     evaluation.after_episodes, greedy.posture, greedy.ending
                 );
                 let last = greedy.actions.len().saturating_sub(1);
-                let scalars = |step: usize, index| {
-                    let reward = if step < last {
-                        rewards.otherwise
-                    } else {
-                        match greedy.ending {
-                            learning::Ending::Running => rewards.running,
-                            learning::Ending::Standing => rewards.standing,
-                            _ => rewards.failure,
-                        }
-                    };
-                    FrameScalars {
-                        primitive: Some(index),
-                        episode: Some(evaluation.after_episodes as u64),
-                        reward,
-                        push: None,
-                    }
+                let ending_reward = match greedy.ending {
+                    learning::Ending::Running => rewards.running,
+                    learning::Ending::Standing => rewards.standing,
+                    _ => rewards.failure,
+                };
+                let episode = EpisodeScalars {
+                    after_episodes: evaluation.after_episodes as u64,
+                    rewards: (0..greedy.actions.len())
+                        .map(|step| {
+                            if step < last {
+                                rewards.otherwise
+                            } else {
+                                ending_reward
+                            }
+                        })
+                        .collect(),
                 };
                 let actions = &greedy.actions;
                 steps += self.replay_logged(
-                    &mut log, id, &label, vocabulary, model, state, actions, scalars,
+                    &mut log,
+                    id,
+                    &label,
+                    vocabulary,
+                    model,
+                    state,
+                    actions,
+                    Some(episode),
                 )?;
                 id += 1;
             }
@@ -487,9 +441,9 @@ impl PaperCells {
         Ok(steps)
     }
 
-    /// Executes `actions` from `state` through the one primitive path ([`Recipe::run`], as
-    /// `runner replay` does), logging every control tick as sequence `id`; `scalars(step,
-    /// action)` gives the plotted numbers of each step. Returns the mj_step calls it made.
+    /// Executes `actions` from `state` through the one primitive path and logs it as sequence
+    /// `id` ([`log_sequence`], as `runner replay` re-derives it), with a learning episode's
+    /// plotted numbers when it is one. Returns the mj_step calls it made.
     #[allow(clippy::too_many_arguments)]
     fn replay_logged(
         &self,
@@ -500,7 +454,7 @@ impl PaperCells {
         model: &Arc<RobotModel>,
         state: &InitialState,
         actions: &[usize],
-        scalars: impl Fn(usize, usize) -> FrameScalars,
+        episode: Option<EpisodeScalars>,
     ) -> Result<u64, CellError> {
         let primitives = vocabulary.primitives();
         let recipe = Recipe::Primitives {
@@ -516,31 +470,15 @@ impl PaperCells {
         };
         let mut robot = Robot::new(model.clone(), self.settings.servo)?;
         robot.restore(&state.state)?;
-        let header = SequenceHeader::new(recipe.clone(), self.settings.servo, &state.state);
-        log.begin_sequence(id, label, header.to_json())?;
-        let mut failure = None;
-        let run = recipe.run(&mut robot, |r, moment| {
-            let Moment::Primitive { step, first } = moment else {
-                return;
-            };
-            let index = actions[step];
-            if first && failure.is_none() {
-                let p = &primitives[index];
-                let note = format!("primitive {}: {} ({})", step + 1, p.name, p.motors);
-                failure = log.note(NoteLevel::Info, &note).err();
-            }
-            if failure.is_none() {
-                failure = log.frame(r, &scalars(step, index)).err();
-            }
-        });
-        if let Some(e) = failure {
-            return Err(e.into());
-        }
-        run.map_err(|e| match e {
-            crate::experiment::log::recipe::RecipeError::Simulation(m) => CellError::from(m),
-            other => CellError::failed(other),
+        let header = SequenceHeader {
+            episode,
+            ..SequenceHeader::new(recipe, self.settings.servo, &state.state)
+        };
+        log_sequence(log, id, label, &header, &mut robot).map_err(|e| match e {
+            SequenceLogError::Log(e) => CellError::from(e),
+            SequenceLogError::Recipe(RecipeError::Simulation(m)) => CellError::from(m),
+            SequenceLogError::Recipe(other) => CellError::failed(other),
         })?;
-        log.end_sequence();
         Ok(robot.steps())
     }
 }

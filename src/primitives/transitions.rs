@@ -375,9 +375,10 @@ pub struct Path<'s> {
     states: Vec<RobotSnapshot>,
     /// The robot is at the last of `states` (else it is restored before simulating).
     robot_at_state: bool,
-    /// mj_step calls simulated along this path, and those records stood in for.
+    /// mj_step calls simulated along this path, and those the store's records stood in for
+    /// (reused, not simulated).
     pub simulated: u64,
-    pub replayed: u64,
+    pub reused: u64,
 }
 
 impl<'s> Path<'s> {
@@ -391,7 +392,7 @@ impl<'s> Path<'s> {
             states: vec![state],
             robot_at_state: true,
             simulated: 0,
-            replayed: 0,
+            reused: 0,
         }
     }
 
@@ -462,7 +463,7 @@ impl<'s> Path<'s> {
             // The robot is left at the state after the execution when judged Fallen.
             self.robot_at_state = matches!(record.outcome, Ok(Achievement::Fallen));
         } else {
-            self.replayed += record.steps();
+            self.reused += record.steps();
             self.robot_at_state = false;
         }
         if let Some(after) = &record.after {

@@ -352,12 +352,18 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
         Some(((TICKS[1] - 1) % 4) as i64)
     );
 
-    // Metadata: the cell and the configuration.
-    assert_eq!(summary.metadata_indexes.len(), 1);
+    // Metadata: the cell and the configuration, then the contents: every sequence and its
+    // frames, in log order.
+    assert_eq!(summary.metadata_indexes.len(), 2);
     let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
     assert_eq!(meta.name, "cell");
     assert_eq!(meta.metadata["cell"], "V1_vertical_left22");
     assert_eq!(meta.metadata["config"], "{\"seed\":1}");
+    let contents = mcap::read::metadata(&bytes, &summary.metadata_indexes[1]).unwrap();
+    assert_eq!(contents.name, "contents");
+    assert_eq!(contents.metadata["format"], "2");
+    let listed: Vec<(u64, u64)> = serde_json::from_str(&contents.metadata["sequences"]).unwrap();
+    assert_eq!(listed, [(0, TICKS[0]), (1, TICKS[1])]);
 
     let per_s = bytes.len() as f64 / sim_seconds;
     eprintln!(

@@ -129,7 +129,84 @@ fn every_logged_sequence_replays_bit_for_bit() {
         damaged.header.start.integration[2] += 1e-9;
         let err = recipe::verify(&model, &damaged).unwrap_err();
         assert!(err.contains("sha256"), "{err}");
+        // Every channel is re-derived: a changed byte in the first message of each topic (the
+        // knockdown's scene, transforms, plotted numbers, notes, its own header and a state
+        // whose values parse as before) is found at that message.
+        let story = &logged.sequences[0];
+        assert!(matches!(story.header.recipe, Recipe::Knockdown { .. }));
+        for topic in ["/sequence", "/log", "/scene", "/tf", "/robot", "/state"] {
+            let index = story
+                .messages
+                .iter()
+                .position(|m| m.topic == topic)
+                .unwrap_or_else(|| panic!("{cell}: no {topic} message"));
+            let mut damaged = story.clone();
+            let data = &mut damaged.messages[index].data;
+            let at = data.len() / 2;
+            data[at] ^= 0x01;
+            match recipe::verify(&model, &damaged).unwrap() {
+                Verdict::Message { index: found, what } => {
+                    assert_eq!(found, index, "{cell} {topic}: {what}");
+                    assert!(what.starts_with(topic), "{cell} {topic}: {what}");
+                }
+                other => panic!("{cell} {topic}: {other:?}"),
+            }
+        }
+        // A message removed from the middle of a sequence, or one too many at its end.
+        let mut damaged = story.clone();
+        let tf = damaged
+            .messages
+            .iter()
+            .rposition(|m| m.topic == "/tf")
+            .unwrap();
+        damaged.messages.remove(tf);
+        assert!(matches!(
+            recipe::verify(&model, &damaged).unwrap(),
+            Verdict::Message { index, .. } if index == tf
+        ));
+        let mut damaged = story.clone();
+        damaged.messages.push(damaged.messages[1].clone());
+        match recipe::verify(&model, &damaged).unwrap() {
+            Verdict::Message { what, .. } => assert!(what.contains("re-derived"), "{what}"),
+            other => panic!("{cell}: {other:?}"),
+        }
     }
+}
+
+/// `bytes` written again as an MCAP file with the same schemas, channels, metadata and
+/// attachments, keeping the messages `keep` accepts (given the id of the sequence each belongs
+/// to) and the metadata records `keep_metadata` accepts.
+fn rewritten(
+    bytes: &[u8],
+    keep: impl Fn(&mcap::Message, u64) -> bool,
+    keep_metadata: impl Fn(&str) -> bool,
+) -> Vec<u8> {
+    let mut writer = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
+    let mut sequence = None;
+    for message in mcap::MessageStream::new(bytes).unwrap() {
+        let message = message.unwrap();
+        if message.channel.topic == "/sequence" {
+            let v: serde_json::Value = serde_json::from_slice(&message.data).unwrap();
+            sequence = v["id"].as_u64();
+        }
+        if keep(&message, sequence.unwrap()) {
+            writer.write(&message).unwrap();
+        }
+    }
+    let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+    for index in &summary.metadata_indexes {
+        let m = mcap::read::metadata(bytes, index).unwrap();
+        if keep_metadata(&m.name) {
+            writer.write_metadata(&m).unwrap();
+        }
+    }
+    for index in &summary.attachment_indexes {
+        writer
+            .attach(&mcap::read::attachment(bytes, index).unwrap())
+            .unwrap();
+    }
+    writer.finish().unwrap();
+    writer.into_inner().into_inner()
 }
 
 #[test]
@@ -269,12 +346,73 @@ fn runner_replay_checks_a_log_and_names_a_missing_sequence() {
     assert_eq!(code, Some(2), "{text}");
     assert!(text.contains("no sequence 77"), "{text}");
 
+    let bytes = std::fs::read(&log).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let logged = LoggedCell::parse(&bytes).unwrap();
+    assert_eq!(logged.contents.len(), logged.sequences.len());
+    assert!(logged.against_contents().is_empty());
+    // The same file rewritten whole replays as the original: the rewriting keeps everything.
+    let path = dir.path().join("whole.mcap");
+    std::fs::write(&path, rewritten(&bytes, |_, _| true, |_| true)).unwrap();
+    let (code, text) = replay(&path, &[]);
+    assert_eq!(code, Some(0), "{text}");
+    // A whole sequence removed (each in turn, the others' messages intact): named, exit 1,
+    // also when only another sequence is replayed.
+    for (k, &(id, frames)) in logged.contents.iter().enumerate() {
+        let path = dir.path().join(format!("without{k}.mcap"));
+        std::fs::write(&path, rewritten(&bytes, |_, s| s != id, |_| true)).unwrap();
+        let other = logged.contents[(k + 1) % logged.contents.len()]
+            .0
+            .to_string();
+        for args in [vec![], vec!["--sequence", other.as_str()]] {
+            let (code, text) = replay(&path, &args);
+            assert_eq!(code, Some(1), "without {id}: {text}");
+            assert!(
+                text.contains(&format!(
+                    "sequence {id} ({frames} frames) is listed in the log's contents but missing"
+                )) && text.contains("DIFFERENT"),
+                "without {id}: {text}"
+            );
+        }
+    }
+    // The last frame of a sequence removed (its /state with the rest of its tick): exit 1.
+    let last = logged.sequences.last().unwrap();
+    let total = last.frames.len() as u64;
+    let is_last_frame = |m: &mcap::Message| {
+        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        v["frame"].as_u64() == Some(total - 1)
+    };
+    let cut = rewritten(
+        &bytes,
+        |m, s| !(s == last.id && m.channel.topic == "/state" && is_last_frame(m)),
+        |_| true,
+    );
+    let path = dir.path().join("short.mcap");
+    std::fs::write(&path, cut).unwrap();
+    let (code, text) = replay(&path, &[]);
+    assert_eq!(code, Some(1), "{text}");
+    assert!(
+        text.contains(&format!(
+            "sequence {} has {} frames; the log's contents list {total}",
+            last.id,
+            total - 1
+        )),
+        "{text}"
+    );
+    // A log without the contents record (an older runner's, or damaged): refused, exit 2.
+    let path = dir.path().join("old.mcap");
+    std::fs::write(&path, rewritten(&bytes, |_, _| true, |n| n != "contents")).unwrap();
+    let (code, text) = replay(&path, &[]);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(
+        text.contains("no \"contents\" metadata record") && text.contains("re-run its cell"),
+        "{text}"
+    );
+
     // A bit flipped in each chunk's stored CRC, in turn (the records themselves decompress
     // and replay as before): refused by the chunk's CRC (exit 2), never replayed as if whole.
-    let bytes = std::fs::read(&log).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     assert!(!summary.chunk_indexes.is_empty());
-    let dir = tempfile::tempdir().unwrap();
     for (i, chunk) in summary.chunk_indexes.iter().enumerate() {
         // Opcode (1 byte), record length (8), start and end time, uncompressed size (8 each).
         let at = (chunk.chunk_start_offset + 1 + 8 + 24) as usize;
@@ -386,4 +524,59 @@ fn runner_render_films_a_logged_sequence_as_a_gif() {
     let text = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(o.status.code(), Some(2), "{text}");
     assert!(text.contains(".gif or .mp4"), "{text}");
+}
+
+/// An MP4 is written atomically: a failing ffmpeg (here a stand-in on PATH that writes half a
+/// file and fails) leaves neither the film nor a temporary file; a succeeding one leaves just
+/// the film, with what ffmpeg wrote.
+#[test]
+fn runner_render_writes_an_mp4_atomically() {
+    use std::os::unix::fs::PermissionsExt;
+    let log = results().join("logs").join(format!("{}.mcap", CELLS[0]));
+    let dir = results().join("mp4");
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let ffmpeg = bin.join("ffmpeg");
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let films = dir.join("films");
+    for (succeeds, code) in [(false, 2), (true, 0)] {
+        let exit = if succeeds { 0 } else { 1 };
+        // The last argument is the output; stdin is the frames.
+        let script = format!(
+            "#!/bin/sh\n[ \"$1\" = -version ] && exit 0\nfor a; do out=$a; done\n\
+             cat > /dev/null\nprintf 'half an mp4' > \"$out\"\nexit {exit}\n"
+        );
+        std::fs::write(&ffmpeg, script).unwrap();
+        std::fs::set_permissions(&ffmpeg, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let _ = std::fs::remove_dir_all(&films);
+        std::fs::create_dir_all(&films).unwrap();
+        let out = films.join("film.mp4");
+        let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+            .env("PATH", &path)
+            .arg("render")
+            .arg(&log)
+            .args(["--sequence", "0", "--width", "32", "--height", "24"])
+            .args(["--fps", "5", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(code), "{text}");
+        let left: Vec<String> = std::fs::read_dir(&films)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        if succeeds {
+            assert_eq!(left, ["film.mp4"], "{text}");
+            assert_eq!(std::fs::read(&out).unwrap(), b"half an mp4");
+        } else {
+            assert!(left.is_empty(), "left behind: {left:?}; {text}");
+            assert!(text.contains("ffmpeg failed"), "{text}");
+            assert!(o.stdout.is_empty());
+        }
+    }
 }

@@ -134,12 +134,43 @@ struct Channels {
     log: u16,
 }
 
+/// Where a log's messages go: an MCAP file, or memory (to re-derive a logged sequence's
+/// messages and compare them with the file's).
+enum Sink {
+    File(Box<mcap::Writer<BufWriter<File>>>),
+    Memory(Vec<LoggedMessage>),
+}
+
+/// One message as written: its topic, log time and bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LoggedMessage {
+    pub topic: String,
+    pub log_time: u64,
+    pub data: Vec<u8>,
+}
+
+/// The topics in the order of their channel ids (1 to 6 in memory; MCAP's own ids in a file).
+const TOPICS: [&str; 6] = ["/scene", "/tf", "/robot", "/state", "/sequence", "/log"];
+
+/// The metadata record, written when the log is finished, that lists its sequences: `format`
+/// ([`CONTENTS_FORMAT`]) and `sequences`, a JSON array of `[id, frames]` in log order, so a
+/// reader can tell a removed or cut sequence from a complete log.
+pub const CONTENTS_METADATA: &str = "contents";
+/// Version of the log layout that [`CONTENTS_METADATA`] announces: 2 added it, the
+/// `ground_m` of every `/sequence` message, and sequences whose every channel is re-derived
+/// from the `/sequence` message and the physics ([`recipe::log_sequence`]).
+pub const CONTENTS_FORMAT: &str = "2";
+
 /// One cell's MCAP log being written.
 pub struct CellLog {
-    writer: Option<mcap::Writer<BufWriter<File>>>,
+    writer: Option<Sink>,
     partial: PathBuf,
     path: PathBuf,
     channels: Channels,
+    /// Each logged sequence's id and frames, in log order (the contents record).
+    contents: Vec<(u64, u64)>,
+    /// Side of the ground plate the open sequence's scenes show, m.
+    sequence_ground_m: f64,
     sequence_numbers: BTreeMap<u16, u32>,
     /// Model the last scene was sent for (pointer identity), and its body names.
     scene_model: Option<usize>,
@@ -432,10 +463,12 @@ impl CellLog {
             log: writer.add_channel(log_schema, "/log", "protobuf", &none)?,
         };
         Ok(CellLog {
-            writer: Some(writer),
+            writer: Some(Sink::File(Box::new(writer))),
             partial,
             path: path.to_owned(),
             channels,
+            contents: Vec::new(),
+            sequence_ground_m: GROUND_SIZE_M,
             sequence_numbers: BTreeMap::new(),
             scene_model: None,
             body_names: Vec::new(),
@@ -450,6 +483,48 @@ impl CellLog {
             metadata: metadata.clone(),
             attachments,
         })
+    }
+
+    /// A log that keeps its messages in memory ([`CellLog::messages`]), for re-deriving a
+    /// logged sequence: its next sequence starts at log time `start_ns`.
+    pub fn in_memory(start_ns: u64) -> CellLog {
+        let [scene, transforms, robot, state, sequence, log] = [1, 2, 3, 4, 5, 6];
+        CellLog {
+            writer: Some(Sink::Memory(Vec::new())),
+            partial: PathBuf::new(),
+            path: PathBuf::new(),
+            channels: Channels {
+                scene,
+                transforms,
+                robot,
+                state,
+                sequence,
+                log,
+            },
+            contents: Vec::new(),
+            sequence_ground_m: GROUND_SIZE_M,
+            sequence_numbers: BTreeMap::new(),
+            scene_model: None,
+            body_names: Vec::new(),
+            current: None,
+            frame_in_sequence: 0,
+            arrow_shown: false,
+            next_start_ns: start_ns,
+            last_ns: None,
+            counts: LogCounts::default(),
+            scratch: Vec::new(),
+            ground_half_m: GROUND_SIZE_M / 2.0,
+            metadata: BTreeMap::new(),
+            attachments: Vec::new(),
+        }
+    }
+
+    /// The messages of an in-memory log, in the order written (empty for a file).
+    pub fn messages(&self) -> &[LoggedMessage] {
+        match &self.writer {
+            Some(Sink::Memory(messages)) => messages,
+            _ => &[],
+        }
     }
 
     /// Makes the ground plate reach at least `margin` beyond the point `xy` (world, m) in
@@ -505,18 +580,23 @@ impl CellLog {
             log_time: ns,
             publish_time: ns,
         };
-        let writer = self
-            .writer
-            .as_mut()
-            .ok_or(LogError::Usage("log already finished"))?;
-        writer.write_to_known_channel(&header, &self.scratch)?;
+        match self.writer.as_mut() {
+            Some(Sink::File(writer)) => writer.write_to_known_channel(&header, &self.scratch)?,
+            Some(Sink::Memory(messages)) => messages.push(LoggedMessage {
+                topic: TOPICS[usize::from(channel) - 1].to_owned(),
+                log_time: ns,
+                data: self.scratch.clone(),
+            }),
+            None => return Err(LogError::Usage("log already finished")),
+        }
         self.last_ns = Some(self.last_ns.map_or(ns, |l| l.max(ns)));
         Ok(())
     }
 
     /// Starts a sequence (a knockdown, a stand-up attempt, an episode); ends an open one first.
-    /// `details` (a JSON object: what was executed from which state) joins `id` and `label` in
-    /// the `/sequence` message; a `/log` message announces it.
+    /// `details` (a JSON object: what was executed from which state) joins `id`, `label` and
+    /// `ground_m` (the side of the ground plate its scenes show) in the `/sequence` message; a
+    /// `/log` message announces it.
     pub fn begin_sequence(
         &mut self,
         id: u64,
@@ -528,11 +608,14 @@ impl CellLog {
         self.current = Some((id, start, None));
         self.frame_in_sequence = 0;
         self.counts.sequences += 1;
+        self.contents.push((id, 0));
         // The scene is repeated per sequence so seeking anywhere in Foxglove finds one.
         self.scene_model = None;
+        self.sequence_ground_m = 2.0 * self.ground_half_m;
         let mut message = serde_json::Map::new();
         message.insert("id".into(), id.into());
         message.insert("label".into(), label.into());
+        message.insert("ground_m".into(), self.sequence_ground_m.into());
         if let serde_json::Value::Object(fields) = details {
             message.extend(fields);
         }
@@ -564,7 +647,7 @@ impl CellLog {
             self.body_names = (0..model.model.nbody())
                 .map(|b| body_frame(model, b))
                 .collect();
-            let scene = scene_update(model, ns, 2.0 * self.ground_half_m);
+            let scene = scene_update(model, ns, self.sequence_ground_m);
             self.write_encoded(self.channels.scene, ns, &scene)?;
             self.counts.scenes += 1;
         }
@@ -624,6 +707,9 @@ impl CellLog {
         self.write(self.channels.state, ns)?;
         self.frame_in_sequence += 1;
         self.counts.frames += 1;
+        if let Some((_, frames)) = self.contents.last_mut() {
+            *frames += 1;
+        }
         Ok(())
     }
 
@@ -704,14 +790,23 @@ impl CellLog {
     /// Writes the summary, syncs, and renames the file to its final name.
     pub fn finish(mut self) -> Result<(PathBuf, LogCounts), LogError> {
         self.end_sequence();
-        let mut writer = self
-            .writer
-            .take()
-            .ok_or(LogError::Usage("log already finished"))?;
+        let mut writer = match self.writer.take() {
+            Some(Sink::File(writer)) => *writer,
+            Some(Sink::Memory(_)) => return Err(LogError::Usage("an in-memory log has no file")),
+            None => return Err(LogError::Usage("log already finished")),
+        };
         // Outside the chunks and after every message, so no chunk is cut short by them.
         writer.write_metadata(&Metadata {
             name: "cell".into(),
             metadata: std::mem::take(&mut self.metadata),
+        })?;
+        let sequences = serde_json::to_string(&self.contents).expect("JSON serialises");
+        writer.write_metadata(&Metadata {
+            name: CONTENTS_METADATA.into(),
+            metadata: BTreeMap::from([
+                ("format".to_owned(), CONTENTS_FORMAT.to_owned()),
+                ("sequences".to_owned(), sequences),
+            ]),
         })?;
         let created = self.last_ns.unwrap_or(LOG_EPOCH_NS);
         for a in std::mem::take(&mut self.attachments) {
@@ -741,7 +836,7 @@ impl CellLog {
     }
 
     fn discard(&mut self) {
-        if let Some(writer) = self.writer.take() {
+        if let Some(Sink::File(writer)) = self.writer.take() {
             // into_inner skips the summary the writer would otherwise write on drop.
             drop(writer.into_inner());
             let _ = std::fs::remove_file(&self.partial);

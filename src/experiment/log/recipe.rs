@@ -1,7 +1,10 @@
-//! What a logged sequence executed, and executing it again. A cell logs a sequence by running
-//! its [`Recipe`] with an observer that writes each control tick; `runner replay` runs the same
-//! recipe from the logged start state on the model attached to the log and checks every tick's
-//! state against the logged one, bit for bit. A log therefore proves what happened.
+//! What a logged sequence executed, and executing it again. A cell logs a sequence with
+//! [`log_sequence`]: every message of every channel (`/sequence`, `/log`, `/scene`, `/tf`,
+//! `/robot`, `/state`) follows from its [`SequenceHeader`] and the physics. `runner replay`
+//! runs the same recipe from the logged start state on the model attached to the log, checks
+//! every tick's state against the logged one bit for bit, then logs the sequence again in
+//! memory through the same function and checks every message of every channel, and that the
+//! log holds every sequence its contents record lists. A log therefore proves what happened.
 //!
 //! Reading a log is I/O-free here: [`LoggedCell::parse`] takes the file's bytes.
 
@@ -10,13 +13,19 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::{EXPERIMENT_ATTACHMENT, MJB_ATTACHMENT, MJCF_ATTACHMENT};
+use super::{
+    CONTENTS_FORMAT, CONTENTS_METADATA, CellLog, EXPERIMENT_ATTACHMENT, FrameScalars, LogError,
+    LoggedMessage, MJB_ATTACHMENT, MJCF_ATTACHMENT, NoteLevel,
+};
 use crate::mujoco::{self, Model};
 use crate::primitives::Primitive;
 use crate::primitives::execute_observed;
 use crate::robot::gait::GaitParams;
 use crate::robot::initial::InitialState;
-use crate::robot::knockdown::{KnockdownParams, KnockdownTick, knock_down_observed, trial_seed};
+use crate::robot::knockdown::{
+    KnockdownOutcome, KnockdownParams, KnockdownPhase, KnockdownTick, knock_down_observed,
+    trial_seed,
+};
 use crate::robot::servo::ServoParams;
 use crate::robot::sim::{RobotSnapshot, SnapshotRecord};
 use crate::robot::{Ground, Head, MotorTargets, Robot, RobotModel};
@@ -82,12 +91,12 @@ impl Recipe {
     }
 
     /// Runs the recipe on `robot` (at its start state), calling `observe` after every control
-    /// tick. The one execution path for logging and replay.
+    /// tick. The one execution path for logging and replay. A knockdown returns its outcome.
     pub fn run(
         &self,
         robot: &mut Robot,
         mut observe: impl FnMut(&Robot, Moment),
-    ) -> Result<(), RecipeError> {
+    ) -> Result<Option<KnockdownOutcome>, RecipeError> {
         match self {
             Recipe::Knockdown {
                 trial_seed,
@@ -98,9 +107,10 @@ impl Recipe {
                 let seed: u64 = trial_seed
                     .parse()
                     .map_err(|_| RecipeError::Invalid(format!("trial_seed {trial_seed:?}")))?;
-                knock_down_observed(robot, gait, knockdown, seed, |r, tick| {
+                let outcome = knock_down_observed(robot, gait, knockdown, seed, |r, tick| {
                     observe(r, Moment::Knockdown(tick))
                 })?;
+                Ok(Some(outcome))
             }
             Recipe::Primitives { hold_s, steps } => {
                 for (step, s) in steps.iter().enumerate() {
@@ -110,9 +120,9 @@ impl Recipe {
                         first = false;
                     })?;
                 }
+                Ok(None)
             }
         }
-        Ok(())
     }
 }
 
@@ -124,7 +134,7 @@ pub enum RecipeError {
     Invalid(String),
 }
 
-/// The `/sequence` message's fields besides `id` and `label`.
+/// The `/sequence` message's fields besides `id`, `label` and `ground_m`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SequenceHeader {
     pub recipe: Recipe,
@@ -133,6 +143,20 @@ pub struct SequenceHeader {
     pub start: SnapshotRecord,
     /// [`RobotSnapshot::digest`] of `start`.
     pub start_sha256: String,
+    /// A learning episode's plotted numbers, when the sequence is one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub episode: Option<EpisodeScalars>,
+}
+
+/// What `/robot` plots of a learning episode besides the physics: which evaluation it belongs
+/// to and the reward of each step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EpisodeScalars {
+    /// Training episodes done before it.
+    pub after_episodes: u64,
+    /// One reward per recipe step.
+    pub rewards: Vec<f64>,
 }
 
 impl SequenceHeader {
@@ -142,6 +166,34 @@ impl SequenceHeader {
             servo,
             start: start.record(),
             start_sha256: start.digest(),
+            episode: None,
+        }
+    }
+
+    /// The plotted numbers of a control tick at `moment`: the push, the primitive executed
+    /// (its vocabulary index), and an episode's number and the step's reward.
+    fn scalars(&self, moment: Moment) -> FrameScalars {
+        match (moment, &self.recipe) {
+            (Moment::Knockdown(tick), _) => FrameScalars {
+                push: match tick.phase {
+                    KnockdownPhase::Pushed { force } | KnockdownPhase::Nudged { force } => {
+                        Some(force)
+                    }
+                    _ => None,
+                },
+                ..FrameScalars::default()
+            },
+            (Moment::Primitive { step, .. }, Recipe::Primitives { steps, .. }) => FrameScalars {
+                primitive: Some(steps[step].index),
+                episode: self.episode.as_ref().map(|e| e.after_episodes),
+                reward: self
+                    .episode
+                    .as_ref()
+                    .and_then(|e| e.rewards.get(step).copied())
+                    .unwrap_or(0.0),
+                push: None,
+            },
+            (Moment::Primitive { .. }, Recipe::Knockdown { .. }) => FrameScalars::default(),
         }
     }
 
@@ -156,8 +208,15 @@ pub struct LoggedSequence {
     pub id: u64,
     pub label: String,
     pub header: SequenceHeader,
+    /// Log time of its `/sequence` message, ns.
+    pub start_ns: u64,
+    /// Side of the ground plate its scenes show, m.
+    pub ground_m: f64,
     /// The `/state` of every frame, in order.
     pub frames: Vec<LoggedFrame>,
+    /// Every message of the sequence, of every channel, in log order (its `/sequence` message
+    /// first).
+    pub messages: Vec<LoggedMessage>,
 }
 
 /// Everything `runner replay` needs from a log.
@@ -167,6 +226,32 @@ pub struct LoggedCell {
     /// Attachments by name: media type and bytes.
     pub attachments: BTreeMap<String, (String, Vec<u8>)>,
     pub sequences: Vec<LoggedSequence>,
+    /// The contents record: every sequence the log was written with, `(id, frames)` in order.
+    pub contents: Vec<(u64, u64)>,
+}
+
+/// The contents record's sequences; a log without one (or of another format) is refused.
+fn parse_contents(record: Option<BTreeMap<String, String>>) -> Result<Vec<(u64, u64)>, ReadError> {
+    let refuse = |why: String| {
+        ReadError::Content(format!(
+            "{why}: the log was written by an older runner or damaged; re-run its cell to write \
+             it again (log format {CONTENTS_FORMAT})"
+        ))
+    };
+    let record =
+        record.ok_or_else(|| refuse(format!("no {CONTENTS_METADATA:?} metadata record")))?;
+    match record.get("format") {
+        Some(f) if f == CONTENTS_FORMAT => {}
+        other => return Err(refuse(format!("log format {other:?}"))),
+    }
+    let sequences = record
+        .get("sequences")
+        .ok_or_else(|| refuse("the contents record lists no sequences".into()))?;
+    serde_json::from_str(sequences).map_err(|e| {
+        refuse(format!(
+            "the contents record's sequences do not parse ({e})"
+        ))
+    })
 }
 
 /// Why a log without its closing magic is refused: where it ends, and which sequences began
@@ -213,6 +298,7 @@ pub enum ReadError {
 struct SequenceMessage {
     id: u64,
     label: String,
+    ground_m: f64,
     #[serde(flatten)]
     header: SequenceHeader,
 }
@@ -283,35 +369,56 @@ impl LoggedCell {
             attachments.insert(a.name, (a.media_type, a.data.into_owned()));
         }
         let mut metadata = BTreeMap::new();
+        let mut contents = None;
         for index in &summary.metadata_indexes {
             let m = mcap::read::metadata(bytes, index)?;
             if m.name == "cell" {
                 metadata = m.metadata;
+            } else if m.name == CONTENTS_METADATA {
+                contents = Some(m.metadata);
             }
         }
+        let contents = parse_contents(contents)?;
         let mut sequences: Vec<LoggedSequence> = Vec::new();
         let mut open: BTreeMap<u64, usize> = BTreeMap::new();
         // Chunk CRCs checked: a flipped byte inside a compressed chunk is refused, not decoded.
         let options = mcap::read::Options::ValidateChunkCrcs.into();
         for message in mcap::MessageStream::new_with_options(bytes, options)? {
             let message = message?;
-            match message.channel.topic.as_str() {
-                "/sequence" => {
-                    let s: SequenceMessage =
-                        serde_json::from_slice(&message.data).map_err(|e| {
-                            content(format!(
-                                "a /sequence message lacks what replay needs ({e}); logs written \
-                             before replayable logs cannot be replayed: re-run the cell"
-                            ))
-                        })?;
-                    open.insert(s.id, sequences.len());
-                    sequences.push(LoggedSequence {
-                        id: s.id,
-                        label: s.label,
-                        header: s.header,
-                        frames: Vec::new(),
-                    });
+            let topic = message.channel.topic.as_str();
+            if topic == "/sequence" {
+                let s: SequenceMessage = serde_json::from_slice(&message.data).map_err(|e| {
+                    content(format!(
+                        "a /sequence message lacks what replay needs ({e}); logs written by an \
+                         older runner (before log format {CONTENTS_FORMAT}) cannot be replayed: \
+                         re-run the cell"
+                    ))
+                })?;
+                open.insert(s.id, sequences.len());
+                sequences.push(LoggedSequence {
+                    id: s.id,
+                    label: s.label,
+                    header: s.header,
+                    start_ns: message.log_time,
+                    ground_m: s.ground_m,
+                    frames: Vec::new(),
+                    messages: Vec::new(),
+                });
+            }
+            match sequences.last_mut() {
+                Some(last) => last.messages.push(LoggedMessage {
+                    topic: topic.to_owned(),
+                    log_time: message.log_time,
+                    data: message.data.to_vec(),
+                }),
+                None => {
+                    return Err(content(format!(
+                        "a {topic} message before the first /sequence message"
+                    )));
                 }
+            }
+            match topic {
+                "/sequence" => {}
                 "/state" => {
                     let f: StateMessage = serde_json::from_slice(&message.data)
                         .map_err(|e| content(format!("a /state message does not parse: {e}")))?;
@@ -347,7 +454,45 @@ impl LoggedCell {
             metadata,
             attachments,
             sequences,
+            contents,
         })
+    }
+
+    /// What the log lacks or holds beyond its contents record: sequences listed but absent,
+    /// present but not listed, or with another number of frames than listed. Empty for a
+    /// complete log.
+    pub fn against_contents(&self) -> Vec<String> {
+        let found: BTreeMap<u64, usize> = self
+            .sequences
+            .iter()
+            .map(|s| (s.id, s.frames.len()))
+            .collect();
+        let listed: BTreeMap<u64, u64> = self.contents.iter().copied().collect();
+        let mut problems = Vec::new();
+        for (&id, &frames) in &listed {
+            match found.get(&id) {
+                None => problems.push(format!(
+                    "sequence {id} ({frames} frames) is listed in the log's contents but missing"
+                )),
+                Some(&n) if n as u64 != frames => problems.push(format!(
+                    "sequence {id} has {n} frames; the log's contents list {frames}"
+                )),
+                Some(_) => {}
+            }
+        }
+        for id in found.keys().filter(|id| !listed.contains_key(id)) {
+            problems.push(format!(
+                "sequence {id} is in the log but not in its contents"
+            ));
+        }
+        if self.sequences.len() != self.contents.len() {
+            problems.push(format!(
+                "the log holds {} sequence messages; its contents list {}",
+                self.sequences.len(),
+                self.contents.len()
+            ));
+        }
+        problems
     }
 
     /// The robot model the log was written with: its MJB attachment, compiled back, for the
@@ -401,6 +546,9 @@ pub enum Verdict {
     Differs { frame: usize, what: String },
     /// The replay made another number of frames than the log holds (all common ones equal).
     Length { logged: usize, replayed: usize },
+    /// Every state equal, but message `index` of the sequence (of any channel, in log order)
+    /// is not the one logging the sequence again writes.
+    Message { index: usize, what: String },
 }
 
 /// Re-simulates one logged sequence on `model` and compares it with the log.
@@ -439,7 +587,68 @@ pub fn verify(model: &Arc<RobotModel>, sequence: &LoggedSequence) -> Result<Verd
             replayed,
         });
     }
+    if let Some((index, what)) = message_difference(model, sequence, &start)? {
+        return Ok(Verdict::Message { index, what });
+    }
     Ok(Verdict::Identical { frames: replayed })
+}
+
+/// Logs `sequence` again in memory from its start through [`log_sequence`] and returns the
+/// first of its messages (of every channel: the scene, transforms, plotted numbers, notes) that
+/// differs from the log's, with what differs; `None` when all are identical.
+fn message_difference(
+    model: &Arc<RobotModel>,
+    sequence: &LoggedSequence,
+    start: &RobotSnapshot,
+) -> Result<Option<(usize, String)>, String> {
+    let h = &sequence.header;
+    let mut robot = Robot::new(model.clone(), h.servo).map_err(|e| e.to_string())?;
+    robot.restore(start).map_err(|e| e.to_string())?;
+    let mut log = CellLog::in_memory(sequence.start_ns);
+    log.ground_half_m = sequence.ground_m / 2.0;
+    log_sequence(&mut log, sequence.id, &sequence.label, h, &mut robot)
+        .map_err(|e| format!("sequence {}: logging it again: {e}", sequence.id))?;
+    let derived = log.messages();
+    for (index, (logged, again)) in sequence.messages.iter().zip(derived).enumerate() {
+        let what = if logged.topic != again.topic {
+            format!("a {} message where {} was due", logged.topic, again.topic)
+        } else if logged.log_time != again.log_time {
+            format!(
+                "{} at log time {} ns where {} ns was due",
+                logged.topic, logged.log_time, again.log_time
+            )
+        } else if logged.data != again.data {
+            let byte = logged
+                .data
+                .iter()
+                .zip(&again.data)
+                .position(|(a, b)| a != b)
+                .unwrap_or(logged.data.len().min(again.data.len()));
+            format!(
+                "{} at log time {} ns: {} bytes logged, {} re-derived, first different at byte \
+                 {byte}",
+                logged.topic,
+                logged.log_time,
+                logged.data.len(),
+                again.data.len()
+            )
+        } else {
+            continue;
+        };
+        return Ok(Some((index, what)));
+    }
+    if sequence.messages.len() != derived.len() {
+        let index = sequence.messages.len().min(derived.len());
+        return Ok(Some((
+            index,
+            format!(
+                "{} messages logged in the sequence, {} re-derived",
+                sequence.messages.len(),
+                derived.len()
+            ),
+        )));
+    }
+    Ok(None)
 }
 
 /// The first value where a logged frame and a replayed one differ bitwise, named; `None` when
@@ -496,4 +705,92 @@ pub fn difference(logged: &LoggedFrame, replayed: &LoggedFrame) -> Option<String
             logged.sha256, replayed.sha256
         )
     })
+}
+
+/// How logging a sequence failed: writing the log, or running the recipe.
+#[derive(Debug, thiserror::Error)]
+pub enum SequenceLogError {
+    #[error(transparent)]
+    Log(#[from] LogError),
+    #[error(transparent)]
+    Recipe(#[from] RecipeError),
+}
+
+/// The `/log` notes of a knockdown tick: the phase when it changes, and a detected fall.
+fn knockdown_notes(
+    tick: &KnockdownTick,
+    last_phase: &mut Option<std::mem::Discriminant<KnockdownPhase>>,
+) -> Vec<String> {
+    let phase = std::mem::discriminant(&tick.phase);
+    let mut notes = Vec::new();
+    if *last_phase != Some(phase) {
+        notes.push(match tick.phase {
+            KnockdownPhase::Spawn => "settling at the spawn pose, motors at mid".into(),
+            KnockdownPhase::Running => "running the gait".into(),
+            KnockdownPhase::Pushed { force } => format!(
+                "push on the head: {:.1} N, world ({:.1}, {:.1}, {:.1})",
+                nalgebra::Vector3::from(force).norm(),
+                force[0],
+                force[1],
+                force[2]
+            ),
+            KnockdownPhase::AfterPush => "push over, running on".into(),
+            KnockdownPhase::Settling => "holding the targets until still".into(),
+            KnockdownPhase::Nudged { .. } => "nudged sideways: a rest must survive it".into(),
+        });
+    }
+    *last_phase = Some(phase);
+    if tick.fall_detected {
+        notes.push("fall detected: the reflex sets every motor to mid".to_owned());
+    }
+    notes
+}
+
+/// Logs sequence `id`: its `/sequence` message from `header`, then `header.recipe` run on
+/// `robot` (at the header's start state) with every control tick's frame and the notes of
+/// what happens (each primitive, the knockdown's phases and pushes, where it came to rest).
+/// Everything written follows from the header and the physics, so `runner replay` re-derives
+/// every message. Returns the knockdown's outcome, if the recipe is one; `robot` is left at
+/// the end state.
+pub fn log_sequence(
+    log: &mut CellLog,
+    id: u64,
+    label: &str,
+    header: &SequenceHeader,
+    robot: &mut Robot,
+) -> Result<Option<KnockdownOutcome>, SequenceLogError> {
+    log.begin_sequence(id, label, header.to_json())?;
+    let mut failure = None;
+    let mut last_phase = None;
+    let steps: &[RecipeStep] = match &header.recipe {
+        Recipe::Primitives { steps, .. } => steps,
+        Recipe::Knockdown { .. } => &[],
+    };
+    let run = header.recipe.run(robot, |r, moment| {
+        let notes = match moment {
+            Moment::Knockdown(tick) => knockdown_notes(&tick, &mut last_phase),
+            Moment::Primitive { step, first: true } => {
+                let s = &steps[step];
+                vec![format!("primitive {}: {} ({})", step + 1, s.name, s.motors)]
+            }
+            Moment::Primitive { .. } => Vec::new(),
+        };
+        for note in notes {
+            if failure.is_none() {
+                failure = log.note(NoteLevel::Info, &note).err();
+            }
+        }
+        if failure.is_none() {
+            failure = log.frame(r, &header.scalars(moment)).err();
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e.into());
+    }
+    let outcome = run?;
+    if let Some(outcome) = &outcome {
+        log.note(NoteLevel::Info, &format!("at rest: {}", outcome.posture))?;
+    }
+    log.end_sequence();
+    Ok(outcome)
 }

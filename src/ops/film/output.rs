@@ -1,6 +1,6 @@
-//! Writing a film: a GIF with the pure-Rust encoder, written atomically (an interrupted film
-//! leaves no half-written file under its name); an MP4 through ffmpeg, which writes the file
-//! itself.
+//! Writing a film, atomically either way (an interrupted or failed film leaves no file under
+//! its name, and no temporary one): a GIF with the pure-Rust encoder, an MP4 through ffmpeg,
+//! which writes a temporary name beside it that is renamed when ffmpeg succeeds.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -38,9 +38,18 @@ pub fn ffmpeg_present() -> bool {
         .is_ok_and(|s| s.success())
 }
 
-/// Encodes `frames` as an MP4 at `path` through ffmpeg (H.264, yuv420p).
+/// Encodes `frames` as an MP4 at `path` through ffmpeg (H.264, yuv420p), atomically: ffmpeg
+/// writes a temporary name beside `path` ([`atomic_write_via`]), renamed only on success.
 pub fn write_mp4(path: &Path, frames: &[Image], fps: f64) -> Result<(), String> {
     let first = frames.first().ok_or("no frames to write".to_owned())?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    atomic_write_via(path, |tmp| encode_mp4(tmp, first, frames, fps)).map_err(|e| e.to_string())
+}
+
+/// Runs ffmpeg on `frames`, writing `out` (MP4 whatever its name).
+fn encode_mp4(out: &Path, first: &Image, frames: &[Image], fps: f64) -> Result<(), String> {
     let mut child = Command::new("ffmpeg")
         .args([
             "-loglevel",
@@ -59,24 +68,20 @@ pub fn write_mp4(path: &Path, frames: &[Image], fps: f64) -> Result<(), String> 
             "yuv420p",
             "-vf",
             "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-f",
+            "mp4",
         ])
-        .arg(path)
+        .arg(out)
         .stdin(Stdio::piped())
         .spawn()
         .map_err(|e| format!("ffmpeg: {e}"))?;
     let mut stdin = child.stdin.take().expect("piped");
-    for f in frames {
-        stdin
-            .write_all(&f.rgb)
-            .map_err(|e| format!("ffmpeg: {e}"))?;
-    }
+    // A write error (ffmpeg gone) is reported after its exit status, which says more.
+    let fed = frames.iter().try_for_each(|f| stdin.write_all(&f.rgb));
     drop(stdin);
     let status = child.wait().map_err(|e| format!("ffmpeg: {e}"))?;
     if !status.success() {
-        return Err(format!(
-            "ffmpeg failed ({status}) writing {}",
-            path.display()
-        ));
+        return Err(format!("ffmpeg failed ({status})"));
     }
-    Ok(())
+    fed.map_err(|e| format!("ffmpeg: {e}"))
 }

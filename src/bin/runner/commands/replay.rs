@@ -18,10 +18,13 @@ A log written by the runner (results/<name>/logs/<cell>.mcap) carries the compil
 its exact start state; every frame holds the full state. Replay loads the model from the log \
 alone, restores each start state, executes the sequence again through the same code and \
 compares each frame's state (integration state, servo targets and setpoints, tick count, motion \
-history) with the logged one, bit for bit.
+history) with the logged one, bit for bit; then logs the sequence again in memory and compares \
+every message of every channel (/sequence, /log, /scene, /tf, /robot, /state), and checks that \
+the log holds every sequence, with its number of frames, that its contents record lists.
 
-Exit status: 0 every replayed sequence identical, 1 a difference (the first differing frame and \
-value are printed), 2 a file that cannot be read or is not a replayable log.")]
+Exit status: 0 every replayed sequence identical and the log complete, 1 a difference (the \
+first differing frame or message, or the missing sequences, are printed), 2 a file that cannot \
+be read or is not a replayable log (a damaged chunk, a truncated file, an older log format).")]
 pub struct ReplayArgs {
     /// The MCAP log of one cell, e.g. results/smoke/logs/V1_original_flat.mcap.
     #[arg(value_name = "LOG.mcap")]
@@ -74,6 +77,7 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
                 None,
                 Some(format!("{logged} frames logged, {replayed} replayed")),
             ),
+            Verdict::Message { what, .. } => ("message", None, Some(what.clone())),
         };
         identical &= name == "identical";
         if !args.json {
@@ -91,6 +95,12 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
                     s.id,
                     s.label
                 ),
+                Verdict::Message { index, what } => outln!(
+                    "sequence {}: every state identical, but its message {index} differs: \
+                     {what} ({})",
+                    s.id,
+                    s.label
+                ),
             }
         }
         rows.push(serde_json::json!({
@@ -102,14 +112,21 @@ pub fn run(args: &ReplayArgs) -> Result<ExitCode, AnyError> {
             "what": what,
         }));
     }
+    // Whatever was chosen, the log must hold what its contents record lists.
+    let incomplete = cell.against_contents();
+    identical &= incomplete.is_empty();
     if args.json {
         let out = serde_json::json!({
             "log": args.log.display().to_string(),
             "sequences": rows,
+            "incomplete": incomplete,
             "identical": identical,
         });
         outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
+        for problem in &incomplete {
+            outln!("{problem}");
+        }
         let frames: usize = chosen.iter().map(|s| s.frames.len()).sum();
         outln!(
             "{}: {} of {} sequences replayed ({frames} frames, {:.1} s): {}",
