@@ -604,7 +604,9 @@ fn observed_pushes(
         let push = loop {
             if draws == most_draws {
                 return Err(format!(
-                    "no draw of seed {trial_seed} matches the push at {at_s} s ({force:?} N)"
+                    "no draw of seed {trial_seed} matches the push at {at_s} s (world force \
+                     ({}, {}, {}) N)",
+                    force[0], force[1], force[2]
                 ));
             }
             draws += 1;
@@ -632,15 +634,20 @@ fn observed_pushes(
     };
     if pushes.len() != outcome.pushes as usize || !last_fits {
         return Err(format!(
-            "trial with seed {trial_seed}: observed {} pushes, the last {:?}; the outcome has {} \
-             pushes, the last {:?}",
+            "trial with seed {trial_seed}: observed {} pushes, the last {}; the outcome has {} \
+             pushes, the last {}",
             pushes.len(),
-            pushes.last(),
+            describe(pushes.last()),
             outcome.pushes,
-            outcome.push
+            describe(outcome.push.as_ref())
         ));
     }
     Ok(pushes)
+}
+
+/// A push in words, or "none".
+fn describe(push: Option<&Push>) -> String {
+    push.map_or_else(|| "none".to_owned(), Push::to_string)
 }
 
 impl InitialExport {

@@ -106,6 +106,17 @@ pub struct Push {
     pub force: [f64; 3],
 }
 
+impl std::fmt::Display for Push {
+    /// In words, for messages: `17.6 N at 3.2 s (azimuth 45°, elevation 10°)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} N at {} s (azimuth {}°, elevation {}°)",
+            self.magnitude_n, self.at_s, self.azimuth_deg, self.elevation_deg
+        )
+    }
+}
+
 /// What one knockdown trial produced. The robot is left at rest in that posture.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct KnockdownOutcome {

@@ -158,9 +158,24 @@ fn check_references(path: &Path, text: &str, allowed: &[&str]) -> Result<(), Mod
         line: line as usize,
         what,
     };
-    // XML that does not parse is left to MuJoCo, whose own message (with its line) refuses it.
-    let Ok(doc) = roxmltree::Document::parse(text) else {
-        return Ok(());
+    // XML that does not parse here is left to MuJoCo, whose own message (with its line)
+    // refuses it, unless it names a file: MuJoCo's parser may be more lenient than this one.
+    let doc = match roxmltree::Document::parse(text) {
+        Ok(doc) => doc,
+        Err(e) => {
+            return match lenient_file_reference(text, allowed) {
+                Some((line, attribute)) => Err(refuse(
+                    line,
+                    format!(
+                        "{attribute} in XML the runner cannot read ({e}): MuJoCo might read \
+                         that file from disk, outside the config hash; make the file \
+                         well-formed XML (an <include> the runner supplies is fine) or describe \
+                         the shape with MJCF geometry"
+                    ),
+                )),
+                None => Ok(()),
+            };
+        }
     };
     for node in doc.descendants().filter(roxmltree::Node::is_element) {
         let line = doc.text_pos_at(node.range().start).row;
@@ -207,6 +222,34 @@ fn check_references(path: &Path, text: &str, allowed: &[&str]) -> Result<(), Mod
         }
     }
     Ok(())
+}
+
+/// The first `file=` (or asset folder) attribute in `text` read as plain text, with its line,
+/// other than a `file` naming one of `allowed`: the check of XML too malformed to parse.
+fn lenient_file_reference(text: &str, allowed: &[&str]) -> Option<(u32, String)> {
+    for key in ["file", "meshdir", "texturedir", "assetdir"] {
+        for (at, _) in text.match_indices(key) {
+            let before = text[..at].chars().next_back();
+            if !before.is_some_and(char::is_whitespace) {
+                continue;
+            }
+            let rest = text[at + key.len()..].trim_start();
+            let Some(value) = rest.strip_prefix('=') else {
+                continue;
+            };
+            let value = value.trim_start();
+            let quote = value.chars().next().filter(|c| *c == '"' || *c == '\'');
+            let named = quote
+                .and_then(|q| value[1..].split(q).next())
+                .unwrap_or_default();
+            if key == "file" && allowed.contains(&named) {
+                continue;
+            }
+            let line = text[..at].matches('\n').count() as u32 + 1;
+            return Some((line, format!("{key}=\"{named}\"")));
+        }
+    }
+    None
 }
 
 /// Name of the robot's top-level MJCF file among a variant's files.

@@ -803,6 +803,18 @@ fn cases() -> Vec<Case> {
             ],
         ),
         case(
+            "a file named in MJCF the runner's XML parser cannot read",
+            mjcf(
+                "<worldbody>",
+                "<asset><mesh name=\"m\" file=\"m.stl\"/></asset><worldbody a=\"1\" a=\"2\">",
+            ),
+            &[
+                "minidog6m.xml:",
+                "file=\"m.stl\" in XML the runner cannot read",
+                "config hash",
+            ],
+        ),
+        case(
             "an MJCF texture file written with spaces around '='",
             mjcf(
                 "<worldbody>",

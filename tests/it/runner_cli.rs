@@ -144,6 +144,27 @@ fn progress_goes_to_stderr_and_results_to_the_out_folder() {
     assert!(stdout.contains("12 computed now"), "{stdout}");
 }
 
+/// A resumed run with a failed cell never says "every cell was kept": the end line counts the
+/// failure and the problem table names the cell, whether the failed cell is computed again or
+/// kept.
+#[test]
+fn a_resumed_run_with_a_failed_cell_does_not_say_every_cell_was_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    write_experiment(dir.path(), EXPERIMENT);
+    let fail = Some("fail=V1_original_flat");
+    for attempt in ["first", "resumed"] {
+        let (code, stdout, stderr) = output(runner(dir.path(), &["exp.yaml", "--out", "o"], fail));
+        assert_eq!(code, 1, "{attempt}: {stderr}");
+        // The flat cell and the two slope cells that need it.
+        assert!(stdout.contains("3 failed"), "{attempt}: {stdout}");
+        assert!(stdout.contains("V1_original_flat"), "{attempt}: {stdout}");
+        assert!(
+            !stdout.contains("every cell was kept"),
+            "{attempt}: {stdout}"
+        );
+    }
+}
+
 #[test]
 fn check_and_run_have_help() {
     for args in [&["check", "--help"][..], &["--help"]] {

@@ -242,7 +242,8 @@ fn parse_contents(record: Option<BTreeMap<String, String>>) -> Result<Vec<(u64, 
         record.ok_or_else(|| refuse(format!("no {CONTENTS_METADATA:?} metadata record")))?;
     match record.get("format") {
         Some(f) if f == CONTENTS_FORMAT => {}
-        other => return Err(refuse(format!("log format {other:?}"))),
+        Some(other) => return Err(refuse(format!("log format {other}"))),
+        None => return Err(refuse("the contents record names no log format".into())),
     }
     let sequences = record
         .get("sequences")
