@@ -1,8 +1,8 @@
 //! The architecture invariants of ARCHITECTURE.md that can be checked from the source: the
 //! layer rule, no import cycles between modules, the generic runner free of the paper's
-//! modules, `unsafe` only in `mujoco`, and the binary opening no result files. Read from the
-//! `use crate::…` / `super::…` paths of `src/` (test modules left out: a test may reach
-//! anywhere).
+//! modules, `unsafe` only in `mujoco`, the binary opening no result files, and no function over
+//! 150 lines. Read from the `use crate::…` / `super::…` paths and the text of `src/` (test
+//! modules left out: a test may reach anywhere).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -346,5 +346,85 @@ fn the_binary_parses_and_prints_and_never_reads_result_files() {
         wrong.is_empty(),
         "the binary reads files itself:\n{}",
         wrong.join("\n")
+    );
+}
+
+/// Longest a function may be, in lines from its `fn` to its closing brace (ARCHITECTURE.md:
+/// split anything longer into named steps).
+const LONGEST_FUNCTION: usize = 150;
+
+/// Every function of `code` (test modules already cut) with its first line (1-based) and its
+/// length in lines: a line whose first word after the visibility is `fn`, to the line that
+/// closes the brace it opens (braces in strings and chars counted too: good enough for a
+/// bound this far above the code's longest).
+fn functions(code: &str) -> Vec<(String, usize, usize)> {
+    let lines: Vec<&str> = code.lines().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        let words: Vec<&str> = lines[i].split_whitespace().collect();
+        let at = words.iter().position(|w| *w == "fn").filter(|&k| {
+            words[..k]
+                .iter()
+                .all(|w| w.starts_with("pub") || ["const", "async", "unsafe", "extern"].contains(w))
+        });
+        let Some(k) = at else {
+            i += 1;
+            continue;
+        };
+        let name = words
+            .get(k + 1)
+            .map(|w| w.split(['(', '<']).next().unwrap_or_default().to_owned())
+            .unwrap_or_default();
+        let (mut depth, mut opened, mut j) = (0i64, false, i);
+        while j < lines.len() {
+            for c in lines[j].chars() {
+                match c {
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' => depth -= 1,
+                    _ => {}
+                }
+            }
+            if (opened && depth <= 0) || (!opened && lines[j].trim_end().ends_with(';')) {
+                break;
+            }
+            j += 1;
+        }
+        out.push((name, i + 1, j - i + 1));
+        i = j + 1;
+    }
+    out
+}
+
+#[test]
+fn every_function_is_at_most_150_lines() {
+    let mut long = Vec::new();
+    let mut seen = 0;
+    for file in rust_files(&src()) {
+        if file.ends_with("mujoco/bindings.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (name, line, length) in functions(&code(&text)) {
+            seen += 1;
+            if length > LONGEST_FUNCTION {
+                long.push(format!("{}:{line}: {name}, {length} lines", file.display()));
+            }
+        }
+    }
+    assert!(seen > 1000, "the checker found only {seen} functions");
+    assert!(
+        long.is_empty(),
+        "split these into named steps:\n{}",
+        long.join("\n")
+    );
+    // The checker measures what it claims to.
+    let sample = "pub fn a() {\n    if x {\n    }\n}\nfn b(\n    y: u8,\n) -> u8 {\n    y\n}\n";
+    assert_eq!(
+        functions(sample),
+        [("a".to_owned(), 1, 4), ("b".to_owned(), 5, 5)]
     );
 }
