@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use serde::{Deserialize, Deserializer};
 use serde_saphyr::Spanned;
 
-use super::*;
+use super::scalars::{
+    Depth, Episodes, Flag, HeadName, Jobs, LogLevelFile, MemoryBytes, Name, Seconds, Seed, Seeds,
+    Timestep, Unit, Written,
+};
+use crate::robot::Ground;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -55,10 +55,12 @@ mod scalars;
 mod texts;
 mod wording;
 
-use file::*;
-use scalars::*;
-use texts::*;
-use wording::*;
+use file::{ExperimentFile, GridFile, LearningFile, Overrides, VocabularyAxis};
+use scalars::{
+    HeadName, MemoryBytes, Name, Timestep, Written, check_field, check_name, strip_location,
+};
+use texts::check_texts;
+use wording::{limit, reworded, shown, source_at, unknown_key};
 
 use crate::primitives::{Vocabularies, VocabularyError};
 use crate::robot::gait::{GaitParams, Sinusoid};
@@ -915,6 +917,8 @@ fn parse_gait(path: &Path, text: &str) -> Result<GaitParams, ConfigError> {
 
 #[cfg(test)]
 mod tests {
+    use super::scalars::NAME_RULE;
+    use super::wording::{keys_at, scalar_at};
     use super::*;
 
     #[test]

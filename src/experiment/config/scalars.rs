@@ -7,7 +7,10 @@ use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_saphyr::Location;
 
-use super::*;
+use super::LogLevel;
+use super::ranges;
+use super::wording::{shown, source_at};
+use crate::robot::Head;
 
 /// A YAML scalar read as a number, or an error that shows what was there instead.
 pub(super) enum Num {

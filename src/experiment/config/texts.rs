@@ -7,7 +7,9 @@ use std::path::Path;
 use serde::{Deserialize, Deserializer};
 use serde_saphyr::{Location, Spanned};
 
-use super::*;
+use super::ConfigError;
+use super::ranges;
+use super::wording::{shown, source_at};
 
 /// A scalar of a vocabularies document that must be text, as YAML typed it: a plain `000000`
 /// is the number 0 to YAML (and to the JSON the configuration is stored as), so it is refused
