@@ -26,7 +26,7 @@ pub enum VocabularyError {
     )]
     Size { vocabulary: String, count: usize },
     #[error(
-        "vocabulary '{vocabulary}': name '{name}' is empty or has white space; sequences print names space-separated"
+        "vocabulary '{vocabulary}': name '{name}' is empty or has white space or a control character; sequences print names space-separated, and names reach file names and terminals"
     )]
     BadName { vocabulary: String, name: String },
     #[error("vocabulary '{vocabulary}': primitive name '{name}' appears more than once")]
@@ -70,7 +70,15 @@ impl Vocabulary {
         primitives: Vec<NamedPrimitive>,
     ) -> Result<Vocabulary, VocabularyError> {
         let name = name.into();
-        let bad_name = |n: &str| n.is_empty() || n.chars().any(char::is_whitespace);
+        let bad_name = |n: &str| {
+            n.is_empty()
+                || n.chars().any(|c| {
+                    c.is_whitespace()
+                        || c.is_control()
+                        || ('\u{202a}'..='\u{202e}').contains(&c)
+                        || ('\u{2066}'..='\u{2069}').contains(&c)
+                })
+        };
         if bad_name(&name) {
             return Err(VocabularyError::BadName {
                 vocabulary: name.clone(),

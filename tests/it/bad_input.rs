@@ -87,6 +87,32 @@ fn inline(motors: &str) -> Vec<(&'static str, String)> {
 
 fn cases() -> Vec<Case> {
     vec![
+        // ---- names with characters a terminal acts on ----
+        case(
+            "an experiment name with an ANSI escape",
+            exp(1, "name: \"t\\e[31mred\""),
+            &["exp.yaml:1:", "not a usable name"],
+        ),
+        case(
+            "an experiment name with a right-to-left override",
+            exp(1, "name: \"t\\u202Eevil\""),
+            &["exp.yaml:1:", "not a usable name"],
+        ),
+        case(
+            "a vocabulary name with a NUL",
+            vocab("  - name: V2\n", "  - name: \"V\\0two\"\n"),
+            &["vocabularies.yaml:8:", "V\\u{0}two", "control character"],
+        ),
+        case(
+            "a primitive name with a NUL",
+            vocab("{ name: tuck,", "{ name: \"tu\\0ck\","),
+            &["vocabularies.yaml", "tu\\u{0}ck", "control character"],
+        ),
+        case(
+            "a head name with an ANSI escape",
+            exp(5, "  heads: [\"orig\\e[2Jinal\"]"),
+            &["exp.yaml:5:"],
+        ),
         // ---- YAML syntax ----
         case(
             "yaml: unclosed list",
@@ -1100,6 +1126,16 @@ fn check(case: &Case) -> Result<(), String> {
     }
     if stderr.len() > 2500 {
         wrong.push(format!("stderr is {} bytes long", stderr.len()));
+    }
+    // Nothing the terminal would act on: no control character but the newline, no
+    // bidirectional override (a name is shown escaped, never raw).
+    let acted_on = |c: char| {
+        (c.is_control() && c != '\n')
+            || ('\u{202a}'..='\u{202e}').contains(&c)
+            || ('\u{2066}'..='\u{2069}').contains(&c)
+    };
+    if let Some(c) = stderr.chars().find(|&c| acted_on(c)) {
+        wrong.push(format!("a raw {c:?} in the message"));
     }
     let after = snapshot(dir.path());
     if after != before {

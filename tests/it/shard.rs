@@ -392,6 +392,17 @@ fn bad_shards_exit_2_and_say_why() {
             vec![("JOB_COMPLETION_INDEX", "0")],
             "RUNNER_SHARD_COUNT",
         ),
+        // Set but empty (a job script's unset variable): refused, not the whole grid.
+        (
+            vec![],
+            vec![("SLURM_ARRAY_TASK_ID", "")],
+            "is not a whole number",
+        ),
+        (
+            vec![],
+            vec![("JOB_COMPLETION_INDEX", ""), ("RUNNER_SHARD_COUNT", "3")],
+            "is not a whole number",
+        ),
         (
             vec![],
             vec![("JOB_COMPLETION_INDEX", "1"), ("RUNNER_SHARD_COUNT", "x")],
