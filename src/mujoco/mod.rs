@@ -748,6 +748,120 @@ impl Model {
         }
     }
 
+    /// The mutable array of `len` values at `ptr` of this model (only before it is shared).
+    fn slice_mut<T>(&mut self, ptr: *mut T, len: usize) -> &mut [T] {
+        if len == 0 {
+            &mut []
+        } else {
+            unsafe { std::slice::from_raw_parts_mut(ptr, len) }
+        }
+    }
+
+    /// Sets every geom's sliding friction coefficient (a contact takes the larger of its two
+    /// geoms').
+    pub fn set_friction(&mut self, sliding: f64) {
+        let n = self.ngeom();
+        let ptr = self.raw_mut().geom_friction;
+        for g in self.slice_mut(ptr, 3 * n).chunks_mut(3) {
+            g[0] = sliding;
+        }
+    }
+
+    /// Gives every geom the contact softness `solref = (timeconst, dampratio)`; a contact mixes
+    /// its two geoms' values by their `solmix`, so with every geom alike it has exactly these.
+    pub fn set_solref(&mut self, timeconst: f64, dampratio: f64) {
+        let n = self.ngeom();
+        let ptr = self.raw_mut().geom_solref;
+        for g in self.slice_mut(ptr, 2 * n).chunks_mut(2) {
+            g[0] = timeconst;
+            g[1] = dampratio;
+        }
+    }
+
+    /// Makes `actuator` a position servo with stiffness `kp` and damping `kv` (MuJoCo's
+    /// `<position kp kv>`: gain kp, bias −kp·q − kv·q̇).
+    pub fn set_position_gains(&mut self, actuator: usize, kp: f64, kv: f64) {
+        let (nu, ngain, nbias) = (self.nu(), ffi::mjNGAIN as usize, ffi::mjNBIAS as usize);
+        let gain = self.raw_mut().actuator_gainprm;
+        self.slice_mut(gain, nu * ngain)[actuator * ngain] = kp;
+        let bias = self.raw_mut().actuator_biasprm;
+        let bias = &mut self.slice_mut(bias, nu * nbias)[actuator * nbias..];
+        bias[1] = -kp;
+        bias[2] = -kv;
+    }
+
+    /// `actuator`'s position-servo stiffness and damping, (kp, kv).
+    pub fn position_gains(&self, actuator: usize) -> (f64, f64) {
+        let (nu, ngain, nbias) = (self.nu(), ffi::mjNGAIN as usize, ffi::mjNBIAS as usize);
+        let gain = self.slice(self.raw().actuator_gainprm, nu * ngain)[actuator * ngain];
+        let bias = &self.slice(self.raw().actuator_biasprm, nu * nbias)[actuator * nbias..];
+        (gain, -bias[2])
+    }
+
+    /// `dof`'s armature and passive damping.
+    pub fn dof_armature_damping(&self, dof: usize) -> (f64, f64) {
+        let nv = self.nv();
+        (
+            self.slice(self.raw().dof_armature, nv)[dof],
+            self.slice(self.raw().dof_damping, nv)[dof],
+        )
+    }
+
+    /// Limits `actuator`'s force (torque) to ±`limit`.
+    pub fn set_force_limit(&mut self, actuator: usize, limit: f64) {
+        let nu = self.nu();
+        let ptr = self.raw_mut().actuator_forcerange;
+        let range = self.slice_mut(ptr, 2 * nu);
+        range[2 * actuator] = -limit;
+        range[2 * actuator + 1] = limit;
+        let ptr = self.raw_mut().actuator_forcelimited;
+        self.slice_mut(ptr, nu)[actuator] = true;
+    }
+
+    /// Sets the armature (reflected rotor inertia) and passive damping of degree of freedom
+    /// `dof`; call [`Model::set_const`] after changing armatures.
+    pub fn set_dof_armature_damping(&mut self, dof: usize, armature: f64, damping: f64) {
+        let nv = self.nv();
+        let ptr = self.raw_mut().dof_armature;
+        self.slice_mut(ptr, nv)[dof] = armature;
+        let ptr = self.raw_mut().dof_damping;
+        self.slice_mut(ptr, nv)[dof] = damping;
+    }
+
+    /// Sets joint `joint`'s spring stiffness.
+    pub fn set_joint_stiffness(&mut self, joint: usize, stiffness: f64) {
+        let n = self.njnt();
+        let ptr = self.raw_mut().jnt_stiffness;
+        self.slice_mut(ptr, n)[joint] = stiffness;
+    }
+
+    /// Sets body `body`'s mass, scaling its inertia with it (same centre of mass and shape of
+    /// the mass distribution); call [`Model::set_const`] after.
+    pub fn set_body_mass(&mut self, body: usize, mass: f64) {
+        let n = self.nbody();
+        let ptr = self.raw_mut().body_mass;
+        let old = std::mem::replace(&mut self.slice_mut(ptr, n)[body], mass);
+        let ptr = self.raw_mut().body_inertia.cast::<f64>();
+        let scale = if old > 0.0 { mass / old } else { 1.0 };
+        for v in &mut self.slice_mut(ptr, 3 * n)[3 * body..3 * body + 3] {
+            *v *= scale;
+        }
+    }
+
+    /// Recomputes the constants MuJoCo derives from masses, inertias and armatures when it
+    /// compiles (`mj_setConst`: subtree masses, the inverse weights, actuator accelerations),
+    /// after [`Model::set_body_mass`] or [`Model::set_dof_armature_damping`].
+    pub fn set_const(&mut self) -> Result<()> {
+        let ptr = self.ptr.as_ptr();
+        let data = guard(|| unsafe { ffi::mj_makeData(ptr) })?;
+        if data.is_null() {
+            return Err(Error::Mujoco("mj_makeData failed (out of memory?)".into()));
+        }
+        let done = guard(|| unsafe { ffi::mj_setConst(ptr, data) });
+        unsafe { ffi::mj_deleteData(data) };
+        done
+    }
+
     /// Id of a named object, or `MissingName`.
     pub fn id(&self, kind: ObjType, name: &str) -> Result<usize> {
         let missing = || Error::MissingName {

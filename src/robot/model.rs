@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nalgebra::{UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::{Ground, Head, MOTORS, Motor};
 use crate::mujoco::{self, Model, ObjType};
@@ -264,6 +265,8 @@ pub struct PhysicsOverrides {
     pub gravity: Option<[f64; 3]>,
     /// Replaces the arena size of the model's `Data` (MuJoCo's `<size memory>`), bytes.
     pub memory_bytes: Option<u64>,
+    /// Replaces the robot's unpublished physical parameters (the physics multiverse).
+    pub body: BodyParams,
 }
 
 impl Default for PhysicsOverrides {
@@ -273,7 +276,96 @@ impl Default for PhysicsOverrides {
             friction_scale: 1.0,
             gravity: None,
             memory_bytes: None,
+            body: BodyParams::default(),
         }
+    }
+}
+
+/// The robot's physical parameters a study may replace (docs/physics.md); `None` keeps the
+/// MJCF's value. Each applies to the compiled model, so the log's MJB carries it.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyParams {
+    /// Sliding friction of every geom, robot and ground.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Position gain of the six servos, N·m/rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_kp: Option<f64>,
+    /// Velocity gain (damping) of the six servos, N·m·s/rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_kv: Option<f64>,
+    /// Torque limit ± of the six servos, N·m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_torque: Option<f64>,
+    /// Armature (reflected rotor inertia) of the six motor joints, kg·m².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub armature: Option<f64>,
+    /// Passive damping of the six motor joints, N·m·s/rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_damping: Option<f64>,
+    /// Stiffness of the four leg springs, N/m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leg_spring: Option<f64>,
+    /// Mass of the head (its inertia scaled with it; every head shape alike), kg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub head_mass: Option<f64>,
+    /// Time constant of every contact (every geom's `solref`, damping ratio 1), s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_timeconst: Option<f64>,
+}
+
+/// The four leg springs' joints.
+const SPRING_JOINTS: [&str; 4] = ["fl_spring", "fr_spring", "hl_spring", "hr_spring"];
+
+impl BodyParams {
+    pub fn is_default(&self) -> bool {
+        *self == BodyParams::default()
+    }
+
+    /// Writes the parameters that are set into `model` (MiniDog6M's names), then lets MuJoCo
+    /// recompute what it derives from masses and armatures.
+    fn apply(&self, model: &mut Model) -> mujoco::Result<()> {
+        if self.is_default() {
+            return Ok(());
+        }
+        if let Some(f) = self.friction {
+            model.set_friction(f);
+        }
+        if let Some(t) = self.contact_timeconst {
+            model.set_solref(t, 1.0);
+        }
+        for motor in MOTORS {
+            let actuator = model.id(ObjType::Actuator, motor.joint_name())?;
+            let joint = model.id(ObjType::Joint, motor.joint_name())?;
+            let dof = model.jnt_dofadr()[joint] as usize;
+            let (kp, kv) = model.position_gains(actuator);
+            model.set_position_gains(
+                actuator,
+                self.servo_kp.unwrap_or(kp),
+                self.servo_kv.unwrap_or(kv),
+            );
+            if let Some(t) = self.servo_torque {
+                model.set_force_limit(actuator, t);
+            }
+            let (armature, damping) = model.dof_armature_damping(dof);
+            model.set_dof_armature_damping(
+                dof,
+                self.armature.unwrap_or(armature),
+                self.joint_damping.unwrap_or(damping),
+            );
+        }
+        if let Some(k) = self.leg_spring {
+            for name in SPRING_JOINTS {
+                let joint = model.id(ObjType::Joint, name)?;
+                model.set_joint_stiffness(joint, k);
+            }
+        }
+        if let Some(m) = self.head_mass {
+            let head = model.id(ObjType::Body, "head")?;
+            model.set_body_mass(head, m);
+        }
+        model.set_const()
     }
 }
 
@@ -344,6 +436,7 @@ impl RobotModel {
         if overrides.friction_scale != 1.0 {
             model.scale_friction(overrides.friction_scale);
         }
+        overrides.body.apply(&mut model)?;
         // The overrides within the same ranges as the MJCF's own options (checked at load
         // too, with the file's line; this holds for every way of setting them).
         model

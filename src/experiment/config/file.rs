@@ -52,6 +52,25 @@ pub(super) struct PhysicsFile {
     pub(super) memory_bytes: Option<MemoryBytes>,
     #[serde(default)]
     pub(super) heads: BTreeMap<HeadName, PhysicsHeadFile>,
+    // The robot's physical parameters (docs/physics.md), for every head alike.
+    #[serde(default)]
+    pub(super) friction: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) servo_kp: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) servo_kv: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) servo_torque: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) armature: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) joint_damping: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) leg_spring: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) head_mass: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) contact_timeconst: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -32,6 +32,13 @@
 //!   memory_bytes: 4194304  # arena of each simulation (MuJoCo's <size memory>), 1024 to 2^36
 //!   heads:
 //!     round: { timestep: 0.5 }
+//!   # The robot's physical parameters, every head alike (docs/physics.md; `BODY_RANGES`):
+//!   friction: 1.0          # sliding friction of every geom
+//!   servo_kp: 15           # N·m/rad; servo_kv (N·m·s/rad), servo_torque (± N·m) likewise
+//!   armature: 0.002        # kg·m², the six motor joints; joint_damping (N·m·s/rad) likewise
+//!   leg_spring: 600        # N/m, the four leg slides
+//!   head_mass: 0.12        # kg, inertia scaled with it
+//!   contact_timeconst: 0.012  # s, every contact's solref time constant (damping ratio 1)
 //! ```
 //!
 //! The folder's texts are part of the config hash (its path is not); `physics:` is part of the
@@ -55,17 +62,18 @@ mod scalars;
 mod texts;
 mod wording;
 
-use file::{ExperimentFile, GridFile, LearningFile, Overrides, VocabularyAxis};
+use file::{ExperimentFile, GridFile, LearningFile, Overrides, PhysicsFile, VocabularyAxis};
 use scalars::{
     HeadName, MemoryBytes, Name, Timestep, Written, check_field, check_name, strip_location,
 };
 use texts::check_texts;
 use wording::{limit, reworded, shown, source_at, unknown_key};
 
+use crate::interval::Interval;
 use crate::primitives::{Vocabularies, VocabularyError};
 use crate::robot::gait::{GaitParams, Sinusoid};
 use crate::robot::knockdown::KnockdownParams;
-use crate::robot::model::{MjcfSource, PhysicsOverrides};
+use crate::robot::model::{BodyParams, MjcfSource, PhysicsOverrides};
 use crate::robot::rest::RECENT_TICKS;
 use crate::robot::servo::ServoParams;
 use crate::robot::stand::StandCriteria;
@@ -209,13 +217,90 @@ impl PhysicsSettings {
     }
 }
 
-/// The `physics:` section: settings for every head, and per head (which win).
+/// The `physics:` section: settings for every head, and per head (which win), and the robot's
+/// physical parameters, for every head alike.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct PhysicsConfig {
     #[serde(flatten)]
     pub all: PhysicsSettings,
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub heads: BTreeMap<Head, PhysicsSettings>,
+    /// In the canonical form only the parameters set (none: files without them keep their hash).
+    #[serde(flatten)]
+    pub body: BodyParams,
+}
+
+/// The valid range and unit of each robot parameter `physics:` may set (docs/physics.md gives
+/// the levels studied): wide enough for any plausible MiniDog6M, never zero where zero would
+/// make the robot meaningless (no friction, no servo, no spring, no head).
+const BODY_RANGES: [(&str, Interval, &str); 9] = [
+    ("friction", Interval::positive(10.0), ""),
+    ("servo_kp", Interval::positive(1000.0), "N·m/rad"),
+    ("servo_kv", Interval::non_negative(100.0), "N·m·s/rad"),
+    ("servo_torque", Interval::positive(100.0), "N·m"),
+    ("armature", Interval::non_negative(1.0), "kg·m²"),
+    ("joint_damping", Interval::non_negative(100.0), "N·m·s/rad"),
+    ("leg_spring", Interval::positive(1e5), "N/m"),
+    ("head_mass", Interval::positive(10.0), "kg"),
+    ("contact_timeconst", Interval::positive(1.0), "s"),
+];
+
+/// The robot parameters of a `physics:` section, each checked against [`BODY_RANGES`].
+fn body_params(path: &Path, p: &PhysicsFile) -> Result<BodyParams, ConfigError> {
+    let written = [
+        &p.friction,
+        &p.servo_kp,
+        &p.servo_kv,
+        &p.servo_torque,
+        &p.armature,
+        &p.joint_damping,
+        &p.leg_spring,
+        &p.head_mass,
+        &p.contact_timeconst,
+    ];
+    let mut values = [None; 9];
+    for ((value, (name, range, unit)), slot) in written.iter().zip(BODY_RANGES).zip(&mut values) {
+        let Some(v) = value else { continue };
+        if !range.admits(v.value) {
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            return Err(ConfigError::at(
+                path,
+                v.referenced,
+                format!(
+                    "physics.{name} {}{unit} is out of range; valid: a number {}",
+                    ranges::num(v.value),
+                    range.words(unit.trim())
+                ),
+            ));
+        }
+        *slot = Some(v.value);
+    }
+    let [
+        friction,
+        servo_kp,
+        servo_kv,
+        servo_torque,
+        armature,
+        joint_damping,
+        leg_spring,
+        head_mass,
+        contact_timeconst,
+    ] = values;
+    Ok(BodyParams {
+        friction,
+        servo_kp,
+        servo_kv,
+        servo_torque,
+        armature,
+        joint_damping,
+        leg_spring,
+        head_mass,
+        contact_timeconst,
+    })
 }
 
 impl PhysicsConfig {
@@ -232,6 +317,7 @@ impl PhysicsConfig {
         PhysicsOverrides {
             timestep: s.timestep,
             memory_bytes: s.memory_bytes,
+            body: self.body,
             ..PhysicsOverrides::default()
         }
     }
@@ -390,21 +476,26 @@ impl Experiment {
                 )
             })?,
         };
-        let physics = file.physics.map_or_else(PhysicsConfig::default, |p| {
-            let settings =
-                |timestep: Option<Timestep>, memory: Option<MemoryBytes>| PhysicsSettings {
-                    timestep: timestep.map(|s| s.0),
-                    memory_bytes: memory.map(|m| m.0),
-                };
-            PhysicsConfig {
-                all: settings(p.timestep, p.memory_bytes),
-                heads: p
-                    .heads
-                    .into_iter()
-                    .map(|(h, f)| (h.0, settings(f.timestep, f.memory_bytes)))
-                    .collect(),
+        let physics = match file.physics {
+            None => PhysicsConfig::default(),
+            Some(p) => {
+                let settings =
+                    |timestep: Option<Timestep>, memory: Option<MemoryBytes>| PhysicsSettings {
+                        timestep: timestep.map(|s| s.0),
+                        memory_bytes: memory.map(|m| m.0),
+                    };
+                let body = body_params(path, &p)?;
+                PhysicsConfig {
+                    all: settings(p.timestep, p.memory_bytes),
+                    heads: p
+                        .heads
+                        .into_iter()
+                        .map(|(h, f)| (h.0, settings(f.timestep, f.memory_bytes)))
+                        .collect(),
+                    body,
+                }
             }
-        });
+        };
         let servo: ServoParams = overridden(path, text, "servo", file.servo.as_ref(), 0.0)?;
         // Durations must span at least one control tick: a shorter one simulates nothing.
         let tick = servo.control_period_s;

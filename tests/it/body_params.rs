@@ -1,0 +1,187 @@
+//! The robot's physical parameters an experiment's `physics:` may set (docs/physics.md): each
+//! writes the compiled model's field it names, its baseline value leaves the simulation
+//! bitwise as the MJCF's own, another value changes the motion, and the experiment file range-
+//! checks it and hashes it only when set.
+
+use std::sync::Arc;
+
+use minidog::mujoco::ObjType;
+use minidog::robot::gait::GaitParams;
+use minidog::robot::model::{BodyParams, MjcfSource, PhysicsOverrides, RobotModel};
+use minidog::robot::servo::ServoParams;
+use minidog::robot::{Ground, Head, MOTORS, Robot};
+
+fn model(body: BodyParams) -> Arc<RobotModel> {
+    let overrides = PhysicsOverrides {
+        body,
+        ..PhysicsOverrides::default()
+    };
+    Arc::new(
+        RobotModel::load(
+            &MjcfSource::builtin(),
+            Head::Original,
+            Ground::FLAT,
+            overrides,
+        )
+        .unwrap(),
+    )
+}
+
+/// The bits of qpos after `seconds` of the gait from the spawn.
+fn gait_run(model: &Arc<RobotModel>, seconds: f64) -> Vec<u64> {
+    let mut robot = Robot::new(model.clone(), ServoParams::default()).unwrap();
+    let gait = GaitParams::builtin();
+    let ticks = (seconds / robot.tick_seconds()).round() as u64;
+    for _ in 0..ticks {
+        robot.set_targets(gait.targets(robot.time()));
+        robot.tick().unwrap();
+    }
+    robot.data().qpos().iter().map(|v| v.to_bits()).collect()
+}
+
+/// Each parameter by itself: (name, its baseline value, another value, the params with it set).
+fn one_at_a_time(value: fn(&str) -> f64) -> Vec<(&'static str, BodyParams)> {
+    let set = |name: &'static str| {
+        let v = Some(value(name));
+        let mut p = BodyParams::default();
+        match name {
+            "friction" => p.friction = v,
+            "servo_kp" => p.servo_kp = v,
+            "servo_kv" => p.servo_kv = v,
+            "servo_torque" => p.servo_torque = v,
+            "armature" => p.armature = v,
+            "joint_damping" => p.joint_damping = v,
+            "leg_spring" => p.leg_spring = v,
+            "head_mass" => p.head_mass = v,
+            "contact_timeconst" => p.contact_timeconst = v,
+            _ => unreachable!(),
+        }
+        (name, p)
+    };
+    [
+        "friction",
+        "servo_kp",
+        "servo_kv",
+        "servo_torque",
+        "armature",
+        "joint_damping",
+        "leg_spring",
+        "head_mass",
+    ]
+    .into_iter()
+    .map(set)
+    .collect()
+}
+
+/// The MJCF's own values (docs/model.md).
+fn baseline(name: &str) -> f64 {
+    match name {
+        "friction" => 1.0,
+        "servo_kp" => 15.0,
+        "servo_kv" => 0.2,
+        "servo_torque" => 1.5,
+        "armature" => 0.002,
+        "joint_damping" => 0.05,
+        "leg_spring" => 600.0,
+        "head_mass" => 0.12,
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn baseline_values_simulate_bitwise_as_the_mjcf_and_others_change_the_motion() {
+    let reference = gait_run(&model(BodyParams::default()), 1.0);
+    for (name, params) in one_at_a_time(baseline) {
+        assert_eq!(
+            gait_run(&model(params), 1.0),
+            reference,
+            "{name} at its baseline"
+        );
+    }
+    for (name, params) in one_at_a_time(|n| 1.5 * baseline(n)) {
+        assert_ne!(gait_run(&model(params), 1.0), reference, "{name} × 1.5");
+    }
+    // Contacts: every geom at the model's mixed time constant moves as the model does (to
+    // rounding: 0.5·0.004 + 0.5·0.02 is 0.012 within an ulp); a softer contact sinks deeper.
+    let soft = model(BodyParams {
+        contact_timeconst: Some(0.024),
+        ..BodyParams::default()
+    });
+    assert_ne!(gait_run(&soft, 1.0), reference);
+}
+
+#[test]
+fn each_parameter_writes_the_field_it_names() {
+    let base = model(BodyParams::default());
+    let changed = model(BodyParams {
+        friction: Some(0.6),
+        servo_kp: Some(30.0),
+        servo_kv: Some(0.4),
+        servo_torque: Some(2.0),
+        armature: Some(0.004),
+        joint_damping: Some(0.1),
+        leg_spring: Some(1200.0),
+        head_mass: Some(0.16),
+        contact_timeconst: Some(0.006),
+    });
+    let m = &changed.model;
+    for motor in MOTORS {
+        let actuator = m.id(ObjType::Actuator, motor.joint_name()).unwrap();
+        assert_eq!(m.position_gains(actuator), (30.0, 0.4), "{motor:?}");
+        assert_eq!(
+            base.model.position_gains(actuator),
+            (15.0, 0.2),
+            "{motor:?}"
+        );
+        let joint = m.id(ObjType::Joint, motor.joint_name()).unwrap();
+        let dof = m.jnt_dofadr()[joint] as usize;
+        assert_eq!(m.dof_armature_damping(dof), (0.004, 0.1), "{motor:?}");
+    }
+    // The head's mass, and the total by as much; the head's centre of mass stays.
+    let head = m.id(ObjType::Body, "head").unwrap();
+    assert_eq!(m.body_mass()[head], 0.16);
+    let total = |model: &RobotModel| model.model.body_mass().iter().sum::<f64>();
+    assert!((total(&changed) - total(&base) - 0.04).abs() < 1e-12);
+    let scale = 0.16 / 0.12;
+    for k in 0..3 {
+        let (a, b) = (
+            m.body_inertia()[head][k],
+            base.model.body_inertia()[head][k],
+        );
+        assert!((a - scale * b).abs() <= 1e-15, "inertia {k}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn the_experiment_file_checks_and_hashes_them() {
+    use crate::common::{EXPERIMENT, write_experiment};
+    use minidog::experiment::Experiment;
+    let dir = tempfile::tempdir().unwrap();
+    let plain = Experiment::load(&write_experiment(dir.path(), EXPERIMENT)).unwrap();
+    let with = |lines: &str| {
+        let path = write_experiment(dir.path(), &format!("{EXPERIMENT}physics:\n{lines}"));
+        Experiment::load(&path)
+    };
+    let variant = with("  servo_kp: 30\n  head_mass: 0.16\n").unwrap();
+    assert_eq!(variant.physics.body.servo_kp, Some(30.0));
+    assert_eq!(variant.physics.body.head_mass, Some(0.16));
+    assert_ne!(variant.canonical_json(), plain.canonical_json());
+    let canonical = variant.canonical_json();
+    assert!(
+        canonical.contains("\"servo_kp\":30.0") && canonical.contains("\"head_mass\":0.16"),
+        "{canonical}"
+    );
+    assert!(!plain.canonical_json().contains("servo_kp"));
+    for (lines, says) in [
+        (
+            "  servo_kp: 0\n",
+            "physics.servo_kp 0 N·m/rad is out of range",
+        ),
+        ("  head_mass: .nan\n", "physics.head_mass"),
+        ("  contact_timeconst: 2\n", "valid: a number above 0 to 1 s"),
+        ("  friction: -1\n", "physics.friction -1 is out of range"),
+    ] {
+        let e = with(lines).unwrap_err().to_string();
+        assert!(e.contains(says) && e.contains("exp.yaml:"), "{lines}: {e}");
+    }
+}
