@@ -8,4 +8,5 @@ pub mod ensemble_verify;
 pub mod film;
 pub mod initial_export;
 pub mod merge;
+pub mod physics_variants;
 pub mod upgrade;

@@ -10,7 +10,6 @@ mod common;
 
 mod architecture;
 mod bad_input;
-mod body_params;
 mod cli;
 mod compact;
 mod compare;
@@ -29,6 +28,7 @@ mod knockdown;
 mod learning;
 mod long_run;
 mod mcap_log;
+mod physics;
 mod render;
 mod replay;
 mod runner_cli;

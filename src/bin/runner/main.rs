@@ -109,6 +109,9 @@ enum Command {
     /// The ensemble of vocabularies sampled from the pre-registered grammar (docs/ensemble.md).
     #[command(subcommand)]
     Ensemble(commands::ensemble::EnsembleCommand),
+    /// The physics multiverse (docs/physics.md): generate its variants' experiment files.
+    #[command(subcommand)]
+    Physics(commands::physics::PhysicsCommand),
 }
 
 /// Sends `log` records (MuJoCo's warnings among them) to stderr.
@@ -164,6 +167,7 @@ fn main() -> ExitCode {
         (Some(Command::Replay(args)), _) => commands::replay::run(args),
         (Some(Command::Render(args)), _) => done(commands::render::run(args)),
         (Some(Command::Ensemble(e)), _) => commands::ensemble::run(e),
+        (Some(Command::Physics(p)), _) => commands::physics::run(p),
         (None, Some(path)) => commands::run::run(path, &cli.run),
         (None, None) => Err("no command or experiment file given; see `runner --help`".into()),
     };

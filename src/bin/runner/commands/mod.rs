@@ -11,6 +11,7 @@ pub mod initial;
 pub mod knockdown;
 pub mod learn;
 pub mod merge;
+pub mod physics;
 pub mod render;
 pub mod replay;
 pub mod report;

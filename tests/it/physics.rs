@@ -1,7 +1,8 @@
-//! The robot's physical parameters an experiment's `physics:` may set (docs/physics.md): each
-//! writes the compiled model's field it names, its baseline value leaves the simulation
-//! bitwise as the MJCF's own, another value changes the motion, and the experiment file range-
-//! checks it and hashes it only when set.
+//! The physics multiverse (docs/physics.md). The robot's physical parameters an experiment's
+//! `physics:` may set: each writes the compiled model's field it names, its baseline value
+//! leaves the simulation bitwise as the MJCF's own, another value changes the motion, and the
+//! experiment file range-checks it and hashes it only when set. And `runner physics generate`:
+//! the committed variant files are what the design generates.
 
 use std::sync::Arc;
 
@@ -184,4 +185,74 @@ fn the_experiment_file_checks_and_hashes_them() {
         let e = with(lines).unwrap_err().to_string();
         assert!(e.contains(says) && e.contains("exp.yaml:"), "{lines}: {e}");
     }
+}
+
+#[test]
+fn the_committed_variants_are_what_the_design_generates() {
+    use std::process::Command;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let design = root.join("experiments/physics_design.yaml");
+    let committed = root.join("experiments/physics");
+    let runner = |args: &[&std::ffi::OsStr]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+            .arg("physics")
+            .arg("generate")
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, out, err) = runner(&[design.as_os_str(), "--check".as_ref()]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(out.contains("24 variants"), "{out}");
+    // Generated afresh elsewhere: the same bytes (the paths in them are relative).
+    let dir = tempfile::tempdir().unwrap();
+    let fresh = dir.path().join("experiments/physics");
+    std::fs::create_dir_all(dir.path().join("experiments")).unwrap();
+    for f in [
+        "physics_design.yaml",
+        "full_grid.yaml",
+        "gait.yaml",
+        "vocabularies.yaml",
+    ] {
+        std::fs::copy(
+            root.join("experiments").join(f),
+            dir.path().join("experiments").join(f),
+        )
+        .unwrap();
+    }
+    let copy = dir.path().join("experiments/physics_design.yaml");
+    let (code, out, err) = runner(&[copy.as_os_str()]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    let names = |d: &std::path::Path| {
+        let mut n: Vec<_> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        n.sort();
+        n
+    };
+    assert_eq!(names(&fresh), names(&committed));
+    for name in names(&committed) {
+        assert_eq!(
+            std::fs::read(fresh.join(&name)).unwrap(),
+            std::fs::read(committed.join(&name)).unwrap(),
+            "{name:?}"
+        );
+    }
+    // An edited variant fails the check (1); a stray file in the folder is refused (2).
+    let edited = fresh.join("friction_low.yaml");
+    let text = std::fs::read_to_string(&edited).unwrap();
+    std::fs::write(&edited, text.replace("friction: 0.6", "friction: 0.7")).unwrap();
+    let (code, _, err) = runner(&[copy.as_os_str(), "--check".as_ref()]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("friction_low.yaml is not what"), "{err}");
+    std::fs::write(fresh.join("extra.yaml"), "name: x\n").unwrap();
+    let (code, _, err) = runner(&[copy.as_os_str()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("extra.yaml"), "{err}");
 }
