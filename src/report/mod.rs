@@ -7,6 +7,7 @@ pub mod claims;
 pub mod ensemble;
 pub mod knockdown_seeds;
 pub mod markdown;
+pub mod physics;
 pub mod pilot;
 pub mod plots;
 pub mod readings;

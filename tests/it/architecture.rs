@@ -353,10 +353,41 @@ fn the_binary_parses_and_prints_and_never_reads_result_files() {
 /// split anything longer into named steps).
 const LONGEST_FUNCTION: usize = 150;
 
+/// `line` without its string and character literals' contents (a `'{'` or a `"}"` opens or
+/// closes nothing); `in_string` carries a string across lines.
+fn without_literals(line: &str, in_string: &mut bool) -> String {
+    let chars: Vec<char> = line.chars().collect();
+    let mut out = String::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if *in_string {
+            match c {
+                '\\' => i += 1,
+                '"' => *in_string = false,
+                _ => {}
+            }
+        } else if c == '"' {
+            *in_string = true;
+        } else if c == '\'' && chars.get(i + 1) == Some(&'\\') {
+            // An escaped character literal: '\n', '\'', '\u{…}'.
+            i += 2;
+            while i < chars.len() && chars[i] != '\'' {
+                i += 1;
+            }
+        } else if c == '\'' && chars.get(i + 2) == Some(&'\'') {
+            i += 2;
+        } else {
+            out.push(c);
+        }
+        i += 1;
+    }
+    out
+}
+
 /// Every function of `code` (test modules already cut) with its first line (1-based) and its
 /// length in lines: a line whose first word after the visibility is `fn`, to the line that
-/// closes the brace it opens (braces in strings and chars counted too: good enough for a
-/// bound this far above the code's longest).
+/// closes the brace it opens (string and character literals skipped).
 fn functions(code: &str) -> Vec<(String, usize, usize)> {
     let lines: Vec<&str> = code.lines().collect();
     let mut out = Vec::new();
@@ -377,8 +408,9 @@ fn functions(code: &str) -> Vec<(String, usize, usize)> {
             .map(|w| w.split(['(', '<']).next().unwrap_or_default().to_owned())
             .unwrap_or_default();
         let (mut depth, mut opened, mut j) = (0i64, false, i);
+        let mut in_string = false;
         while j < lines.len() {
-            for c in lines[j].chars() {
+            for c in without_literals(lines[j], &mut in_string).chars() {
                 match c {
                     '{' => {
                         depth += 1;
@@ -422,9 +454,14 @@ fn every_function_is_at_most_150_lines() {
         long.join("\n")
     );
     // The checker measures what it claims to.
-    let sample = "pub fn a() {\n    if x {\n    }\n}\nfn b(\n    y: u8,\n) -> u8 {\n    y\n}\n";
+    let sample = "pub fn a() {\n    if x {\n    }\n}\nfn b(\n    y: u8,\n) -> u8 {\n    y\n}\n\
+                  fn c() {\n    let s = \"{\";\n    let t = '{';\n    let u = '\\'';\n}\n";
     assert_eq!(
         functions(sample),
-        [("a".to_owned(), 1, 4), ("b".to_owned(), 5, 5)]
+        [
+            ("a".to_owned(), 1, 4),
+            ("b".to_owned(), 5, 5),
+            ("c".to_owned(), 10, 5)
+        ]
     );
 }

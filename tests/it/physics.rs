@@ -256,3 +256,40 @@ fn the_committed_variants_are_what_the_design_generates() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("extra.yaml"), "{err}");
 }
+
+/// The report's reading of a results folder is Table 2's: the committed full grid, read as a
+/// variant, has table2.json's ranks, its 13 equal ranks and mean ρ, the paper's classes and a
+/// running gait; against itself every W and ρ is 1, and the headline follows the thresholds.
+#[test]
+fn the_report_reads_the_committed_grid_as_table_2_does() {
+    use minidog::report::physics;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let grid = root.join("results/full_grid");
+    let v = physics::variant("baseline", &grid).unwrap();
+    assert!(v.invalid.is_empty(), "{:?}", v.invalid);
+    let table2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(grid.join("table2.json")).unwrap()).unwrap();
+    for (column, ranks) in &v.table2 {
+        let committed: Vec<usize> = ["V1", "V2", "V3", "V4", "V5", "V6"]
+            .iter()
+            .map(|n| table2["ours"][n][column].as_u64().unwrap() as usize)
+            .collect();
+        assert_eq!(*ranks, committed, "{column}");
+        let rho = table2["spearman"][column].as_f64();
+        let ours = v.rho_vs_paper[column];
+        assert!(
+            (ours.unwrap() - rho.unwrap()).abs() < 1e-12,
+            "{column}: {ours:?} vs {rho:?}"
+        );
+    }
+    assert_eq!(v.equal_ranks, 13);
+    assert!((v.mean_rho_vs_paper.unwrap() - 0.1116).abs() < 1e-3);
+    assert_eq!(v.classes[&minidog::robot::Head::Round].len(), 2);
+    assert!((v.gait_body_lengths_per_s - 1.60).abs() < 0.01, "{v:?}");
+    let doc = physics::build(&grid, &[("same".to_owned(), grid.clone())]).unwrap();
+    for (column, w) in &doc.kendall_w {
+        assert_eq!(*w, Some(1.0), "{column}");
+        assert!((doc.rho_vs_baseline["same"][column].unwrap() - 1.0).abs() < 1e-12);
+    }
+    assert_eq!(doc.headline, "out of reach");
+}

@@ -123,7 +123,7 @@ pub struct PermutationBaseline {
 }
 
 /// The paper's rank of `column` for V1..V6.
-fn paper_column(column: &str) -> [f64; 6] {
+pub fn paper_column(column: &str) -> [f64; 6] {
     let c = COLUMNS
         .iter()
         .position(|c| *c == column)
@@ -151,17 +151,25 @@ impl EmergentValues {
     }
 }
 
+/// Table 2's ranks of a six-set in the nine emergent columns (in [`EMERGENT`]'s order).
+pub fn emergent_ranks(set: &[&EmergentValues; 6]) -> [Vec<usize>; 9] {
+    std::array::from_fn(|c| {
+        let head = c % 3;
+        match c / 3 {
+            0 => ranks_by(&set.map(|v| Some(v.lp[head])), |a, b| a < b),
+            1 => ranks_by(&set.map(|v| Some(v.bdi[head])), |a, b| a > b),
+            _ => ranks_by(&set.map(|v| Some(v.rob[head])), |a, b| a > b),
+        }
+    })
+}
+
 /// The agreement of one six-set with the paper: per column ρ (`None`: constant) and equal ranks.
 pub fn agreement(set: &[&EmergentValues; 6]) -> ([Option<f64>; 9], usize) {
     let mut rhos = [None; 9];
     let mut equal = 0;
+    let all = emergent_ranks(set);
     for (c, column) in EMERGENT.iter().enumerate() {
-        let head = c % 3;
-        let ranks: Vec<usize> = match c / 3 {
-            0 => ranks_by(&set.map(|v| Some(v.lp[head])), |a, b| a < b),
-            1 => ranks_by(&set.map(|v| Some(v.bdi[head])), |a, b| a > b),
-            _ => ranks_by(&set.map(|v| Some(v.rob[head])), |a, b| a > b),
-        };
+        let ranks = &all[c];
         let paper = paper_column(column);
         equal += ranks
             .iter()
