@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::ensemble::EnsembleData;
 use super::ensemble::null::{EMERGENT, EmergentValues, emergent_ranks, mean_rho, paper_column};
-use super::stats::spearman;
+use super::stats::{ranks_by, spearman};
 use super::{ReportError, read_error};
 use crate::robot::gait::{GaitParams, run_gait};
 use crate::robot::model::{BodyParams, MjcfSource, PhysicsOverrides, RobotModel};
@@ -34,10 +34,16 @@ pub fn paper_classes(head: Head) -> &'static [Posture] {
     }
 }
 
-/// One results folder as the multiverse sees it.
+/// One results folder as the multiverse sees it (physics.json's `variants[]`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VariantResult {
     pub name: String,
+    /// The parameter a one-factor variant moves (`<parameter>_low`, `_high`); `None` for a
+    /// joint draw and the baseline.
+    pub parameter: Option<String>,
+    /// `low`, `high`, or `joint`; `None` for the baseline.
+    pub level: Option<String>,
+    pub valid: bool,
     /// Why the variant is not valid; empty when it is.
     pub invalid: Vec<String>,
     /// The gait's flat speed with the original head, body lengths/s, and whether it fell.
@@ -45,9 +51,14 @@ pub struct VariantResult {
     pub gait_fell: bool,
     /// The fallen classes each head reached on flat ground.
     pub classes: BTreeMap<Head, Vec<Posture>>,
-    /// Table 2's ranks of V1–V6 per emergent column.
+    /// Table 2 per vocabulary: its 11 ranks in Table 2's column order (Co, Flx, LP_O, …).
     pub table2: BTreeMap<String, Vec<usize>>,
+    /// The same ranks per emergent column, V1–V6 in order.
+    #[serde(skip)]
+    pub columns: BTreeMap<String, Vec<usize>>,
     pub rho_vs_paper: BTreeMap<String, Option<f64>>,
+    /// Per column, ρ with the baseline's ranks (empty for the baseline itself).
+    pub rho_vs_baseline: BTreeMap<String, Option<f64>>,
     pub mean_rho_vs_paper: Option<f64>,
     /// Emergent ranks equal to the paper's (of 54; chance 9.0).
     pub equal_ranks: usize,
@@ -71,7 +82,7 @@ pub fn variant(name: &str, dir: &Path) -> Result<VariantResult, ReportError> {
     let values = ours.map(EmergentValues::of);
     let set = std::array::from_fn(|i| &values[i]);
     let ranks = emergent_ranks(&set);
-    let mut table2 = BTreeMap::new();
+    let mut columns = BTreeMap::new();
     let mut rho_vs_paper = BTreeMap::new();
     let mut equal_ranks = 0;
     for (c, column) in EMERGENT.iter().enumerate() {
@@ -79,8 +90,21 @@ pub fn variant(name: &str, dir: &Path) -> Result<VariantResult, ReportError> {
         let ours: Vec<f64> = ranks[c].iter().map(|&r| r as f64).collect();
         equal_ranks += ours.iter().zip(&paper).filter(|(o, p)| o == p).count();
         rho_vs_paper.insert(column.to_string(), spearman(&ours, &paper));
-        table2.insert(column.to_string(), ranks[c].clone());
+        columns.insert(column.to_string(), ranks[c].clone());
     }
+    let co = ranks_by(&ours.map(|u| Some(u.co)), |a, b| a < b);
+    let flx = ranks_by(&ours.map(|u| Some(u.flx)), |a, b| a < b);
+    let table2 = ours
+        .iter()
+        .enumerate()
+        .map(|(i, u)| {
+            let row = [co[i], flx[i]]
+                .into_iter()
+                .chain(ranks.iter().map(|r| r[i]))
+                .collect();
+            (u.name.clone(), row)
+        })
+        .collect();
     let classes: BTreeMap<Head, Vec<Posture>> = Head::ALL
         .iter()
         .map(|&h| {
@@ -110,17 +134,37 @@ pub fn variant(name: &str, dir: &Path) -> Result<VariantResult, ReportError> {
         ));
     }
     let mean = mean_rho(&rho_vs_paper.values().copied().collect::<Vec<_>>());
+    let (parameter, level) = parameter_and_level(name);
     Ok(VariantResult {
         name: name.to_owned(),
+        parameter,
+        level,
+        valid: invalid.is_empty(),
         invalid,
         gait_body_lengths_per_s: speed,
         gait_fell: fell,
         classes,
         table2,
+        columns,
         rho_vs_paper,
+        rho_vs_baseline: BTreeMap::new(),
         mean_rho_vs_paper: mean,
         equal_ranks,
     })
+}
+
+/// A variant's parameter and level from its name (`servo_kp_low` → (servo_kp, low),
+/// `joint_3` → (None, joint)); neither for another name (the baseline).
+fn parameter_and_level(name: &str) -> (Option<String>, Option<String>) {
+    if let Some(p) = name.strip_suffix("_low") {
+        (Some(p.to_owned()), Some("low".into()))
+    } else if let Some(p) = name.strip_suffix("_high") {
+        (Some(p.to_owned()), Some("high".into()))
+    } else if name.starts_with("joint_") {
+        (None, Some("joint".into()))
+    } else {
+        (None, None)
+    }
 }
 
 /// The gait's speed (body lengths/s) and whether it fell, for the model and servo of an
@@ -218,7 +262,13 @@ pub struct PhysicsDocument {
     pub variants: Vec<VariantResult>,
     /// Per column, over the valid variants and the baseline.
     pub kendall_w: BTreeMap<String, Option<f64>>,
-    pub rho_vs_baseline: BTreeMap<String, BTreeMap<String, Option<f64>>>,
+    /// Per column, the share of valid variants whose ρ with the paper is ≥ 0.5.
+    pub share_agreeing: BTreeMap<String, Option<f64>>,
+    /// Per column and vocabulary, whether the paper's rank lies within the ranks the valid
+    /// variants and the baseline span.
+    pub paper_within_range: BTreeMap<String, BTreeMap<String, bool>>,
+    /// The best valid variant's mean ρ with the paper, and its name.
+    pub best: Option<(String, f64)>,
     pub headline: &'static str,
 }
 
@@ -228,44 +278,180 @@ pub fn build(
     variants: &[(String, PathBuf)],
 ) -> Result<PhysicsDocument, ReportError> {
     let base = variant("baseline", baseline)?;
-    let variants: Vec<VariantResult> = variants
+    let mut variants: Vec<VariantResult> = variants
         .iter()
         .map(|(name, dir)| variant(name, dir))
         .collect::<Result<_, _>>()?;
-    let valid: Vec<&VariantResult> = variants.iter().filter(|v| v.invalid.is_empty()).collect();
     let as_f64 = |r: &[usize]| r.iter().map(|&x| x as f64).collect::<Vec<f64>>();
+    for v in &mut variants {
+        v.rho_vs_baseline = EMERGENT
+            .iter()
+            .map(|c| {
+                let rho = spearman(&as_f64(&v.columns[*c]), &as_f64(&base.columns[*c]));
+                (c.to_string(), rho)
+            })
+            .collect();
+    }
+    let valid: Vec<&VariantResult> = variants.iter().filter(|v| v.invalid.is_empty()).collect();
     let mut kendall = BTreeMap::new();
     for column in EMERGENT {
         let rankings: Vec<Vec<f64>> = std::iter::once(&base)
             .chain(valid.iter().copied())
-            .map(|v| as_f64(&v.table2[column]))
+            .map(|v| as_f64(&v.columns[column]))
             .collect();
         kendall.insert(column.to_string(), kendall_w(&rankings));
     }
-    let rho_vs_baseline = variants
-        .iter()
-        .map(|v| {
-            let per_column = EMERGENT
-                .iter()
-                .map(|c| {
-                    let rho = spearman(&as_f64(&v.table2[*c]), &as_f64(&base.table2[*c]));
-                    (c.to_string(), rho)
-                })
-                .collect();
-            (v.name.clone(), per_column)
-        })
-        .collect();
     let best = valid
         .iter()
-        .filter_map(|v| v.mean_rho_vs_paper)
-        .max_by(f64::total_cmp);
+        .filter_map(|v| v.mean_rho_vs_paper.map(|r| (v.name.clone(), r)))
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    let (share_agreeing, paper_within_range) = spans(&base, &valid);
     Ok(PhysicsDocument {
-        headline: headline(best),
+        headline: headline(best.as_ref().map(|b| b.1)),
+        best,
+        share_agreeing,
+        paper_within_range,
         baseline: base,
         variants,
         kendall_w: kendall,
-        rho_vs_baseline,
     })
+}
+
+/// Per column, the share of `valid` variants agreeing with the paper (ρ ≥ 0.5), and per
+/// (column, vocabulary) whether the paper's rank is within the span of the valid variants'
+/// and the baseline's ranks.
+#[allow(clippy::type_complexity)]
+fn spans(
+    base: &VariantResult,
+    valid: &[&VariantResult],
+) -> (
+    BTreeMap<String, Option<f64>>,
+    BTreeMap<String, BTreeMap<String, bool>>,
+) {
+    let mut share = BTreeMap::new();
+    let mut within = BTreeMap::new();
+    for column in EMERGENT {
+        let agreeing = valid
+            .iter()
+            .filter(|v| v.rho_vs_paper[column].is_some_and(|r| r >= 0.5))
+            .count();
+        let n = valid.len();
+        share.insert(
+            column.to_string(),
+            (n > 0).then(|| agreeing as f64 / n as f64),
+        );
+        let paper = paper_column(column);
+        let per_vocabulary = (0..6)
+            .map(|i| {
+                let ranks = std::iter::once(base)
+                    .chain(valid.iter().copied())
+                    .map(|v| v.columns[column][i] as f64);
+                let (lo, hi) = ranks.fold((f64::MAX, f64::MIN), |(l, h), r| (l.min(r), h.max(r)));
+                (format!("V{}", i + 1), lo <= paper[i] && paper[i] <= hi)
+            })
+            .collect();
+        within.insert(column.to_string(), per_vocabulary);
+    }
+    (share, within)
+}
+
+/// physics.md: the headline, the variants, W and the spans (docs/physics.md).
+pub fn markdown(doc: &PhysicsDocument) -> String {
+    let f = |x: Option<f64>| x.map_or("–".to_owned(), |x| format!("{x:.3}"));
+    let valid = doc.variants.iter().filter(|v| v.valid).count();
+    let mut out = String::from("# The physics multiverse\n\n");
+    out.push_str(&format!(
+        "Pre-registered in docs/physics.md. **Headline: {}** — the best valid variant's mean ρ \
+         with the paper over the nine emergent columns is {} ({}); the baseline's is {} \
+         ({} of 54 ranks equal the paper's; chance 9.0). {valid} of {} variants are valid.\n\n",
+        doc.headline,
+        f(doc.best.as_ref().map(|b| b.1)),
+        doc.best.as_ref().map_or("none", |b| b.0.as_str()),
+        f(doc.baseline.mean_rho_vs_paper),
+        doc.baseline.equal_ranks,
+        doc.variants.len()
+    ));
+    out.push_str("## Variants\n\n| variant | valid | mean ρ with the paper | equal ranks | gait (body lengths/s) | why not valid |\n|---|---|---|---|---|---|\n");
+    for v in std::iter::once(&doc.baseline).chain(&doc.variants) {
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {:.2}{} | {} |\n",
+            v.name,
+            if v.valid { "yes" } else { "no" },
+            f(v.mean_rho_vs_paper),
+            v.equal_ranks,
+            v.gait_body_lengths_per_s,
+            if v.gait_fell { ", falls" } else { "" },
+            v.invalid.join("; ")
+        ));
+    }
+    out.push_str("\n## Per column, over the valid variants and the baseline\n\n| column | Kendall's W | share agreeing with the paper (ρ ≥ 0.5) | vocabularies whose paper rank the variants span |\n|---|---|---|---|\n");
+    for column in EMERGENT {
+        let spanned: Vec<&str> = doc.paper_within_range[column]
+            .iter()
+            .filter(|(_, within)| **within)
+            .map(|(v, _)| v.as_str())
+            .collect();
+        out.push_str(&format!(
+            "| {column} | {} | {} | {} |\n",
+            f(doc.kendall_w[column]),
+            f(doc.share_agreeing[column]),
+            if spanned.is_empty() {
+                "none".to_owned()
+            } else {
+                spanned.join(", ")
+            }
+        ));
+    }
+    out.push_str(
+        "\nNot yet in this report (docs/physics.md lists them): the Section 5 claims per \
+         variant, the knockdown class shares per head and the parameters' influence plots.\n",
+    );
+    out
+}
+
+/// The variants of `dir`: its subfolders holding an `experiment.json`, by name.
+pub fn variant_folders(dir: &Path) -> Result<Vec<(String, PathBuf)>, ReportError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| read_error(dir, e))?;
+    let mut out: Vec<(String, PathBuf)> = entries
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.join("experiment.json").is_file())
+        .map(|p| {
+            (
+                p.file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned(),
+                p,
+            )
+        })
+        .collect();
+    out.sort();
+    Ok(out)
+}
+
+/// Writes (or with `check` compares) `dir/physics.json` and `dir/physics.md` from the variants
+/// under `dir` and the `baseline` folder; returns the files' names.
+pub fn write(dir: &Path, baseline: &Path, check: bool) -> Result<Vec<&'static str>, ReportError> {
+    let doc = build(baseline, &variant_folders(dir)?)?;
+    let json = serde_json::to_string_pretty(&doc).expect("the report serialises") + "\n";
+    let files = [("physics.json", json), ("physics.md", markdown(&doc))];
+    for (name, text) in &files {
+        let path = dir.join(name);
+        if check {
+            let old = std::fs::read(&path).unwrap_or_default();
+            if old != text.as_bytes() {
+                return Err(read_error(
+                    &path,
+                    "differs from the report rebuilt from the results",
+                ));
+            }
+        } else {
+            crate::experiment::results::atomic_write(&path, text.as_bytes())
+                .map_err(|e| read_error(&path, e))?;
+        }
+    }
+    Ok(files.map(|(n, _)| n).to_vec())
 }
 
 #[cfg(test)]

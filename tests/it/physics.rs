@@ -269,7 +269,7 @@ fn the_report_reads_the_committed_grid_as_table_2_does() {
     assert!(v.invalid.is_empty(), "{:?}", v.invalid);
     let table2: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(grid.join("table2.json")).unwrap()).unwrap();
-    for (column, ranks) in &v.table2 {
+    for (column, ranks) in &v.columns {
         let committed: Vec<usize> = ["V1", "V2", "V3", "V4", "V5", "V6"]
             .iter()
             .map(|n| table2["ours"][n][column].as_u64().unwrap() as usize)
@@ -283,13 +283,59 @@ fn the_report_reads_the_committed_grid_as_table_2_does() {
         );
     }
     assert_eq!(v.equal_ranks, 13);
+    // Per vocabulary, all eleven columns in Table 2's order, Co and Flx the paper's.
+    for (i, (name, paper)) in minidog::report::table2::PAPER.iter().enumerate() {
+        let row = &v.table2[*name];
+        assert_eq!(row[..2], paper[..2], "{name}");
+        for (c, column) in minidog::report::table2::COLUMNS.iter().enumerate().skip(2) {
+            assert_eq!(row[c], v.columns[*column][i], "{name} {column}");
+        }
+    }
     assert!((v.mean_rho_vs_paper.unwrap() - 0.1116).abs() < 1e-3);
     assert_eq!(v.classes[&minidog::robot::Head::Round].len(), 2);
     assert!((v.gait_body_lengths_per_s - 1.60).abs() < 0.01, "{v:?}");
     let doc = physics::build(&grid, &[("same".to_owned(), grid.clone())]).unwrap();
     for (column, w) in &doc.kendall_w {
         assert_eq!(*w, Some(1.0), "{column}");
-        assert!((doc.rho_vs_baseline["same"][column].unwrap() - 1.0).abs() < 1e-12);
+        assert!((doc.variants[0].rho_vs_baseline[column].unwrap() - 1.0).abs() < 1e-12);
     }
     assert_eq!(doc.headline, "out of reach");
+    // Written and checked through the CLI, and a changed file fails the check.
+    let dir = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink(&grid, dir.path().join("servo_kp_low")).unwrap();
+    let report = |check: bool| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_runner"));
+        cmd.args(["physics", "report"])
+            .arg(dir.path())
+            .arg("--baseline")
+            .arg(&grid);
+        if check {
+            cmd.arg("--check");
+        }
+        let o = cmd.output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    assert_eq!(report(false), (Some(0), String::new()));
+    assert_eq!(report(true), (Some(0), String::new()));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("physics.json")).unwrap())
+            .unwrap();
+    let variant = &json["variants"][0];
+    assert_eq!(variant["name"], "servo_kp_low");
+    assert_eq!(
+        (&variant["parameter"], &variant["level"]),
+        (&"servo_kp".into(), &"low".into())
+    );
+    assert_eq!(variant["table2"]["V5"].as_array().unwrap().len(), 11);
+    assert_eq!(json["kendall_w"]["LP_O"], 1.0);
+    std::fs::write(dir.path().join("physics.md"), "edited").unwrap();
+    let (code, err) = report(true);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("physics.md") && err.contains("differs"),
+        "{err}"
+    );
 }

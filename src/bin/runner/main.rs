@@ -109,7 +109,8 @@ enum Command {
     /// The ensemble of vocabularies sampled from the pre-registered grammar (docs/ensemble.md).
     #[command(subcommand)]
     Ensemble(commands::ensemble::EnsembleCommand),
-    /// The physics multiverse (docs/physics.md): generate its variants' experiment files.
+    /// The physics multiverse (docs/physics.md): generate its variants' experiment files,
+    /// report on their results.
     #[command(subcommand)]
     Physics(commands::physics::PhysicsCommand),
 }

@@ -1,6 +1,6 @@
 //! `runner physics ...`: the physics multiverse (docs/physics.md). `generate` writes its
 //! variants' experiment files from the pre-registered design; each variant then runs through
-//! the ordinary runner.
+//! the ordinary runner; `report` analyses their results beside the baseline's.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,6 +20,25 @@ pub enum PhysicsCommand {
     /// folder holding other YAML files is refused. Exit status: 0 done (or, with --check, every
     /// file as generated), 1 with --check a file that differs or is missing, 2 bad input.
     Generate(GenerateArgs),
+    /// Write DIR/physics.json and DIR/physics.md from the variants' results folders under DIR
+    /// (each a subfolder with its experiment.json) and the baseline's: Table 2 per variant, its
+    /// validity, ρ with the baseline and the paper, Kendall's W per column and the
+    /// pre-registered headline (docs/physics.md). Simulates only each variant's 30 s gait
+    /// check. Exit status: 0 written (or, with --check, identical), 1 with --check a file
+    /// that differs, 2 unreadable results.
+    Report(ReportArgs),
+}
+
+#[derive(Args)]
+pub struct ReportArgs {
+    /// The multiverse's results, e.g. results/physics.
+    dir: PathBuf,
+    /// The baseline's results folder.
+    #[arg(long, default_value = "results/full_grid")]
+    baseline: PathBuf,
+    /// Write nothing; check that the report files are what the results give.
+    #[arg(long)]
+    check: bool,
 }
 
 #[derive(Args)]
@@ -37,6 +56,24 @@ pub struct GenerateArgs {
 pub fn run(command: &PhysicsCommand) -> Result<ExitCode, AnyError> {
     match command {
         PhysicsCommand::Generate(args) => generate(args),
+        PhysicsCommand::Report(args) => report(args),
+    }
+}
+
+fn report(args: &ReportArgs) -> Result<ExitCode, AnyError> {
+    match minidog::report::physics::write(&args.dir, &args.baseline, args.check) {
+        Ok(files) => {
+            let verb = if args.check { "checked" } else { "wrote" };
+            for f in files {
+                outln!("{verb} {}", args.dir.join(f).display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) if args.check && e.to_string().contains("differs from the report") => {
+            eprintln!("error: {e}");
+            Ok(ExitCode::from(1))
+        }
+        Err(e) => Err(e.into()),
     }
 }
 
