@@ -1231,8 +1231,17 @@ fn a_long_run_starts_when_asked_for() {
 fn every_committed_experiment_loads() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let mut loaded = Vec::new();
+    // experiments/ and its folders (the physics multiverse's variants).
+    let mut paths: Vec<std::path::PathBuf> = Vec::new();
     for e in std::fs::read_dir(&dir).unwrap() {
         let path = e.unwrap().path();
+        if path.is_dir() {
+            paths.extend(std::fs::read_dir(&path).unwrap().map(|e| e.unwrap().path()));
+        } else {
+            paths.push(path);
+        }
+    }
+    for path in paths {
         let text = std::fs::read_to_string(&path).unwrap();
         if path.extension().is_some_and(|x| x == "yaml") && text.contains("\ngrid:") {
             if let Err(err) = minidog::experiment::Experiment::load(&path) {
@@ -1242,6 +1251,7 @@ fn every_committed_experiment_loads() {
         }
     }
     loaded.sort();
-    assert!(loaded.len() >= 6, "{loaded:?}");
+    assert!(loaded.len() >= 6 + 24, "{loaded:?}");
+    assert!(loaded.contains(&"joint_4.yaml".to_owned()), "{loaded:?}");
     assert!(loaded.contains(&"full_grid.yaml".to_owned()), "{loaded:?}");
 }
