@@ -319,6 +319,34 @@ pub struct BodyParams {
 const SPRING_JOINTS: [&str; 4] = ["fl_spring", "fr_spring", "hl_spring", "hr_spring"];
 
 impl BodyParams {
+    /// The parameters as an experiment file's `physics:` names them, in field order.
+    pub const NAMES: [&'static str; 9] = [
+        "friction",
+        "servo_kp",
+        "servo_kv",
+        "servo_torque",
+        "armature",
+        "joint_damping",
+        "leg_spring",
+        "head_mass",
+        "contact_timeconst",
+    ];
+
+    /// The fields in [`BodyParams::NAMES`]' order.
+    pub fn fields_mut(&mut self) -> [&mut Option<f64>; 9] {
+        [
+            &mut self.friction,
+            &mut self.servo_kp,
+            &mut self.servo_kv,
+            &mut self.servo_torque,
+            &mut self.armature,
+            &mut self.joint_damping,
+            &mut self.leg_spring,
+            &mut self.head_mass,
+            &mut self.contact_timeconst,
+        ]
+    }
+
     pub fn is_default(&self) -> bool {
         *self == BodyParams::default()
     }

@@ -216,6 +216,23 @@ pub fn posture_targets(
 }
 
 /// Executes one of [`POSTURES`]: all six targets, held 0.6 s.
+/// The stand-up task over [`POSTURES`]: executed by [`execute_posture`], keyed by
+/// [`posture_targets`], judged by the default criteria.
+pub fn posture_task(
+    gait: &minidog::robot::gait::GaitParams,
+) -> minidog::primitives::StandUpTask<'_, [i8; 6], PostureExecutor> {
+    minidog::primitives::StandUpTask {
+        actions: &POSTURES,
+        execute: execute_posture,
+        commands: posture_targets,
+        criteria: minidog::robot::stand::StandCriteria::default(),
+        gait,
+    }
+}
+
+/// How [`posture_task`] executes a posture.
+pub type PostureExecutor = fn(&mut minidog::robot::Robot, &[i8; 6]) -> minidog::mujoco::Result<()>;
+
 pub fn execute_posture(
     robot: &mut minidog::robot::Robot,
     posture: &[i8; 6],

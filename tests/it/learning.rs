@@ -1,18 +1,16 @@
 //! Q(λ) learning on the real MiniDog6M: deterministic, well-formed, and agreeing with the search
 //! on what a successful sequence is.
 
-use crate::common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
+use crate::common::{POSTURES, original_flat, posture_task};
 
 use minidog::learning::{
     Ending, Environment, LearningParams, LearningTask, StandUpEnv, StartBank, TaskSpec,
     TransitionStore, default_state, learn, learn_with, observing_store, rank_learning_progress,
 };
-use minidog::primitives::StandUpTask;
 use minidog::robot::gait::GaitParams;
 use minidog::robot::initial::canonical_initial_states;
 use minidog::robot::knockdown::KnockdownParams;
 use minidog::robot::servo::ServoParams;
-use minidog::robot::stand::StandCriteria;
 use minidog::robot::{Posture, Robot};
 use minidog::search::{SearchSpec, tree_search};
 
@@ -38,13 +36,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     assert!(bank.states.iter().all(|s| s.posture != Posture::Upright));
 
     let task = LearningTask {
-        task: StandUpTask {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
-            criteria: StandCriteria::default(),
-            gait: &gait,
-        },
+        task: posture_task(&gait),
         model: &model,
         servo,
         bank: &bank,
@@ -146,13 +138,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     let found = tree_search(
         &mut robot,
         &SearchSpec {
-            task: StandUpTask {
-                actions: &POSTURES,
-                execute,
-                commands: posture_targets,
-                criteria: StandCriteria::default(),
-                gait: &gait,
-            },
+            task: posture_task(&gait),
             depth: 2,
             record_end_states: false,
             store: None,
@@ -161,13 +147,7 @@ fn learning_is_deterministic_well_formed_and_agrees_with_search() {
     .unwrap();
     let state = default_state();
     let spec = TaskSpec {
-        task: StandUpTask {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
-            criteria: StandCriteria::default(),
-            gait: &gait,
-        },
+        task: posture_task(&gait),
         state: &state,
         rewards: Default::default(),
         max_steps: 2,

@@ -40,38 +40,18 @@ fn gait_run(model: &Arc<RobotModel>, seconds: f64) -> Vec<u64> {
     robot.data().qpos().iter().map(|v| v.to_bits()).collect()
 }
 
-/// Each parameter by itself: (name, its baseline value, another value, the params with it set).
+/// Each parameter but the contact's by itself at `value(name)`.
 fn one_at_a_time(value: fn(&str) -> f64) -> Vec<(&'static str, BodyParams)> {
-    let set = |name: &'static str| {
-        let v = Some(value(name));
-        let mut p = BodyParams::default();
-        match name {
-            "friction" => p.friction = v,
-            "servo_kp" => p.servo_kp = v,
-            "servo_kv" => p.servo_kv = v,
-            "servo_torque" => p.servo_torque = v,
-            "armature" => p.armature = v,
-            "joint_damping" => p.joint_damping = v,
-            "leg_spring" => p.leg_spring = v,
-            "head_mass" => p.head_mass = v,
-            "contact_timeconst" => p.contact_timeconst = v,
-            _ => unreachable!(),
-        }
-        (name, p)
-    };
-    [
-        "friction",
-        "servo_kp",
-        "servo_kv",
-        "servo_torque",
-        "armature",
-        "joint_damping",
-        "leg_spring",
-        "head_mass",
-    ]
-    .into_iter()
-    .map(set)
-    .collect()
+    BodyParams::NAMES
+        .into_iter()
+        .enumerate()
+        .filter(|(_, name)| *name != "contact_timeconst")
+        .map(|(i, name)| {
+            let mut p = BodyParams::default();
+            *p.fields_mut()[i] = Some(value(name));
+            (name, p)
+        })
+        .collect()
 }
 
 /// The MJCF's own values (docs/model.md).

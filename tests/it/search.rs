@@ -2,7 +2,9 @@
 
 use std::collections::BTreeMap;
 
-use crate::common::{POSTURES, execute_posture as execute, original_flat, posture_targets};
+use crate::common::{
+    POSTURES, execute_posture as execute, original_flat, posture_targets, posture_task,
+};
 
 use minidog::primitives::StandUpTask;
 use minidog::robot::Robot;
@@ -25,13 +27,7 @@ fn tree_search_equals_naive_replay() {
         canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
     assert!(!initial.is_empty());
     let spec = SearchSpec {
-        task: StandUpTask {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
-            criteria: StandCriteria::default(),
-            gait: &gait,
-        },
+        task: posture_task(&gait),
         depth: 3,
         record_end_states: true,
         store: None,
@@ -158,7 +154,6 @@ fn shared_prefix_replays_equal_lone_replays() {
     let model = original_flat();
     let gait = GaitParams::builtin();
     let servo = ServoParams::default();
-    let criteria = StandCriteria::default();
     let initial =
         canonical_initial_states(&model, servo, &gait, &KnockdownParams::default(), 1, 60).unwrap();
     let (posture, start) = initial.iter().next().expect("an initial state");
@@ -170,13 +165,7 @@ fn shared_prefix_replays_equal_lone_replays() {
     // Some solutions (so that both outcomes occur), shared prefixes, a duplicate, a sequence
     // that is a prefix of another, and an unsorted order.
     let spec = SearchSpec {
-        task: StandUpTask {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
-            criteria,
-            gait: &gait,
-        },
+        task: posture_task(&gait),
         depth: 2,
         record_end_states: false,
         store: None,
@@ -257,13 +246,7 @@ fn parallel_search_equals_tree_search() {
     let states: Vec<_> = initial.iter().take(3).collect();
     assert!(states.len() >= 2, "{} initial states", states.len());
     let spec = SearchSpec {
-        task: StandUpTask {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
-            criteria: StandCriteria::default(),
-            gait: &gait,
-        },
+        task: posture_task(&gait),
         depth: 3,
         record_end_states: true,
         store: None,
@@ -413,13 +396,7 @@ fn depth_zero_tries_nothing() {
     let model = original_flat();
     let gait = GaitParams::builtin();
     let spec = SearchSpec {
-        task: StandUpTask {
-            actions: &POSTURES,
-            execute,
-            commands: posture_targets,
-            criteria: StandCriteria::default(),
-            gait: &gait,
-        },
+        task: posture_task(&gait),
         depth: 0,
         record_end_states: true,
         store: None,

@@ -230,19 +230,20 @@ pub struct PhysicsConfig {
     pub body: BodyParams,
 }
 
-/// The valid range and unit of each robot parameter `physics:` may set (docs/physics.md gives
-/// the levels studied): wide enough for any plausible MiniDog6M, never zero where zero would
-/// make the robot meaningless (no friction, no servo, no spring, no head).
-const BODY_RANGES: [(&str, Interval, &str); 9] = [
-    ("friction", Interval::positive(10.0), ""),
-    ("servo_kp", Interval::positive(1000.0), "N·m/rad"),
-    ("servo_kv", Interval::non_negative(100.0), "N·m·s/rad"),
-    ("servo_torque", Interval::positive(100.0), "N·m"),
-    ("armature", Interval::non_negative(1.0), "kg·m²"),
-    ("joint_damping", Interval::non_negative(100.0), "N·m·s/rad"),
-    ("leg_spring", Interval::positive(1e5), "N/m"),
-    ("head_mass", Interval::positive(10.0), "kg"),
-    ("contact_timeconst", Interval::positive(1.0), "s"),
+/// The valid range and unit of each robot parameter `physics:` may set, in
+/// [`BodyParams::NAMES`]' order (docs/physics.md gives the levels studied): wide enough for any
+/// plausible MiniDog6M, never zero where zero would make the robot meaningless (no friction, no
+/// servo, no spring, no head).
+const BODY_RANGES: [(Interval, &str); 9] = [
+    (Interval::positive(10.0), ""),
+    (Interval::positive(1000.0), "N·m/rad"),
+    (Interval::non_negative(100.0), "N·m·s/rad"),
+    (Interval::positive(100.0), "N·m"),
+    (Interval::non_negative(1.0), "kg·m²"),
+    (Interval::non_negative(100.0), "N·m·s/rad"),
+    (Interval::positive(1e5), "N/m"),
+    (Interval::positive(10.0), "kg"),
+    (Interval::positive(1.0), "s"),
 ];
 
 /// The robot parameters of a `physics:` section, each checked against [`BODY_RANGES`].
@@ -258,8 +259,9 @@ fn body_params(path: &Path, p: &PhysicsFile) -> Result<BodyParams, ConfigError> 
         &p.head_mass,
         &p.contact_timeconst,
     ];
-    let mut values = [None; 9];
-    for ((value, (name, range, unit)), slot) in written.iter().zip(BODY_RANGES).zip(&mut values) {
+    let mut body = BodyParams::default();
+    let rules = BodyParams::NAMES.into_iter().zip(BODY_RANGES);
+    for ((value, (name, (range, unit))), slot) in written.iter().zip(rules).zip(body.fields_mut()) {
         let Some(v) = value else { continue };
         if !range.admits(v.value) {
             let unit = if unit.is_empty() {
@@ -279,28 +281,7 @@ fn body_params(path: &Path, p: &PhysicsFile) -> Result<BodyParams, ConfigError> 
         }
         *slot = Some(v.value);
     }
-    let [
-        friction,
-        servo_kp,
-        servo_kv,
-        servo_torque,
-        armature,
-        joint_damping,
-        leg_spring,
-        head_mass,
-        contact_timeconst,
-    ] = values;
-    Ok(BodyParams {
-        friction,
-        servo_kp,
-        servo_kv,
-        servo_torque,
-        armature,
-        joint_damping,
-        leg_spring,
-        head_mass,
-        contact_timeconst,
-    })
+    Ok(body)
 }
 
 impl PhysicsConfig {

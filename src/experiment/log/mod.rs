@@ -462,45 +462,53 @@ impl CellLog {
             sequence: writer.add_channel(seq_schema, "/sequence", "json", &none)?,
             log: writer.add_channel(log_schema, "/log", "protobuf", &none)?,
         };
-        Ok(CellLog {
-            writer: Some(Sink::File(Box::new(writer))),
-            partial,
-            path: path.to_owned(),
+        Ok(CellLog::with_sink(
+            Sink::File(Box::new(writer)),
+            (partial, path.to_owned()),
             channels,
-            contents: Vec::new(),
-            sequence_ground_m: GROUND_SIZE_M,
-            sequence_numbers: BTreeMap::new(),
-            scene_model: None,
-            body_names: Vec::new(),
-            current: None,
-            frame_in_sequence: 0,
-            arrow_shown: false,
-            next_start_ns: LOG_EPOCH_NS,
-            last_ns: None,
-            counts: LogCounts::default(),
-            scratch: Vec::new(),
-            ground_half_m: GROUND_SIZE_M / 2.0,
-            metadata: metadata.clone(),
-            attachments,
-        })
+            LOG_EPOCH_NS,
+            (metadata.clone(), attachments),
+        ))
     }
 
     /// A log that keeps its messages in memory ([`CellLog::messages`]), for re-deriving a
     /// logged sequence: its next sequence starts at log time `start_ns`.
     pub fn in_memory(start_ns: u64) -> CellLog {
         let [scene, transforms, robot, state, sequence, log] = [1, 2, 3, 4, 5, 6];
+        let channels = Channels {
+            scene,
+            transforms,
+            robot,
+            state,
+            sequence,
+            log,
+        };
+        let nowhere = (PathBuf::new(), PathBuf::new());
+        let nothing = (BTreeMap::new(), Vec::new());
+        CellLog::with_sink(
+            Sink::Memory(Vec::new()),
+            nowhere,
+            channels,
+            start_ns,
+            nothing,
+        )
+    }
+
+    /// A log before its first message: writing to `sink` (the file at `partial` until it is
+    /// renamed to `path`), its next sequence at log time `start_ns`, carrying the metadata
+    /// and attachments written when it is finished.
+    fn with_sink(
+        sink: Sink,
+        (partial, path): (PathBuf, PathBuf),
+        channels: Channels,
+        start_ns: u64,
+        (metadata, attachments): (BTreeMap<String, String>, Vec<LogAttachment>),
+    ) -> CellLog {
         CellLog {
-            writer: Some(Sink::Memory(Vec::new())),
-            partial: PathBuf::new(),
-            path: PathBuf::new(),
-            channels: Channels {
-                scene,
-                transforms,
-                robot,
-                state,
-                sequence,
-                log,
-            },
+            writer: Some(sink),
+            partial,
+            path,
+            channels,
             contents: Vec::new(),
             sequence_ground_m: GROUND_SIZE_M,
             sequence_numbers: BTreeMap::new(),
@@ -514,8 +522,8 @@ impl CellLog {
             counts: LogCounts::default(),
             scratch: Vec::new(),
             ground_half_m: GROUND_SIZE_M / 2.0,
-            metadata: BTreeMap::new(),
-            attachments: Vec::new(),
+            metadata,
+            attachments,
         }
     }
 
