@@ -77,7 +77,24 @@ pub fn variant(name: &str, dir: &Path) -> Result<VariantResult, ReportError> {
         .filter_map(|n| data.vocabularies.iter().find(|u| u.name == *n))
         .collect();
     let Ok(ours) = <[_; 6]>::try_from(ours) else {
-        return Err(read_error(dir, "the folder lacks one of V1–V6 complete"));
+        let have: Vec<&str> = data.vocabularies.iter().map(|u| u.name.as_str()).collect();
+        let missing: Vec<&str> = ["V1", "V2", "V3", "V4", "V5", "V6"]
+            .into_iter()
+            .filter(|n| !have.contains(n))
+            .collect();
+        return Err(read_error(
+            dir,
+            format!(
+                "Table 2 needs V1–V6 complete; {} {} not{}",
+                missing.join(", "),
+                if missing.len() == 1 { "is" } else { "are" },
+                if invalid.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", invalid.join("; "))
+                }
+            ),
+        ));
     };
     let values = ours.map(EmergentValues::of);
     let set = std::array::from_fn(|i| &values[i]);
