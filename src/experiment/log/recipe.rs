@@ -567,9 +567,12 @@ pub fn verify(model: &Arc<RobotModel>, sequence: &LoggedSequence) -> Result<Verd
     }
     let mut robot = Robot::new(model.clone(), h.servo).map_err(|e| e.to_string())?;
     robot.restore(&start).map_err(|e| e.to_string())?;
+    // One re-simulation: logged again in memory, each tick's state compared on the way.
+    let mut log = CellLog::in_memory(sequence.start_ns);
+    log.ground_half_m = sequence.ground_m / 2.0;
     let mut replayed = 0usize;
     let mut first_difference = None;
-    let run = h.recipe.run(&mut robot, |r, _| {
+    let run = log_sequence_observed(&mut log, sequence.id, &sequence.label, h, &mut robot, |r| {
         if first_difference.is_none()
             && let Some(logged) = sequence.frames.get(replayed)
             && let Some(what) = difference(logged, &LoggedFrame::of(r))
@@ -581,35 +584,29 @@ pub fn verify(model: &Arc<RobotModel>, sequence: &LoggedSequence) -> Result<Verd
     if let Some((frame, what)) = first_difference {
         return Ok(Verdict::Differs { frame, what });
     }
-    run.map_err(|e| format!("sequence {}: {e}", sequence.id))?;
+    run.map_err(|e| match e {
+        SequenceLogError::Recipe(e) => format!("sequence {}: {e}", sequence.id),
+        SequenceLogError::Log(e) => format!("sequence {}: logging it again: {e}", sequence.id),
+    })?;
     if replayed != sequence.frames.len() {
         return Ok(Verdict::Length {
             logged: sequence.frames.len(),
             replayed,
         });
     }
-    if let Some((index, what)) = message_difference(model, sequence, &start)? {
+    if let Some((index, what)) = message_difference(sequence, log.messages()) {
         return Ok(Verdict::Message { index, what });
     }
     Ok(Verdict::Identical { frames: replayed })
 }
 
-/// Logs `sequence` again in memory from its start through [`log_sequence`] and returns the
-/// first of its messages (of every channel: the scene, transforms, plotted numbers, notes) that
-/// differs from the log's, with what differs; `None` when all are identical.
+/// The first of `sequence`'s logged messages (of every channel: the scene, transforms, plotted
+/// numbers, notes) that differs from `derived`, the sequence logged again, with what differs;
+/// `None` when all are identical.
 fn message_difference(
-    model: &Arc<RobotModel>,
     sequence: &LoggedSequence,
-    start: &RobotSnapshot,
-) -> Result<Option<(usize, String)>, String> {
-    let h = &sequence.header;
-    let mut robot = Robot::new(model.clone(), h.servo).map_err(|e| e.to_string())?;
-    robot.restore(start).map_err(|e| e.to_string())?;
-    let mut log = CellLog::in_memory(sequence.start_ns);
-    log.ground_half_m = sequence.ground_m / 2.0;
-    log_sequence(&mut log, sequence.id, &sequence.label, h, &mut robot)
-        .map_err(|e| format!("sequence {}: logging it again: {e}", sequence.id))?;
-    let derived = log.messages();
+    derived: &[LoggedMessage],
+) -> Option<(usize, String)> {
     for (index, (logged, again)) in sequence.messages.iter().zip(derived).enumerate() {
         let what = if logged.topic != again.topic {
             format!("a {} message where {} was due", logged.topic, again.topic)
@@ -636,20 +633,19 @@ fn message_difference(
         } else {
             continue;
         };
-        return Ok(Some((index, what)));
+        return Some((index, what));
     }
-    if sequence.messages.len() != derived.len() {
+    (sequence.messages.len() != derived.len()).then(|| {
         let index = sequence.messages.len().min(derived.len());
-        return Ok(Some((
+        (
             index,
             format!(
                 "{} messages logged in the sequence, {} re-derived",
                 sequence.messages.len(),
                 derived.len()
             ),
-        )));
-    }
-    Ok(None)
+        )
+    })
 }
 
 /// The first value where a logged frame and a replayed one differ bitwise, named; `None` when
@@ -760,6 +756,19 @@ pub fn log_sequence(
     header: &SequenceHeader,
     robot: &mut Robot,
 ) -> Result<Option<KnockdownOutcome>, SequenceLogError> {
+    log_sequence_observed(log, id, label, header, robot, |_| {})
+}
+
+/// [`log_sequence`], calling `observe` after every control tick as well (replay compares each
+/// tick's state there, in the same run that logs the sequence again).
+pub fn log_sequence_observed(
+    log: &mut CellLog,
+    id: u64,
+    label: &str,
+    header: &SequenceHeader,
+    robot: &mut Robot,
+    mut observe: impl FnMut(&Robot),
+) -> Result<Option<KnockdownOutcome>, SequenceLogError> {
     log.begin_sequence(id, label, header.to_json())?;
     let mut failure = None;
     let mut last_phase = None;
@@ -768,6 +777,7 @@ pub fn log_sequence(
         Recipe::Knockdown { .. } => &[],
     };
     let run = header.recipe.run(robot, |r, moment| {
+        observe(r);
         let notes = match moment {
             Moment::Knockdown(tick) => knockdown_notes(&tick, &mut last_phase),
             Moment::Primitive { step, first: true } => {
