@@ -22,3 +22,4 @@ pub mod report;
 pub mod robot;
 pub mod robustness;
 pub mod search;
+pub mod text;

@@ -72,12 +72,8 @@ impl Vocabulary {
         let name = name.into();
         let bad_name = |n: &str| {
             n.is_empty()
-                || n.chars().any(|c| {
-                    c.is_whitespace()
-                        || c.is_control()
-                        || ('\u{202a}'..='\u{202e}').contains(&c)
-                        || ('\u{2066}'..='\u{2069}').contains(&c)
-                })
+                || n.chars()
+                    .any(|c| c.is_whitespace() || crate::text::acts_on_terminal(c))
         };
         if bad_name(&name) {
             return Err(VocabularyError::BadName {

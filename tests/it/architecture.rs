@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[(&str, usize)] = &[
     ("files", 0),
     ("interval", 0),
+    ("text", 0),
     ("mujoco", 1),
     ("robot", 2),
     ("primitives", 3),

@@ -128,7 +128,7 @@ impl log::Log for StderrLogger {
                 "{}: [{}] {}",
                 record.level().as_str().to_lowercase(),
                 record.target(),
-                for_terminal(&record.args().to_string())
+                minidog::text::for_terminal(&record.args().to_string())
             );
         }
     }
@@ -175,35 +175,10 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {}", for_terminal(&e.to_string()));
+            eprintln!("error: {}", minidog::text::for_terminal(&e.to_string()));
             ExitCode::from(2)
         }
     }
-}
-
-/// `message` safe to print: every character a terminal would act on — a control character
-/// other than the newline (an ANSI escape, a NUL, a carriage return) or a bidirectional
-/// override — written as `\u{…}`, so a name from a file never recolours, clears or reorders
-/// the terminal.
-fn for_terminal(message: &str) -> String {
-    let acted_on = |c: char| {
-        (c.is_control() && c != '\n')
-            || ('\u{202a}'..='\u{202e}').contains(&c)
-            || ('\u{2066}'..='\u{2069}').contains(&c)
-    };
-    if !message.chars().any(acted_on) {
-        return message.to_owned();
-    }
-    message
-        .chars()
-        .map(|c| {
-            if acted_on(c) {
-                format!("\\u{{{:x}}}", u32::from(c))
-            } else {
-                c.to_string()
-            }
-        })
-        .collect()
 }
 
 /// Writes to stdout; when the reader has gone (`runner indices | head -3`) the process ends
