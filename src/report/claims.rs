@@ -8,7 +8,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::GridResults;
+use super::facts::GridFacts;
 use super::stats::{quantile, spearman};
 use super::table2::{BOOTSTRAP_SEED, LearningValue, RhoInterval, Table2, head_letter};
 use crate::diversity::{Sequence, legal};
@@ -95,7 +95,7 @@ fn most(n: usize) -> usize {
 /// Every vocabulary's flat solution lists: vocabulary → (head, position) → sequences.
 type Lists = BTreeMap<String, BTreeMap<(Head, Posture), Vec<Sequence>>>;
 
-fn all_solutions(results: &GridResults) -> Lists {
+fn all_solutions(results: &GridFacts) -> Lists {
     results
         .vocabularies
         .iter()
@@ -104,7 +104,7 @@ fn all_solutions(results: &GridResults) -> Lists {
 }
 
 /// The flat solution lists of one vocabulary: (head, position) → sequences, reachable only.
-fn solutions(results: &GridResults, vocabulary: &str) -> BTreeMap<(Head, Posture), Vec<Sequence>> {
+fn solutions(results: &GridFacts, vocabulary: &str) -> BTreeMap<(Head, Posture), Vec<Sequence>> {
     results
         .heads
         .iter()
@@ -144,17 +144,8 @@ fn share(x: (usize, usize)) -> Option<f64> {
 }
 
 /// Reachable positions of a head on flat ground (the same for every vocabulary).
-fn reachable(results: &GridResults, head: Head) -> Option<BTreeSet<Posture>> {
-    results.vocabularies.iter().find_map(|v| {
-        results.flat_cell(v, head).map(|c| {
-            c.cell
-                .initial_positions
-                .iter()
-                .filter(|(_, p)| p.reachable)
-                .map(|(k, _)| *k)
-                .collect()
-        })
-    })
+fn reachable(results: &GridFacts, head: Head) -> Option<BTreeSet<Posture>> {
+    results.reachable(head)
 }
 
 fn fmt_set(s: &BTreeSet<Posture>) -> String {
@@ -163,7 +154,7 @@ fn fmt_set(s: &BTreeSet<Posture>) -> String {
 }
 
 /// Every check, in the order of the paper's Section 5.
-pub fn check(results: &GridResults, table: &Table2) -> Vec<Claim> {
+pub fn check(results: &GridFacts, table: &Table2) -> Vec<Claim> {
     let lists = all_solutions(results);
     vec![
         resting_positions(results),
@@ -183,7 +174,7 @@ pub fn check(results: &GridResults, table: &Table2) -> Vec<Claim> {
     ]
 }
 
-fn resting_positions(results: &GridResults) -> Claim {
+fn resting_positions(results: &GridFacts) -> Claim {
     let text = "The vertical head cannot roll onto its back; the round head can neither stand on \
                 its head nor lie on its back.";
     let (Some(v), Some(r)) = (
@@ -276,7 +267,7 @@ pub struct StabilityLists {
 }
 
 /// The stability classes of every vocabulary's flat solutions across the grid's heads.
-pub fn stability_lists(results: &GridResults) -> BTreeMap<String, StabilityLists> {
+pub fn stability_lists(results: &GridFacts) -> BTreeMap<String, StabilityLists> {
     results
         .vocabularies
         .iter()
@@ -301,7 +292,7 @@ pub fn stability_lists(results: &GridResults) -> BTreeMap<String, StabilityLists
 }
 
 /// Stability classes of every vocabulary's flat solutions.
-fn stability_counts(results: &GridResults) -> BTreeMap<String, (usize, usize, usize)> {
+fn stability_counts(results: &GridFacts) -> BTreeMap<String, (usize, usize, usize)> {
     results
         .vocabularies
         .iter()
@@ -321,7 +312,7 @@ fn stability_counts(results: &GridResults) -> BTreeMap<String, (usize, usize, us
         .collect()
 }
 
-fn stability_kinds(results: &GridResults) -> Claim {
+fn stability_kinds(results: &GridFacts) -> Claim {
     let text = "Some solutions are position stable (every initial position of one head), some \
                 form stable (one position, every head reaching it), and some even form and \
                 position stable (every head and position).";
@@ -358,7 +349,7 @@ fn stability_kinds(results: &GridResults) -> Claim {
     )
 }
 
-fn vertical_position_stability(results: &GridResults) -> Claim {
+fn vertical_position_stability(results: &GridFacts) -> Claim {
     let text = "Only the vertical head supports position stability for all vocabularies.";
     if !results.heads.contains(&Head::Vertical) {
         return claim(
@@ -408,7 +399,7 @@ fn vertical_position_stability(results: &GridResults) -> Claim {
     )
 }
 
-fn form_and_position_stable_use_flx0(results: &GridResults) -> Claim {
+fn form_and_position_stable_use_flx0(results: &GridFacts) -> Claim {
     let text = "Sequences stable in only one way involve primitives with Flx ≥ 0, but the \
                 primitives of form-and-position-stable sequences all have Flx = 0.";
     let mut total = 0;
@@ -1029,7 +1020,7 @@ fn bdi_predicts_learning_scale_free(table: &Table2) -> Claim {
     })
 }
 
-fn learning_and_positions(results: &GridResults, table: &Table2) -> Claim {
+fn learning_and_positions(results: &GridFacts, table: &Table2) -> Claim {
     let text = "For Flx = 0 vocabularies learning is faster the fewer initial positions a head \
                 has (round best, original poorest); for Flx ≫ 0 it is the other way round.";
     let id = "learning_and_positions";

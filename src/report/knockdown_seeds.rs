@@ -110,7 +110,7 @@ pub fn knockdown_seeds(
             ));
         }
         seeds.push(seed);
-        tables.push(ranked(run));
+        tables.push(ranked(&super::facts::GridFacts::of(run)));
     }
     let columns: Vec<String> = grid
         .heads

@@ -5,6 +5,7 @@
 
 pub mod claims;
 pub mod ensemble;
+pub mod facts;
 pub mod knockdown_seeds;
 pub mod markdown;
 pub mod physics;
@@ -233,10 +234,11 @@ pub fn build(
     results: &GridResults,
     seed_runs: &[GridResults],
 ) -> Result<ReportDocument, ReportError> {
-    let table = table2::table2(results);
-    let claims = claims::check(results, &table);
+    let facts = facts::GridFacts::of(results);
+    let table = table2::table2(&facts);
+    let claims = claims::check(&facts, &table);
     let readings = readings::readings(results, &table);
-    let stability = claims::stability_lists(results);
+    let stability = claims::stability_lists(&facts);
     let knockdown_seeds = if seed_runs.is_empty() {
         None
     } else {

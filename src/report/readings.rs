@@ -937,7 +937,7 @@ mod tests {
     fn headline_readings_are_table_2_on_the_committed_grid() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/full_grid");
         let results = GridResults::load(&dir).unwrap();
-        let table = super::super::table2::table2(&results);
+        let table = super::super::table2::table2(&super::super::facts::GridFacts::of(&results));
         let r = readings(&results, &table);
         for f in &r.families {
             let headline: Vec<&Reading> = f.readings.iter().filter(|x| x.headline).collect();

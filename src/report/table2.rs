@@ -7,7 +7,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::GridResults;
+use super::facts::GridFacts;
 use super::stats::{kendall, quantile, ranks_ascending, ranks_by, ranks_descending, spearman};
 use crate::robot::Head;
 use crate::robustness::Tally;
@@ -160,11 +160,11 @@ pub fn paper_ranks() -> BTreeMap<String, BTreeMap<String, usize>> {
 }
 
 /// The values behind a grid's Table 2.
-pub fn values(results: &GridResults) -> BTreeMap<String, RowValues> {
+pub fn values(results: &GridFacts) -> BTreeMap<String, RowValues> {
     let mut rows = BTreeMap::new();
     for v in &results.vocabularies {
         let any_cell = results.cells_of(v).next();
-        let (co, flx) = any_cell.map_or((f64::NAN, f64::NAN), |c| (c.cell.co, c.cell.flx));
+        let (co, flx) = any_cell.map_or((f64::NAN, f64::NAN), |c| (c.co, c.flx));
         let mut row = RowValues {
             co,
             flx,
@@ -175,38 +175,16 @@ pub fn values(results: &GridResults) -> BTreeMap<String, RowValues> {
         for &head in &results.heads {
             let letter = head_letter(head).to_owned();
             if let Some(flat) = results.flat_cell(v, head) {
-                row.bdi.insert(letter.clone(), flat.cell.bdi);
+                row.bdi.insert(letter.clone(), flat.bdi);
                 if let Some(l) = &flat.learning {
-                    row.lp.insert(
-                        letter.clone(),
-                        LearningValue {
-                            mean_episodes_to_full_success: l.mean_episodes_to_full_success,
-                            auc: l.auc,
-                            seeds_full_success: l
-                                .episodes_to_full_success
-                                .iter()
-                                .filter(|e| e.is_some())
-                                .count(),
-                            seeds: l.seeds,
-                            per_seed: l
-                                .runs
-                                .iter()
-                                .map(|r| {
-                                    let rate = r.success.iter().filter(|s| **s).count() as f64
-                                        / r.success.len().max(1) as f64;
-                                    (r.episodes_to_full_success, rate)
-                                })
-                                .collect(),
-                            episodes: l.episodes,
-                        },
-                    );
+                    row.lp.insert(letter.clone(), l.clone());
                 }
             }
             let mut per_ground = BTreeMap::new();
             let mut total = Tally::default();
             for ground in results.grounds.iter().filter(|g| !g.is_flat()) {
                 if let Some(c) = results.cell(v, head, ground)
-                    && let Some(t) = c.cell.robustness
+                    && let Some(t) = c.robustness
                 {
                     per_ground.insert(ground.name(), t);
                     total.merge(t);
@@ -264,7 +242,7 @@ struct Resample<'a> {
 }
 
 fn column(
-    results: &GridResults,
+    results: &GridFacts,
     rows: &BTreeMap<String, RowValues>,
     name: &str,
     resample: Option<&Resample<'_>>,
@@ -317,7 +295,7 @@ fn column(
 
 /// Ranks of every column (only columns with at least one value), per vocabulary.
 fn rank_table(
-    results: &GridResults,
+    results: &GridFacts,
     rows: &BTreeMap<String, RowValues>,
     resample: Option<&Resample<'_>>,
 ) -> BTreeMap<String, BTreeMap<String, usize>> {
@@ -366,7 +344,7 @@ pub struct Ranked {
     pub spearman: BTreeMap<String, Option<f64>>,
 }
 
-pub fn ranked(results: &GridResults) -> Ranked {
+pub fn ranked(results: &GridFacts) -> Ranked {
     let values = values(results);
     let ours = rank_table(results, &values, None);
     let paper = paper_ranks();
@@ -393,7 +371,7 @@ impl Ranked {
 }
 
 /// Builds the table from a grid's results.
-pub fn table2(results: &GridResults) -> Table2 {
+pub fn table2(results: &GridFacts) -> Table2 {
     let Ranked {
         values: rows,
         ours,
@@ -429,7 +407,7 @@ pub fn table2(results: &GridResults) -> Table2 {
 /// The bootstrap of docs/report.md: each replicate draws, with replacement, the learning seeds
 /// of every (vocabulary, head) and the slope grounds of every head, and ranks again.
 fn rank_stability(
-    results: &GridResults,
+    results: &GridFacts,
     rows: &BTreeMap<String, RowValues>,
     paper: &BTreeMap<String, BTreeMap<String, usize>>,
 ) -> RankStability {

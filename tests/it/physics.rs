@@ -274,6 +274,51 @@ fn the_report_reads_the_committed_grid_as_table_2_does() {
     assert!((v.mean_rho_vs_paper.unwrap() - 0.1116).abs() < 1e-3);
     assert_eq!(v.classes[&minidog::robot::Head::Round].len(), 2);
     assert!((v.gait_body_lengths_per_s - 1.60).abs() < 0.01, "{v:?}");
+    // The claims, judged from the compact form, are the report's (table2.json, full records).
+    let claims: std::collections::BTreeMap<String, String> = table2["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            (
+                c["id"].as_str().unwrap().into(),
+                c["outcome"].as_str().unwrap().into(),
+            )
+        })
+        .collect();
+    let ours: std::collections::BTreeMap<String, String> = v
+        .claims
+        .iter()
+        .map(|(id, o)| {
+            (
+                id.clone(),
+                serde_json::to_value(o).unwrap().as_str().unwrap().into(),
+            )
+        })
+        .collect();
+    assert_eq!(ours, claims);
+    // The re-simulated knockdowns are the start bank's first 32 trials: every class they rest
+    // in has the bank's count (the bank adds a class's canonical state found later, once).
+    for head in minidog::robot::Head::ALL {
+        let record: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(grid.join(format!("cells/V1_{head}_flat.json"))).unwrap(),
+        )
+        .unwrap();
+        let bank = &record["result"]["learning"]["bank"];
+        let k = &v.knockdown_classes[&head];
+        assert_eq!((k.trials, k.diverged), (32, 0));
+        for (posture, share) in &k.shares {
+            let count = (share * 32.0).round() as u64;
+            let banked = bank[posture.to_string()].as_u64().unwrap_or(0);
+            if *posture == minidog::robot::Posture::Upright {
+                assert_eq!(banked, 0);
+            } else if count > 0 {
+                assert_eq!(count, banked, "{head} {posture}");
+            } else {
+                assert!(banked <= 1, "{head} {posture}");
+            }
+        }
+    }
     let doc = physics::build(&grid, &[("same".to_owned(), grid.clone())]).unwrap();
     for (column, w) in &doc.kendall_w {
         assert_eq!(*w, Some(1.0), "{column}");
@@ -311,6 +356,15 @@ fn the_report_reads_the_committed_grid_as_table_2_does() {
     );
     assert_eq!(variant["table2"]["V5"].as_array().unwrap().len(), 11);
     assert_eq!(json["kendall_w"]["LP_O"], 1.0);
+    assert_eq!(json["column_verdicts"]["LP_O"], "stable");
+    assert_eq!(json["influence"][0]["parameter"], "servo_kp");
+    assert_eq!(json["influence"][0]["low"], 0.0);
+    assert_eq!(json["influence"][0]["negligible"], true);
+    assert_eq!(json["most_influential"], serde_json::json!([]));
+    assert_eq!(variant["claims"]["resting_positions"], "reproduced");
+    for plot in ["physics_influence.png", "physics_heat_map.svg"] {
+        assert!(dir.path().join("plots").join(plot).is_file(), "{plot}");
+    }
     std::fs::write(dir.path().join("physics.md"), "edited").unwrap();
     let (code, err) = report(true);
     assert_eq!(code, Some(1), "{err}");

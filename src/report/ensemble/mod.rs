@@ -26,6 +26,7 @@ use crate::experiment::CellId;
 use crate::experiment::results::compact;
 use crate::experiment::results::{ExperimentRecord, RecordedAxes, ResultsFolder, Stored};
 use crate::paper::compact::{CompactCell, compact_cell};
+use crate::primitives::Vocabularies;
 use crate::robot::{Ground, Head};
 
 pub use units::{HeadData, Unit, VocabularyRow};
@@ -57,23 +58,60 @@ impl EnsembleData {
 
     /// Reads `experiment.json` and every vocabulary's cells (compact file, else full records).
     pub fn load(dir: &Path) -> Result<EnsembleData, ReportError> {
-        let meta = dir.join("experiment.json");
-        let (
-            experiment,
-            RecordedAxes {
-                vocabularies: vocabulary_names,
-                heads,
-                grounds,
-            },
-            definitions,
-        ) = super::read_experiment(dir)?;
+        EnsembleData::of(&CompactCells::load(dir)?, dir)
+    }
+
+    /// The complete vocabularies of loaded cells (`dir` names the folder in errors).
+    pub fn of(loaded: &CompactCells, dir: &Path) -> Result<EnsembleData, ReportError> {
+        let hash = &loaded.experiment.config_hash;
+        let (heads, grounds) = (&loaded.axes.heads, &loaded.axes.grounds);
+        let mut vocabularies = Vec::new();
+        let mut incomplete = Vec::new();
+        for name in &loaded.axes.vocabularies {
+            let definition = loaded.definitions.get(name).ok_or_else(|| {
+                read_error(
+                    &dir.join("experiment.json"),
+                    format!("vocabulary {name} of the grid is not defined"),
+                )
+            })?;
+            let cells = &loaded.by_vocabulary[name];
+            match units::Unit::from_cells(definition, heads, grounds, cells, hash) {
+                Ok(unit) => vocabularies.push(unit),
+                Err(why) => incomplete.push((name.clone(), why)),
+            }
+        }
+        Ok(EnsembleData {
+            experiment: loaded.experiment.clone(),
+            heads: heads.clone(),
+            grounds: grounds.clone(),
+            vocabularies,
+            incomplete,
+            from_compact: loaded.from_compact,
+        })
+    }
+}
+
+/// A results folder's cells in the compact form: its sealed `compact/` alone when it has one
+/// (every file checked against its seal), else the full records of `cells/` made compact.
+#[derive(Debug, Clone)]
+pub struct CompactCells {
+    pub experiment: ExperimentRecord,
+    pub axes: RecordedAxes,
+    pub definitions: Vocabularies,
+    /// Per vocabulary of the grid (every one, possibly empty): its lines by cell key.
+    pub by_vocabulary: BTreeMap<String, BTreeMap<String, CompactCell>>,
+    /// Read from `compact/` alone (else from `cells/`).
+    pub from_compact: bool,
+}
+
+impl CompactCells {
+    pub fn load(dir: &Path) -> Result<CompactCells, ReportError> {
+        let (experiment, axes, definitions) = super::read_experiment(dir)?;
         let hash = experiment.config_hash.clone();
         // The committed form, every file checked against its seal (damage is refused).
         let sealed = compact::seal::read_folder(dir).map_err(ReportError::Compact)?;
-        let compact_only = sealed.is_some();
-        let mut vocabularies = Vec::new();
-        let mut incomplete = Vec::new();
-        for name in &vocabulary_names {
+        let mut by_vocabulary = BTreeMap::new();
+        for name in &axes.vocabularies {
             let cells = match &sealed {
                 Some(folder) => folder
                     .files
@@ -82,27 +120,22 @@ impl EnsembleData {
                     .flat_map(|f| &f.cells)
                     .map(|c| (c.cell.key(), c.clone()))
                     .collect(),
-                None => record_cells(dir, &hash, name, &heads, &grounds)?,
+                None => record_cells(dir, &hash, name, &axes.heads, &axes.grounds)?,
             };
-            let definition = definitions.get(name).ok_or_else(|| {
-                read_error(
-                    &meta,
-                    format!("vocabulary {name} of the grid is not defined"),
-                )
-            })?;
-            match units::Unit::from_cells(definition, &heads, &grounds, &cells, &hash) {
-                Ok(unit) => vocabularies.push(unit),
-                Err(why) => incomplete.push((name.clone(), why)),
-            }
+            by_vocabulary.insert(name.clone(), cells);
         }
-        Ok(EnsembleData {
+        Ok(CompactCells {
             experiment,
-            heads,
-            grounds,
-            vocabularies,
-            incomplete,
-            from_compact: compact_only,
+            axes,
+            definitions,
+            by_vocabulary,
+            from_compact: sealed.is_some(),
         })
+    }
+
+    /// Every line, vocabulary by vocabulary.
+    pub fn lines(&self) -> impl Iterator<Item = &CompactCell> {
+        self.by_vocabulary.values().flat_map(|c| c.values())
     }
 }
 
