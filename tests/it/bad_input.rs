@@ -771,6 +771,17 @@ fn cases() -> Vec<Case> {
             )
         },
         Case {
+            args: vec!["smoke.yaml"],
+            ..case(
+                "experiment file named without its folder",
+                vec![("experiments/smoke.yaml", EXPERIMENT.to_owned())],
+                &[
+                    "smoke.yaml: cannot read the experiment file",
+                    "did you mean experiments/smoke.yaml?",
+                ],
+            )
+        },
+        Case {
             args: vec!["check", "nothere.yaml"],
             ..case(
                 "missing experiment file (check)",

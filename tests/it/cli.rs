@@ -26,10 +26,18 @@ fn every_subcommand_has_help() {
         &["bench", "logging", "--help"],
         &["report", "--help"],
         &["compare", "--help"],
+        &["replay", "--help"],
+        &["search", "--help"],
+        &["ensemble", "verify", "--help"],
+        &["physics", "report", "--help"],
     ] {
         let (code, stdout, _) = runner(args);
         assert_eq!(code, 0, "{args:?}");
         assert!(stdout.contains("Usage"), "{args:?}: {stdout}");
+        // Wrapped (to the terminal; to clap's 100 columns where there is none, as here).
+        for line in stdout.lines() {
+            assert!(line.chars().count() <= 100, "{args:?}: {line}");
+        }
     }
 }
 

@@ -92,6 +92,10 @@ fn binary() -> &'static Binary {
         });
         assert_eq!(json.0, 0, "{}", json.2);
         assert_eq!(table.0, 0, "{}", table.2);
+        // The work it is doing, on stderr (a spinner on a terminal; here, not one, a line);
+        // nothing beside the JSON on stdout.
+        assert_eq!(table.2, "  knockdown trials (initial states) ...\n");
+        assert_eq!(json.2, "");
         Binary {
             _dir: dir,
             file,

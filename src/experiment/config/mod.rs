@@ -382,10 +382,24 @@ impl Experiment {
         let text = crate::files::read_text(path, crate::files::TEXT_LIMIT).map_err(|e| {
             ConfigError::File {
                 path: path.to_owned(),
-                message: format!("cannot read the experiment file: {e}"),
+                message: format!(
+                    "cannot read the experiment file: {e}{}",
+                    Experiment::suggestion(path)
+                ),
             }
         })?;
         Experiment::from_yaml(path, &text)
+    }
+
+    /// For a relative path that names no file: "; did you mean experiments/<path>?" when that
+    /// file exists (the experiments live there), else nothing.
+    fn suggestion(path: &Path) -> String {
+        let nearby = Path::new("experiments").join(path);
+        if path.is_relative() && !path.exists() && nearby.is_file() {
+            format!("; did you mean {}?", nearby.display())
+        } else {
+            String::new()
+        }
     }
 
     /// Validates experiment text as if read from `path` (included files are relative to it).

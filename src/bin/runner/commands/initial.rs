@@ -43,6 +43,8 @@ pub struct InitialArgs {
 
 pub fn run(args: &InitialArgs) -> Result<(), AnyError> {
     let (head, ground) = (args.model.head, args.model.ground);
+    let activity = super::Activity::start(args.json && args.out.is_none());
+    activity.phase("knockdown trials (initial states)");
     let export = match &args.experiment {
         Some(path) => {
             let exp = Experiment::load(path)?;
@@ -62,6 +64,7 @@ pub fn run(args: &InitialArgs) -> Result<(), AnyError> {
                 .install(|| Ok(initial_export::export(&model, &gait, &settings, seed)?))?
         }
     };
+    drop(activity);
     let json = export.to_json();
     if let Some(out) = &args.out {
         // Atomically, as every output: a kill never leaves half an export under its name.

@@ -212,3 +212,47 @@ impl Timings {
         )
     }
 }
+
+/// What a single-cell command is doing, on stderr: on a terminal a spinner with the phase and
+/// its elapsed time (work of tens of seconds shows that it moves); otherwise one line per phase;
+/// nothing when `quiet`.
+pub struct Activity {
+    quiet: bool,
+    spinner: Option<indicatif::ProgressBar>,
+}
+
+impl Activity {
+    pub fn start(quiet: bool) -> Activity {
+        use std::io::IsTerminal;
+        let spinner = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = indicatif::ProgressBar::new_spinner();
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("  {spinner} {msg} ({elapsed})")
+                    .expect("a valid template"),
+            );
+            bar.enable_steady_tick(std::time::Duration::from_millis(120));
+            bar
+        });
+        Activity { quiet, spinner }
+    }
+
+    /// A new phase: the spinner's message, or a line.
+    pub fn phase(&self, phase: &str) {
+        match &self.spinner {
+            Some(bar) => {
+                bar.reset_elapsed();
+                bar.set_message(format!("{phase} ..."));
+            }
+            None if !self.quiet => eprintln!("  {phase} ..."),
+            None => {}
+        }
+    }
+}
+
+impl Drop for Activity {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.spinner {
+            bar.finish_and_clear();
+        }
+    }
+}

@@ -15,7 +15,9 @@ use super::AnyError;
 #[command(after_help = "\
 A log written by the runner (results/<name>/logs/<cell>.mcap) carries the compiled model \
 (model.mjb), the variant's MJCF, experiment.json, and for every sequence what it executed and \
-its exact start state; every frame holds the full state. Replay loads the model from the log \
+its exact start state. Every frame holds qpos, qvel, act, the servo targets and setpoints and \
+the sha256 of the complete state; every 10th frame (0, 10, 20, …) also holds the complete state \
+(integration state, servo state, tick count, motion history). Replay loads the model from the log \
 alone, restores each start state, executes the sequence again through the same code and \
 compares each frame's state (integration state, servo targets and setpoints, tick count, motion \
 history) with the logged one, bit for bit; then logs the sequence again in memory and compares \

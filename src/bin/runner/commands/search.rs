@@ -98,9 +98,12 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
         let threads = args.common.jobs.jobs as usize;
         schedule::guard_command("search", steps.total() as f64, threads, &model, &advice)?;
     }
-    let quiet = args.common.json;
+    let activity = super::Activity::start(args.common.json);
     let (prepared, (doc, searched), walls) = args.common.jobs.install(|| {
         let clock = std::time::Instant::now();
+        if args.from.is_none() {
+            activity.phase("knockdown trials (initial states)");
+        }
         let prepared = match &args.from {
             Some(path) => from_export(path, &model, &gait, &settings)?,
             None => {
@@ -119,15 +122,12 @@ pub fn run(args: &SearchArgs) -> Result<(), AnyError> {
                 store: &TransitionStore::default(),
                 stop: minidog::primitives::Stop::NEVER,
             },
-            |phase| {
-                if !quiet {
-                    eprintln!("  {phase} ...");
-                }
-            },
+            |phase| activity.phase(phase),
         )?;
         let search_s = clock.elapsed().as_secs_f64() - knockdown_s;
         Ok((prepared, searched, [knockdown_s, search_s]))
     })?;
+    drop(activity);
     let mut timings = Timings {
         jobs: args.common.jobs.jobs,
         simulated: searched,
