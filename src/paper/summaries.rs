@@ -28,14 +28,14 @@ pub const LEARNING_EVALUATIONS: &str = "learning_evaluations.csv";
 
 /// `learning_curves.csv` and `learning_evaluations.csv`, in grid order, then by seed index and
 /// episode. From full records' `result.learning.runs` only (compact lines keep no episodes).
-/// `seed` is the learning seed's index; in the curves `episode` numbers the training episodes
+/// `learning_seed` is the learning seed's index; in the curves `episode` numbers the training episodes
 /// from 1 and `success` is 0 or 1; in the evaluations `episode` is the training episodes done
 /// before the greedy evaluation (0: before any).
 fn learning_csvs(cells: &[CellId], records: &[Option<CellRecord>]) -> (String, String) {
     use std::fmt::Write as _;
-    let mut curves = String::from("vocabulary,head,ground,seed,episode,success\n");
+    let mut curves = String::from("vocabulary,head,ground,learning_seed,episode,success\n");
     let mut evaluations =
-        String::from("vocabulary,head,ground,seed,episode,greedy_success_share\n");
+        String::from("vocabulary,head,ground,learning_seed,episode,greedy_success_share\n");
     for (cell, record) in cells.iter().zip(records) {
         let Some(runs) = record
             .as_ref()

@@ -37,15 +37,18 @@ pub(crate) fn register_font() {
 }
 
 /// Six distinguishable colours, one per vocabulary (Okabe–Ito).
+/// Okabe–Ito's colour-blind-safe palette, ordered so that the six vocabularies (the first six)
+/// never pair two alike hues of alike lightness: blue, orange, bluish green, reddish purple,
+/// black, sky blue (light against V1's dark blue); vermillion and yellow after them.
 const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(230, 159, 0),
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
+    RGBColor(0, 0, 0),
     RGBColor(86, 180, 233),
     RGBColor(213, 94, 0),
     RGBColor(240, 228, 66),
-    RGBColor(0, 0, 0),
 ];
 
 pub(crate) fn colour(i: usize) -> RGBColor {
@@ -412,6 +415,11 @@ impl Survival {
         }
     }
 
+    /// Line width of series `i` of `n`: 2 px for the last, 2 px more for each before it.
+    fn width(i: usize, n: usize) -> u32 {
+        2 + 2 * (n.saturating_sub(i + 1)) as u32
+    }
+
     /// The step curve's corners: (episodes, share of seeds at full success by then).
     fn steps(seeds: &[Option<usize>], episodes: usize) -> Vec<(f64, f64)> {
         let n = seeds.len().max(1) as f64;
@@ -448,7 +456,10 @@ impl Plot for Survival {
             .series
             .iter()
             .enumerate()
-            .map(|(i, (v, _))| (v.clone(), Swatch::Line(colour(i).stroke_width(2))))
+            .map(|(i, (v, _))| {
+                let width = Survival::width(i, self.series.len());
+                (v.clone(), Swatch::Line(colour(i).stroke_width(width)))
+            })
             .collect();
         legend_strip(&strip, &items)?;
         let mut chart = t!(ChartBuilder::on(&body)
@@ -464,10 +475,13 @@ impl Plot for Survival {
             .y_desc("share of seeds at 100%")
             .label_style((FONT, 13))
             .draw());
+        // Curves often coincide (every seed at full success): each is drawn narrower than the
+        // one before, so that coinciding curves show as nested stripes, at their exact values.
+        let n = self.series.len();
         for (i, (_, seeds)) in self.series.iter().enumerate() {
             t!(chart.draw_series(LineSeries::new(
                 Survival::steps(seeds, self.episodes),
-                colour(i).stroke_width(2)
+                colour(i).stroke_width(Survival::width(i, n))
             )));
         }
         Ok(())
@@ -478,6 +492,8 @@ impl Plot for Survival {
 struct GroupedBars {
     name: &'static str,
     caption: &'static str,
+    /// What the groups are (the x axis).
+    x_desc: &'static str,
     y_desc: &'static str,
     /// The values are counts: whole-number ticks.
     counts: bool,
@@ -516,6 +532,7 @@ fn bdi_bars(results: &GridResults, doc: &ReportDocument) -> GroupedBars {
     GroupedBars {
         name: "bdi",
         caption: "BDI per vocabulary and head (flat ground)",
+        x_desc: "vocabulary",
         y_desc: "BDI",
         counts: false,
         groups: results.vocabularies.clone(),
@@ -542,6 +559,7 @@ fn knockdown_bars(results: &GridResults) -> GroupedBars {
         .collect();
     GroupedBars {
         name: "knockdown_classes",
+        x_desc: "resting class of the knockdown",
         caption: "Knockdowns per head (learner's start bank, flat: toppled and settled trials \
                   only, Upright not shown)",
         y_desc: "knockdowns",
@@ -567,7 +585,7 @@ impl Plot for GroupedBars {
         let mut chart = t!(ChartBuilder::on(root)
             .caption(self.caption, (FONT, 16))
             .margin(12)
-            .x_label_area_size(40)
+            .x_label_area_size(58)
             .y_label_area_size(55)
             .build_cartesian_2d(0.0..n, 0.0..top));
         let y_tick = |v: &f64| {
@@ -590,9 +608,14 @@ impl Plot for GroupedBars {
             .y_labels(y_labels)
             .y_label_formatter(&y_tick)
             .y_desc(self.y_desc)
+            .x_desc(self.x_desc)
             .label_style((FONT, 13))
             .draw());
         let width = 0.8 / self.series.len().max(1) as f64;
+        let zero_font = (FONT, 12)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Bottom));
         for (j, (label, values)) in self.series.iter().enumerate() {
             let c = colour(j);
             let bars = values.iter().enumerate().filter_map(|(i, v)| {
@@ -602,6 +625,15 @@ impl Plot for GroupedBars {
             t!(chart.draw_series(bars))
                 .label(label.clone())
                 .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
+            // A zero would be no bar at all: a flat one in its colour and a "0" mark it.
+            let zeros = values.iter().enumerate().filter(|(_, v)| **v == Some(0.0));
+            for (i, _) in zeros {
+                let x0 = i as f64 + 0.1 + j as f64 * width;
+                let mark = EmptyElement::at((x0 + width * 0.475, 0.0))
+                    + Rectangle::new([(-12, -3), (12, 0)], c.filled())
+                    + Text::new("0", (0, -5), zero_font.clone());
+                t!(chart.draw_series(std::iter::once(mark)));
+            }
         }
         // The group labels below the axis line, in the x label area.
         t!(
@@ -646,7 +678,7 @@ impl RobustnessHeat {
                             .and_then(|t| t.share())
                     })
                     .collect();
-                rows.push((format!("{v} {}", head_letter(h)), shares));
+                rows.push((format!("{v} {h}"), shares));
             }
         }
         RobustnessHeat {
@@ -687,8 +719,9 @@ impl Plot for RobustnessHeat {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         t!(root.fill(&WHITE));
         let area = t!(root.titled(
-            "Robustness: share of flat solutions that still succeed, per slope ground",
-            (FONT, 17),
+            "Robustness: share of flat solutions that still succeed (rows: vocabulary and \
+             head; columns: slope ground, direction and degrees)",
+            (FONT, 16),
         ));
         let (w, _) = area.dim_in_pixel();
         let (cells, bar) = area.split_horizontally(w.saturating_sub(Self::BAR_STRIP_PX));
@@ -697,7 +730,7 @@ impl Plot for RobustnessHeat {
             .margin(Self::MARGIN)
             .margin_top(Self::MARGIN + Self::COLUMN_LABELS_PX)
             .margin_bottom(Self::MARGIN + Self::NOTE_PX)
-            .margin_left(72)
+            .margin_left(120)
             .build_cartesian_2d(0.0..nx, 0.0..ny));
         let text = |h, v, c: &RGBColor| (FONT, 13).into_font().color(c).pos(Pos::new(h, v));
         for (r, (label, shares)) in self.rows.iter().enumerate() {
@@ -899,6 +932,7 @@ mod tests {
         GroupedBars {
             name: "bars",
             caption: "A grouped bar chart",
+            x_desc: "vocabulary",
             y_desc: "value",
             counts: true,
             groups: vec!["V1".into(), "V2".into()],

@@ -348,8 +348,7 @@ fn summaries_list_every_cell_with_flattened_values() {
     assert_eq!(lines.len(), 13);
     assert_eq!(
         lines[0],
-        "vocabulary,head,ground,status,reason,file,seed,a,frames,from_flat,n,nested.list.len,\
-         nested.twice_a"
+        "vocabulary,head,ground,status,reason,file,cell_seed,a,frames,from_flat,n,nested.twice_a"
     );
     assert_unique_header(&csv);
     // The seed as decimal text: exact for every u64.
@@ -361,8 +360,9 @@ fn summaries_list_every_cell_with_flattened_values() {
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json["counts"]["cells"], 12);
     assert_eq!(json["counts"]["failed"], 3);
-    assert_eq!(json["cells"][0]["values"]["nested.list.len"], 3);
-    assert_eq!(json["cells"][0]["seed"], seed.to_string());
+    // A series (the fake's `nested.list`, numbers) has no length column: the config gives it.
+    assert!(json["cells"][0]["values"].get("nested.list.len").is_none());
+    assert_eq!(json["cells"][0]["cell_seed"], seed.to_string());
     // The learning tables are the paper's computer's summary files: the generic runner with
     // the fake computer writes only its own two.
     for file in ["learning_curves.csv", "learning_evaluations.csv"] {
@@ -442,36 +442,37 @@ fn summaries_name_each_column_once_and_tabulate_learning_runs() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
-        "vocabulary,head,ground,status,reason,file,seed,bdi,learning.ground,learning.head,\
-         learning.runs.len,learning.seeds,learning.vocabulary,result.head"
+        "vocabulary,head,ground,status,reason,file,cell_seed,bdi,learning.runs.len,\
+         learning.seeds,result.head"
     );
+    // The nested `learning.vocabulary`, `.head` and `.ground` repeat the cell: left out.
     assert_eq!(
         lines[1],
-        format!("V1,original,flat,ok,,cells/V1_original_flat.json,{big},1.5,flat,original,2,2,V1,")
+        format!("V1,original,flat,ok,,cells/V1_original_flat.json,{big},1.5,2,2,")
     );
     assert_eq!(
         lines[2],
-        "V1,original,up22,ok,,cells/V1_original_up22.json,7,2,,,,,,round"
+        "V1,original,up22,ok,,cells/V1_original_up22.json,7,2,,,round"
     );
     assert_eq!(
         lines[3],
-        "V2,original,flat,missing,,cells/V2_original_flat.json,,,,,,,,"
+        "V2,original,flat,missing,,cells/V2_original_flat.json,,,,,"
     );
     let json: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
-    assert_eq!(json["cells"][0]["seed"], big.to_string());
+    assert_eq!(json["cells"][0]["cell_seed"], big.to_string());
     assert!(json["cells"][0]["values"].get("vocabulary").is_none());
     assert_eq!(json["cells"][1]["values"]["result.head"], "round");
-    assert!(json["cells"][2]["seed"].is_null());
+    assert!(json["cells"][2]["cell_seed"].is_null());
 
     assert_eq!(
         read("learning_curves.csv"),
-        "vocabulary,head,ground,seed,episode,success\n\
+        "vocabulary,head,ground,learning_seed,episode,success\n\
          V1,original,flat,0,1,0\nV1,original,flat,0,2,1\nV1,original,flat,0,3,1\n\
          V1,original,flat,1,1,1\nV1,original,flat,1,2,0\nV1,original,flat,1,3,1\n"
     );
     assert_eq!(
         read("learning_evaluations.csv"),
-        "vocabulary,head,ground,seed,episode,greedy_success_share\n\
+        "vocabulary,head,ground,learning_seed,episode,greedy_success_share\n\
          V1,original,flat,0,0,0\nV1,original,flat,0,3,1\n\
          V1,original,flat,1,0,0.25\nV1,original,flat,1,3,0.3333333333333333\n"
     );

@@ -37,10 +37,10 @@ fn smoke_grid_is_identical_for_one_and_two_jobs() {
     let unique: std::collections::BTreeSet<&str> = header.iter().copied().collect();
     assert_eq!(unique.len(), header.len(), "{header:?}");
     for (file, head, rows) in [
-        ("learning_curves.csv", "seed,episode,success", 10),
+        ("learning_curves.csv", "learning_seed,episode,success", 10),
         (
             "learning_evaluations.csv",
-            "seed,episode,greedy_success_share",
+            "learning_seed,episode,greedy_success_share",
             4,
         ),
     ] {

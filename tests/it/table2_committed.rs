@@ -137,3 +137,55 @@ fn the_report_remembers_its_seed_runs() {
     let json: serde_json::Value = serde_json::from_str(&read("table2.json")).unwrap();
     assert_eq!(json["knockdown_seeds"]["seeds"], serde_json::json!([1, 2]));
 }
+
+/// docs/report.md's data dictionary names exactly the columns of the committed summary.csv:
+/// each row's backticked names, with `X` for every fallen class and `<phase>` for the phases
+/// its text lists, expand to the header's columns.
+#[test]
+fn the_data_dictionary_names_every_summary_column() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/report.md")).unwrap();
+    let section = doc
+        .split("## The summary tables: a data dictionary")
+        .nth(1)
+        .expect("the dictionary section");
+    let ticked = |text: &str| -> Vec<String> {
+        text.split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_owned)
+            .collect()
+    };
+    let mut named = std::collections::BTreeSet::new();
+    for row in section.lines().filter(|l| l.starts_with("| `")) {
+        let cells: Vec<&str> = row.split(" | ").collect();
+        let phases: Vec<String> = ticked(cells[3]);
+        for name in ticked(cells[0]) {
+            if name.contains(".X") || name.ends_with(".X") {
+                for class in ["Head", "Left", "Right", "Back"] {
+                    named.insert(name.replace(".X", &format!(".{class}")));
+                }
+            } else if name.contains("<phase>") {
+                for phase in phases.iter().filter(|p| !p.contains('.')) {
+                    named.insert(name.replace("<phase>", phase));
+                }
+            } else {
+                named.insert(name);
+            }
+        }
+    }
+    let csv = std::fs::read_to_string(root.join("results/full_grid/summary.csv")).unwrap();
+    let header: std::collections::BTreeSet<String> = csv
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let missing: Vec<&String> = header.difference(&named).collect();
+    let extra: Vec<&String> = named.difference(&header).collect();
+    assert!(
+        missing.is_empty() && extra.is_empty(),
+        "not in the dictionary: {missing:?}; not in summary.csv: {extra:?}"
+    );
+}

@@ -43,10 +43,13 @@ pub struct SummaryRow {
     pub reason: Option<String>,
     pub file: String,
     /// The cell's seed (a u64) as decimal text: JSON readers that hold numbers as doubles
-    /// (jq 1.6, JavaScript) would round seeds above 2^53. `None` for a missing cell.
-    pub seed: Option<String>,
-    /// Without the result's top-level keys that repeat a leading column with the same value
-    /// (`vocabulary`, `head`, `ground`); one that differs is kept as `result.<key>`.
+    /// (jq 1.6, JavaScript) would round seeds above 2^53. `None` for a missing cell. Named
+    /// `cell_seed`, so that no table calls two seeds `seed` (the learning tables have
+    /// `learning_seed`).
+    pub cell_seed: Option<String>,
+    /// Without the result's keys, at any depth, that repeat a leading column with the same
+    /// value (`vocabulary`, `learning.head`, …); a top-level one that differs is kept as
+    /// `result.<key>`.
     pub values: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
@@ -58,7 +61,7 @@ const LEADING_COLUMNS: [&str; 7] = [
     "status",
     "reason",
     "file",
-    "seed",
+    "cell_seed",
 ];
 
 /// Nesting depth of result objects flattened into summary columns.
@@ -77,15 +80,18 @@ impl SummaryRow {
             status: record.map_or("missing", |r| r.status.name()).into(),
             reason: record.and_then(|r| r.reason.clone()),
             file: ResultsFolder::cell_file(cell),
-            seed: record.map(|r| r.seed.to_string()),
+            cell_seed: record.map(|r| r.seed.to_string()),
             values: std::collections::BTreeMap::new(),
         };
         row.values = values
             .into_iter()
-            .filter_map(|(k, v)| match row.leading(&k) {
-                Some(same) if v.as_str() == Some(same) => None,
-                Some(_) => Some((format!("result.{k}"), v)),
-                None => Some((k, v)),
+            .filter_map(|(k, v)| {
+                let last = k.rsplit('.').next().unwrap_or(&k);
+                match row.leading(last) {
+                    Some(same) if v.as_str() == Some(same) => None,
+                    Some(_) if last == k => Some((format!("result.{k}"), v)),
+                    _ => Some((k, v)),
+                }
             })
             .collect();
         row
@@ -101,7 +107,7 @@ impl SummaryRow {
             "status" => &self.status,
             "reason" => self.reason.as_deref().unwrap_or(""),
             "file" => &self.file,
-            "seed" => self.seed.as_deref().unwrap_or(""),
+            "cell_seed" => self.cell_seed.as_deref().unwrap_or(""),
             _ => return None,
         })
     }
@@ -115,14 +121,15 @@ impl SummaryRow {
             status: line.status.name().into(),
             reason: line.reason.clone(),
             file: format!("compact/{}.jsonl", cell.vocabulary),
-            seed: Some(line.seed.to_string()),
+            cell_seed: Some(line.seed.to_string()),
             values: std::collections::BTreeMap::new(),
         }
     }
 }
 
 /// Scalars (numbers, booleans, strings) of nested objects, keyed by dotted path; arrays are
-/// summarised by their length.
+/// summarised by their length (`.len`), except series (arrays of numbers and nulls, such as a
+/// learning curve), whose length the configuration gives and would repeat a column.
 fn flatten(
     prefix: &str,
     v: &serde_json::Value,
@@ -143,7 +150,10 @@ fn flatten(
             }
         }
         serde_json::Value::Array(items) if !prefix.is_empty() => {
-            out.insert(format!("{prefix}.len"), items.len().into());
+            let series = !items.is_empty() && items.iter().all(|x| x.is_number() || x.is_null());
+            if !series {
+                out.insert(format!("{prefix}.len"), items.len().into());
+            }
         }
         serde_json::Value::Number(_)
         | serde_json::Value::Bool(_)
@@ -183,7 +193,7 @@ fn summary_csv(rows: &[SummaryRow]) -> String {
             csv_field(&r.status),
             csv_field(r.reason.as_deref().unwrap_or("")),
             csv_field(&r.file),
-            csv_field(r.seed.as_deref().unwrap_or("")),
+            csv_field(r.cell_seed.as_deref().unwrap_or("")),
         ];
         for c in &columns {
             fields.push(match r.values.get(*c) {
@@ -289,11 +299,16 @@ mod tests {
     fn results_flatten_to_dotted_scalars() {
         let v = serde_json::json!({
             "n": 1, "s": "x", "b": true, "nothing": null,
-            "deep": { "a": { "b": 1, "too_deep": { "c": 1 } }, "list": [1, 2] },
+            "deep": { "a": { "b": 1, "too_deep": { "c": 1 } }, "list": [[1], [2]] },
+            "curve": [0.5, null, 1], "empty": [],
         });
         let mut out = std::collections::BTreeMap::new();
         flatten("", &v, FLATTEN_DEPTH, &mut out);
         let keys: Vec<&str> = out.keys().map(String::as_str).collect();
-        assert_eq!(keys, ["b", "deep.a.b", "deep.list.len", "n", "s"]);
+        // A series (`curve`) is left out; other arrays are counted.
+        assert_eq!(
+            keys,
+            ["b", "deep.a.b", "deep.list.len", "empty.len", "n", "s"]
+        );
     }
 }

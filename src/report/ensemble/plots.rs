@@ -116,6 +116,22 @@ fn span(values: impl IntoIterator<Item = f64>, zero: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// V1–V6 in every ensemble plot: vermillion, apart from the sampled vocabularies' blue.
+const PAPER_COLOUR: RGBColor = RGBColor(213, 94, 0);
+
+/// `n` with thousands separators: 1,000,000.
+fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 fn legend_line(c: RGBColor) -> impl Fn(BackendCoord) -> PathElement<BackendCoord> {
     move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
 }
@@ -144,20 +160,21 @@ impl Plot for NullRho<'_> {
             .chain(&perm)
             .flatten()
             .fold(0.0, |a: f64, b| a.max(*b));
-        // Headroom: the legend sits above the bars.
-        let top = if top > 0.0 { top * 1.6 } else { 0.1 };
+        // Headroom: the legend sits above the bars and the lines end below it.
+        let data_top = if top > 0.0 { top } else { 0.0625 };
+        let top = data_top * 1.6;
         let caption = if n.consistent_sets == 0 {
             "Table 2 agreement: no consistent six-set; the permutation baseline alone".to_owned()
         } else if null.is_none() {
             format!(
                 "Table 2 agreement: no ρ defined in any of the {} consistent six-sets; \
                  the permutation baseline alone",
-                n.consistent_sets
+                thousands(n.consistent_sets)
             )
         } else {
             format!(
                 "Table 2 agreement: mean ρ over {} consistent six-sets ({}) against random ranks",
-                n.sets.saturating_sub(n.undefined),
+                thousands(n.sets.saturating_sub(n.undefined)),
                 n.method
             )
         };
@@ -186,7 +203,7 @@ impl Plot for NullRho<'_> {
             t!(chart.draw_series(bars))
                 .label(format!(
                     "consistent six-sets playing V1–V6 ({}, {})",
-                    n.sets.saturating_sub(n.undefined),
+                    thousands(n.sets.saturating_sub(n.undefined)),
                     n.method
                 ))
                 .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.filled()));
@@ -203,11 +220,11 @@ impl Plot for NullRho<'_> {
             t!(chart.draw_series(LineSeries::new(outline, BLACK.stroke_width(2))))
                 .label(format!(
                     "permutation baseline: random ranks ({} draws)",
-                    p.draws
+                    thousands(p.draws)
                 ))
                 .legend(legend_line(BLACK));
         }
-        let vertical = |x: f64| vec![(x, 0.0), (x, top)];
+        let vertical = |x: f64| vec![(x, 0.0), (x, data_top * 1.1)];
         t!(chart.draw_series(DashedLineSeries::new(
             vertical(REPRODUCES),
             6,
@@ -230,7 +247,7 @@ impl Plot for NullRho<'_> {
                 .legend(legend_line(c));
         }
         if let Some(ours) = n.ours_mean_rho.filter(|m| m.is_finite()) {
-            let c = colour(5);
+            let c = PAPER_COLOUR;
             t!(chart.draw_series(LineSeries::new(vertical(ours), c.stroke_width(2))))
                 .label(format!("our V1–V6, mean ρ = {ours:.3}"))
                 .legend(legend_line(c));
@@ -260,6 +277,8 @@ struct Scatter<'a> {
     y_desc: &'static str,
     x: Axis,
     y: Axis,
+    /// Which points are censored (drawn open), where the y value can be.
+    censored: Option<fn(&VocabularyRow, Head) -> bool>,
     rows: &'a [VocabularyRow],
 }
 
@@ -272,6 +291,11 @@ impl<'a> Scatter<'a> {
             y_desc: "LP: mean episodes to full success (lower is better)",
             x: |r, h| value(r, "BDI", h),
             y: |r, h| value(r, "LP", h),
+            censored: Some(|r, h| {
+                r.heads
+                    .get(head_letter(h))
+                    .is_some_and(|x| x.seeds_full_success < x.seeds)
+            }),
             rows,
         }
     }
@@ -284,9 +308,60 @@ impl<'a> Scatter<'a> {
             y_desc: "BDI",
             x: |r, _| Some(r.flx).filter(|v| v.is_finite()),
             y: |r, h| value(r, "BDI", h),
+            censored: None,
             rows,
         }
     }
+}
+
+/// Label offsets (pixels from the point, the text's left bottom) tried in turn, so that no two
+/// V1–V6 labels overlap each other or a V1–V6 point.
+const LABEL_OFFSETS: [(i32, i32); 8] = [
+    (7, -6),
+    (7, 18),
+    (-30, -6),
+    (-30, 18),
+    (7, -20),
+    (-30, -20),
+    (7, 32),
+    (-30, 32),
+];
+const LABEL_BOX: (i32, i32) = (24, 13);
+
+/// Where each labelled point's label goes: the first offset whose box is clear of the boxes
+/// already placed and of every labelled point.
+fn place_labels(points: &[(i32, i32)]) -> Vec<(i32, i32)> {
+    let overlaps = |a: (i32, i32, i32, i32), b: (i32, i32, i32, i32)| {
+        a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+    };
+    let label_box = |(px, py): (i32, i32), (dx, dy): (i32, i32)| {
+        (
+            px + dx,
+            py + dy - LABEL_BOX.1,
+            px + dx + LABEL_BOX.0,
+            py + dy,
+        )
+    };
+    let dots: Vec<(i32, i32, i32, i32)> = points
+        .iter()
+        .map(|&(x, y)| (x - 5, y - 5, x + 5, y + 5))
+        .collect();
+    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+    points
+        .iter()
+        .map(|&p| {
+            let offset = LABEL_OFFSETS
+                .iter()
+                .copied()
+                .find(|&o| {
+                    let b = label_box(p, o);
+                    !placed.iter().chain(&dots).any(|&q| overlaps(b, q))
+                })
+                .unwrap_or(LABEL_OFFSETS[0]);
+            placed.push(label_box(p, offset));
+            offset
+        })
+        .collect()
 }
 
 impl Plot for Scatter<'_> {
@@ -300,76 +375,116 @@ impl Plot for Scatter<'_> {
         t!(root.fill(&WHITE));
         let area = t!(root.titled(self.caption, (FONT, 17)));
         let (strip, body) = area.split_vertically(34);
-        let (sampled_colour, paper_colour) = (colour(0).mix(0.55), colour(5));
+        let (sampled_colour, paper_colour) = (colour(0).mix(0.55), PAPER_COLOUR);
         let sampled = self.rows.iter().filter(|r| r.sampled).count();
-        legend_strip(
-            &strip,
-            &[
-                (
-                    format!("sampled vocabularies ({sampled})"),
-                    sampled_colour.filled(),
-                    3,
-                ),
-                (
-                    "V1–V6 (the paper's vocabularies)".to_owned(),
-                    paper_colour.filled(),
-                    5,
-                ),
-            ],
-        )?;
-        for (panel, head) in body.split_evenly((1, 3)).iter().zip(Head::ALL) {
-            let points: Vec<(f64, f64, &VocabularyRow)> = self
-                .rows
-                .iter()
-                .filter_map(|r| Some(((self.x)(r, head)?, (self.y)(r, head)?, r)))
-                .collect();
-            let (x0, x1) = span(points.iter().map(|p| p.0), true);
-            let (y0, y1) = span(points.iter().map(|p| p.1), true);
-            let mut chart = t!(ChartBuilder::on(panel)
-                .caption(format!("{head} head ({})", head_letter(head)), (FONT, 15))
-                .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(55)
-                .build_cartesian_2d(x0..x1, y0..y1));
-            t!(chart
-                .configure_mesh()
-                .x_desc(self.x_desc)
-                .y_desc(self.y_desc)
-                .label_style((FONT, 12))
-                .draw());
-            if points.is_empty() {
-                t!(chart.draw_series(std::iter::once(Text::new(
-                    "no vocabulary with values for this head",
-                    ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
-                    (FONT, 13)
-                        .into_font()
-                        .color(&GREY)
-                        .pos(Pos::new(HPos::Center, VPos::Center)),
-                ))));
-            }
-            t!(
-                chart.draw_series(points.iter().filter(|p| p.2.sampled).map(|p| Circle::new(
-                    (p.0, p.1),
-                    3,
-                    sampled_colour.filled()
-                )))
-            );
-            // V1–V6 over the sampled points.
-            t!(
-                chart.draw_series(points.iter().filter(|p| !p.2.sampled).map(|p| {
-                    EmptyElement::at((p.0, p.1))
-                        + Circle::new((0, 0), 5, paper_colour.filled())
-                        + Text::new(
-                            p.2.name.clone(),
-                            (7, -7),
-                            (FONT, 12)
-                                .into_font()
-                                .color(&paper_colour)
-                                .pos(Pos::new(HPos::Left, VPos::Bottom)),
-                        )
-                }))
-            );
+        let mut legend = vec![
+            (
+                format!("sampled vocabularies ({sampled})"),
+                sampled_colour.filled(),
+                3,
+            ),
+            (
+                "V1–V6 (the paper's vocabularies)".to_owned(),
+                paper_colour.filled(),
+                5,
+            ),
+        ];
+        if self.censored.is_some() {
+            legend.push((
+                "open: some seeds never reached full success (counted as episodes + 1)".to_owned(),
+                BLACK.stroke_width(1),
+                4,
+            ));
         }
+        legend_strip(&strip, &legend)?;
+        // One y scale for the three panels, so that heads compare at a glance.
+        let all_y = Head::ALL
+            .iter()
+            .flat_map(|&h| self.rows.iter().filter_map(move |r| (self.y)(r, h)));
+        let (y0, y1) = span(all_y, true);
+        for (panel, head) in body.split_evenly((1, 3)).iter().zip(Head::ALL) {
+            self.panel(panel, head, (y0, y1), (sampled_colour, paper_colour))?;
+        }
+        Ok(())
+    }
+}
+
+impl Scatter<'_> {
+    fn panel<DB: DrawingBackend>(
+        &self,
+        panel: &DrawingArea<DB, Shift>,
+        head: Head,
+        (y0, y1): (f64, f64),
+        (sampled_colour, paper_colour): (RGBAColor, RGBColor),
+    ) -> Result<(), String> {
+        let points: Vec<(f64, f64, &VocabularyRow, bool)> = self
+            .rows
+            .iter()
+            .filter_map(|r| {
+                let censored = self.censored.is_some_and(|c| c(r, head));
+                Some(((self.x)(r, head)?, (self.y)(r, head)?, r, censored))
+            })
+            .collect();
+        let (x0, x1) = span(points.iter().map(|p| p.0), true);
+        let mut chart = t!(ChartBuilder::on(panel)
+            .caption(format!("{head} head ({})", head_letter(head)), (FONT, 15))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x0..x1, y0..y1));
+        t!(chart
+            .configure_mesh()
+            .x_desc(self.x_desc)
+            .y_desc(self.y_desc)
+            .label_style((FONT, 12))
+            .draw());
+        if points.is_empty() {
+            t!(chart.draw_series(std::iter::once(Text::new(
+                "no vocabulary with values for this head",
+                ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
+                (FONT, 13)
+                    .into_font()
+                    .color(&GREY)
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+            ))));
+        }
+        let style = |censored: bool, c: RGBAColor| {
+            if censored {
+                c.stroke_width(1)
+            } else {
+                c.filled()
+            }
+        };
+        t!(
+            chart.draw_series(points.iter().filter(|p| p.2.sampled).map(|p| Circle::new(
+                (p.0, p.1),
+                3,
+                style(p.3, sampled_colour)
+            )))
+        );
+        // V1–V6 over the sampled points, their labels placed clear of each other.
+        let paper: Vec<&(f64, f64, &VocabularyRow, bool)> =
+            points.iter().filter(|p| !p.2.sampled).collect();
+        let pixels: Vec<(i32, i32)> = paper
+            .iter()
+            .map(|p| chart.backend_coord(&(p.0, p.1)))
+            .collect();
+        let offsets = place_labels(&pixels);
+        let ink = paper_colour.to_rgba();
+        t!(
+            chart.draw_series(paper.iter().zip(offsets).map(|(p, offset)| {
+                EmptyElement::at((p.0, p.1))
+                    + Circle::new((0, 0), 5, style(p.3, ink).stroke_width(2))
+                    + Text::new(
+                        p.2.name.clone(),
+                        offset,
+                        (FONT, 12)
+                            .into_font()
+                            .color(&paper_colour)
+                            .pos(Pos::new(HPos::Left, VPos::Bottom)),
+                    )
+            }))
+        );
         Ok(())
     }
 }
@@ -442,8 +557,6 @@ struct Forest<'a> {
     rules: &'a [RuleResult],
 }
 
-/// Rows above the rules kept free for the legend.
-const LEGEND_ROWS: f64 = 3.5;
 const ROW_PX: u32 = 30;
 
 impl Plot for Forest<'_> {
@@ -452,10 +565,7 @@ impl Plot for Forest<'_> {
     }
     fn size(&self) -> (u32, u32) {
         let rows = self.rules.len().max(1) as u32;
-        (
-            1000,
-            120 + ROW_PX * rows + (LEGEND_ROWS * ROW_PX as f64) as u32,
-        )
+        (1300, 150 + ROW_PX * rows)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         t!(root.fill(&WHITE));
@@ -472,16 +582,36 @@ impl Plot for Forest<'_> {
                 .chain([-0.5, 1.5]),
             true,
         );
-        let y_top = n.max(1.0) + LEGEND_ROWS;
-        let mut chart = t!(ChartBuilder::on(root)
-            .caption(
-                "The paper's design rules: oriented effect in units of the minimum effect \
-                 (bootstrap interval)",
-                (FONT, 16),
-            )
+        let y_top = n.max(1.0);
+        let area = t!(root.titled(
+            "The paper's design rules: oriented effect in units of the minimum effect \
+             (bootstrap interval)",
+            (FONT, 16),
+        ));
+        // The legend in a strip of its own above the rows, so that it hides none.
+        let (strip, body) = area.split_vertically(30);
+        let mut legend: Vec<(String, ShapeStyle, i32)> = VERDICTS
+            .iter()
+            .enumerate()
+            .map(|(v, (verdict, c))| {
+                let count = self
+                    .rules
+                    .iter()
+                    .filter(|r| verdict_index(r.verdict) == v)
+                    .count();
+                (format!("{verdict} ({count})"), c.filled(), 5)
+            })
+            .collect();
+        legend.push((
+            "dashed line at 1: the minimum effect a design rule needs".to_owned(),
+            GREY.filled(),
+            2,
+        ));
+        legend_strip(&strip, &legend)?;
+        let mut chart = t!(ChartBuilder::on(&body)
             .margin(12)
             .x_label_area_size(45)
-            .y_label_area_size(230)
+            .y_label_area_size(560)
             .build_cartesian_2d(x0..x1, 0.0..y_top));
         t!(chart
             .configure_mesh()
@@ -519,7 +649,7 @@ impl Plot for Forest<'_> {
         t!(
             chart.draw_series(self.rules.iter().enumerate().map(|(i, r)| {
                 EmptyElement::at((x0, y_of(i)))
-                    + Text::new(r.id, (-8, 0), label_font(HPos::Right, &BLACK))
+                    + Text::new(r.claim, (-8, 0), label_font(HPos::Right, &BLACK))
             }))
         );
         t!(chart.draw_series(
@@ -562,7 +692,6 @@ impl Plot for Forest<'_> {
                 label_font(HPos::Center, &GREY),
             ))));
         }
-        framed_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }
@@ -702,6 +831,53 @@ mod tests {
     use crate::report::ensemble::null::{Summary, null_distribution_of, permutation_baseline};
     use crate::report::ensemble::units::StabilityClass;
 
+    #[test]
+    fn thousands_are_separated() {
+        assert_eq!(thousands(0), "0");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(1000), "1,000");
+        assert_eq!(thousands(525_691), "525,691");
+        assert_eq!(thousands(1_000_000), "1,000,000");
+    }
+
+    /// Six points in a tight cluster (the round head's V1–V6): no two labels overlap, and no
+    /// label covers a point.
+    #[test]
+    fn labels_are_placed_clear_of_each_other_and_of_the_points() {
+        let points = [
+            (100, 100),
+            (104, 98),
+            (110, 104),
+            (96, 106),
+            (102, 112),
+            (300, 50),
+        ];
+        let offsets = place_labels(&points);
+        let boxes: Vec<(i32, i32, i32, i32)> = points
+            .iter()
+            .zip(&offsets)
+            .map(|(&(x, y), &(dx, dy))| {
+                (x + dx, y + dy - LABEL_BOX.1, x + dx + LABEL_BOX.0, y + dy)
+            })
+            .collect();
+        let overlaps = |a: (i32, i32, i32, i32), b: (i32, i32, i32, i32)| {
+            a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+        };
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                assert!(!overlaps(*a, *b), "{a:?} {b:?}");
+            }
+            for &(x, y) in &points {
+                assert!(
+                    !overlaps(*a, (x - 5, y - 5, x + 5, y + 5)),
+                    "{a:?} ({x}, {y})"
+                );
+            }
+        }
+        // A point alone keeps the first offset.
+        assert_eq!(offsets[5], LABEL_OFFSETS[0]);
+    }
+
     const FILES: [&str; 10] = [
         "ensemble_null_rho.svg",
         "ensemble_null_rho.png",
@@ -756,7 +932,11 @@ mod tests {
     ) -> RuleResult {
         RuleResult {
             id,
-            claim: "",
+            claim: if id == "flx_raises_bdi" {
+                "Flx raises the BDI (in words)"
+            } else {
+                id
+            },
             statistic: "",
             estimate,
             interval,
@@ -911,8 +1091,10 @@ mod tests {
             "sampled points are not labelled"
         );
         let forest = text("ensemble_rules_forest.svg");
+        // Each rule by its claim in words.
+        assert!(!forest.contains("flx_raises_bdi"));
         for id in [
-            "flx_raises_bdi",
+            "Flx raises the BDI (in words)",
             "no_estimate",
             "no estimate",
             "contradicted (1)",
