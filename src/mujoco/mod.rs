@@ -1105,6 +1105,15 @@ impl Data {
         self.recover(result)
     }
 
+    /// Recomputes the bodies' and geoms' poses (`xpos`, `xquat`, `xipos`, …) from `qpos`
+    /// alone (MuJoCo's `mj_kinematics`): what the state's kinematics are, which after
+    /// [`Data::step`] the stored poses are not (they are the ones before its integration).
+    pub fn kinematics(&mut self) -> Result<()> {
+        let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+        let result = guard(|| unsafe { ffi::mj_kinematics(m, d) });
+        self.recover(result)
+    }
+
     /// Recomputes derived quantities (positions, contacts, ...) without advancing time.
     pub fn forward(&mut self) -> Result<()> {
         let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());

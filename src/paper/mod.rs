@@ -295,7 +295,7 @@ impl PaperCells {
             let mut robot = Robot::new(model.clone(), self.settings.servo)?;
             robot.restore(&state.state)?;
             let c = robot.torso_centre();
-            log.cover([c.x, c.y]);
+            log.cover(&model.ground, [c.x, c.y, c.z]);
         }
         let seed = cell::initial_seed(exp.seed, model.head, model.ground);
         let mut steps = 0;

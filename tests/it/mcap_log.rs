@@ -361,7 +361,10 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
     assert_eq!(meta.metadata["config"], "{\"seed\":1}");
     let contents = mcap::read::metadata(&bytes, &summary.metadata_indexes[1]).unwrap();
     assert_eq!(contents.name, "contents");
-    assert_eq!(contents.metadata["format"], "2");
+    assert_eq!(
+        contents.metadata["format"],
+        minidog::experiment::log::CONTENTS_FORMAT
+    );
     let listed: Vec<(u64, u64)> = serde_json::from_str(&contents.metadata["sequences"]).unwrap();
     assert_eq!(listed, [(0, TICKS[0]), (1, TICKS[1])]);
 

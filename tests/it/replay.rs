@@ -87,6 +87,85 @@ fn logs_carry_their_model_mjcf_and_experiment() {
     }
 }
 
+/// Every frame's /tf is the kinematics of that frame's /state: the logged model (its MJB), the
+/// logged qpos, MuJoCo's `mj_kinematics`, every body's translation and rotation bit for bit.
+#[test]
+fn every_frames_poses_are_the_kinematics_of_its_logged_state() {
+    for cell in CELLS {
+        let logged = LoggedCell::parse(&log_bytes(cell)).unwrap();
+        let model = logged.model().unwrap();
+        let mut data = minidog::mujoco::Data::new(model.model.clone()).unwrap();
+        let mut frames = 0;
+        for sequence in &logged.sequences {
+            let poses = sequence.messages.iter().filter(|m| m.topic == "/tf");
+            let mut n = 0;
+            for (message, frame) in poses.zip(&sequence.frames) {
+                data.qpos_mut().copy_from_slice(&frame.qpos);
+                data.kinematics().unwrap();
+                let tf = FrameTransforms::decode(&message.data[..]).unwrap();
+                assert_eq!(tf.transforms.len(), model.model.nbody() - 1);
+                for (i, t) in tf.transforms.iter().enumerate() {
+                    let (p, q) = (data.xpos()[i + 1], data.xquat()[i + 1]);
+                    let (tr, ro) = (
+                        t.translation.as_ref().unwrap(),
+                        t.rotation.as_ref().unwrap(),
+                    );
+                    let logged = [tr.x, tr.y, tr.z, ro.w, ro.x, ro.y, ro.z].map(f64::to_bits);
+                    let derived = [p[0], p[1], p[2], q[0], q[1], q[2], q[3]].map(f64::to_bits);
+                    assert_eq!(
+                        logged,
+                        derived,
+                        "{cell} sequence {} body {}",
+                        sequence.id,
+                        i + 1
+                    );
+                }
+                n += 1;
+            }
+            assert_eq!(n, sequence.frames.len(), "{cell}: one /tf per frame");
+            frames += n;
+        }
+        assert!(frames > 100, "{cell}: {frames} frames");
+    }
+}
+
+/// Every body of every frame lies on the ground plate the scene shows at that time, measured
+/// along the plate (on up22, along the slope): the plate grows when the robot goes further.
+#[test]
+fn every_pose_lies_on_the_ground_plate() {
+    use minidog::experiment::log::plate_reach;
+    for cell in CELLS {
+        let logged = LoggedCell::parse(&log_bytes(cell)).unwrap();
+        let model = logged.model().unwrap();
+        let mut checked = 0;
+        for sequence in &logged.sequences {
+            let mut half = None;
+            for message in &sequence.messages {
+                match message.topic.as_str() {
+                    "/scene" => {
+                        let update = SceneUpdate::decode(&message.data[..]).unwrap();
+                        if let Some(g) = update.entities.iter().find(|e| e.id == "ground") {
+                            half = Some(g.cubes[0].size.as_ref().unwrap().x / 2.0);
+                        }
+                    }
+                    "/tf" => {
+                        let half = half.expect("a ground before the first pose");
+                        let tf = FrameTransforms::decode(&message.data[..]).unwrap();
+                        for t in &tf.transforms {
+                            let p = t.translation.as_ref().unwrap();
+                            let reach = plate_reach(&model.ground, [p.x, p.y, p.z]);
+                            assert!(reach <= half, "{cell} {}: {reach} > {half}", sequence.id);
+                            checked += 1;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        assert!(checked > 1000, "{cell}: {checked}");
+    }
+}
+
 #[test]
 fn every_logged_sequence_replays_bit_for_bit() {
     for cell in CELLS {

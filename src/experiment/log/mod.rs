@@ -5,7 +5,8 @@
 //!   frame, and the ground as a thin tilted box in `world`, sized to the cell's trajectories;
 //!   sent at the start of each sequence. While the head is pushed, a `push` arrow entity shows
 //!   the force (1 cm per N) at the head, deleted when the push ends.
-//! - `/tf` (`foxglove.FrameTransforms`): every body's pose in `world`, once per frame.
+//! - `/tf` (`foxglove.FrameTransforms`): every body's pose in `world`, once per frame: the
+//!   kinematics of the frame's `qpos` (`mujoco::Data::kinematics`), as `/state` logs it.
 //! - `/robot` (JSON, flat numeric fields for the Plot panel): simulator time, motor angles and
 //!   targets, active primitive, sequence and episode ids, reward.
 //! - `/state` (JSON): per frame qpos, qvel, act, the servo targets and setpoints (exact) and the
@@ -96,6 +97,8 @@ pub enum LogError {
     Encode(String),
     #[error("{0}")]
     Usage(&'static str),
+    #[error("the logged poses' kinematics: {0}")]
+    Kinematics(crate::mujoco::Error),
 }
 
 /// The numbers of one frame besides the robot's own state.
@@ -158,8 +161,10 @@ const TOPICS: [&str; 6] = ["/scene", "/tf", "/robot", "/state", "/sequence", "/l
 pub const CONTENTS_METADATA: &str = "contents";
 /// Version of the log layout that [`CONTENTS_METADATA`] announces: 2 added it, the
 /// `ground_m` of every `/sequence` message, and sequences whose every channel is re-derived
-/// from the `/sequence` message and the physics ([`recipe::log_sequence`]).
-pub const CONTENTS_FORMAT: &str = "2";
+/// from the `/sequence` message and the physics ([`recipe::log_sequence`]); 3: `/tf` (and the
+/// push arrow) are the kinematics of the frame's own state, no longer the poses from before
+/// its last physics step.
+pub const CONTENTS_FORMAT: &str = "3";
 
 /// One cell's MCAP log being written.
 pub struct CellLog {
@@ -175,6 +180,9 @@ pub struct CellLog {
     /// Model the last scene was sent for (pointer identity), and its body names.
     scene_model: Option<usize>,
     body_names: Vec<String>,
+    /// A data of that model in which each frame's poses are computed from its `qpos` (the
+    /// simulation's own data holds the poses from before its last step).
+    poses: Option<crate::mujoco::Data>,
     /// Open sequence: id, log time of its first frame, simulation time of its first frame.
     current: Option<(u64, u64, Option<f64>)>,
     /// Frames of the open sequence so far.
@@ -387,10 +395,21 @@ pub fn scene_update(model: &RobotModel, ns: u64, ground_size_m: f64) -> SceneUpd
             GeomShape::Plane | GeomShape::Other => {}
         }
     }
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities: std::iter::once(ground_entity(model, ns, ground_size_m))
+            .chain(entities.into_values())
+            .collect(),
+    }
+}
+
+/// The ground plate: a square box of side `size_m` in the ground's plane, its top face the
+/// plane, centred on the origin.
+fn ground_entity(model: &RobotModel, ns: u64, size_m: f64) -> SceneEntity {
     let tilt = model.ground.tilt();
     let centre = model.ground.normal() * (-0.5 * GROUND_THICKNESS_M);
-    let ground_rgba = m.geom_rgba()[model.geom_ground];
-    let ground = SceneEntity {
+    let ground_rgba = model.model.geom_rgba()[model.geom_ground];
+    SceneEntity {
         timestamp: Some(timestamp(ns)),
         frame_id: WORLD_FRAME.into(),
         id: "ground".into(),
@@ -400,17 +419,18 @@ pub fn scene_update(model: &RobotModel, ns: u64, ground_size_m: f64) -> SceneUpd
                 [centre.x, centre.y, centre.z],
                 [tilt.w, tilt.i, tilt.j, tilt.k],
             ),
-            size: Some(vec3([ground_size_m, ground_size_m, GROUND_THICKNESS_M])),
+            size: Some(vec3([size_m, size_m, GROUND_THICKNESS_M])),
             color: color(ground_rgba),
         }],
         ..Default::default()
-    };
-    SceneUpdate {
-        deletions: Vec::new(),
-        entities: std::iter::once(ground)
-            .chain(entities.into_values())
-            .collect(),
     }
+}
+
+/// How far from the plate's centre, along the plate (its own x or y, not the world's), a
+/// point is: the half side a plate needs to hold it.
+pub fn plate_reach(ground: &crate::robot::Ground, point: [f64; 3]) -> f64 {
+    let in_plane = ground.tilt().inverse() * nalgebra::Vector3::from(point);
+    in_plane.x.abs().max(in_plane.y.abs())
 }
 
 impl CellLog {
@@ -513,6 +533,7 @@ impl CellLog {
             sequence_ground_m: GROUND_SIZE_M,
             sequence_numbers: BTreeMap::new(),
             scene_model: None,
+            poses: None,
             body_names: Vec::new(),
             current: None,
             frame_in_sequence: 0,
@@ -535,13 +556,41 @@ impl CellLog {
         }
     }
 
-    /// Makes the ground plate reach at least `margin` beyond the point `xy` (world, m) in
-    /// both axes, for scenes sent from now on.
-    pub fn cover(&mut self, xy: [f64; 2]) {
-        let reach = xy[0].abs().max(xy[1].abs()) + GROUND_MARGIN_M;
+    /// Makes the ground plate reach at least [`GROUND_MARGIN_M`] beyond `point` (world, m)
+    /// along both of the plate's axes (on a slope, distances along the slope), for scenes sent
+    /// from now on.
+    pub fn cover(&mut self, ground: &crate::robot::Ground, point: [f64; 3]) {
+        let reach = plate_reach(ground, point) + GROUND_MARGIN_M;
         if reach.is_finite() {
             self.ground_half_m = self.ground_half_m.max(reach);
         }
+    }
+
+    /// Keeps every body of this frame on the open sequence's plate: when one comes within
+    /// [`GROUND_MARGIN_M`] of its edge, the plate grows (to whole metres) and the ground is
+    /// sent again.
+    fn keep_on_plate(
+        &mut self,
+        model: &RobotModel,
+        xpos: &[[f64; 3]],
+        ns: u64,
+    ) -> Result<(), LogError> {
+        let need = xpos[1..]
+            .iter()
+            .map(|p| plate_reach(&model.ground, *p) + GROUND_MARGIN_M)
+            .filter(|r| r.is_finite())
+            .fold(0.0, f64::max);
+        if need <= self.sequence_ground_m / 2.0 {
+            return Ok(());
+        }
+        self.sequence_ground_m = 2.0 * need.ceil();
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities: vec![ground_entity(model, ns, self.sequence_ground_m)],
+        };
+        self.write_encoded(self.channels.scene, ns, &update)?;
+        self.counts.scenes += 1;
+        Ok(())
     }
 
     /// Writes a `/log` message at the latest log time of the open sequence (its start before
@@ -659,7 +708,20 @@ impl CellLog {
             self.write_encoded(self.channels.scene, ns, &scene)?;
             self.counts.scenes += 1;
         }
+        // The data holds its model, so the same model at the same address is the same model.
+        if self
+            .poses
+            .as_ref()
+            .is_none_or(|d| !Arc::ptr_eq(d.model(), &model.model))
+        {
+            let data =
+                crate::mujoco::Data::new(model.model.clone()).map_err(LogError::Kinematics)?;
+            self.poses = Some(data);
+        }
         let data = robot.data();
+        let poses = self.poses.as_mut().expect("made above");
+        poses.qpos_mut().copy_from_slice(data.qpos());
+        poses.kinematics().map_err(LogError::Kinematics)?;
         let stamp = timestamp(ns);
         let transforms = FrameTransforms {
             transforms: (1..model.model.nbody())
@@ -667,14 +729,17 @@ impl CellLog {
                     timestamp: Some(stamp),
                     parent_frame_id: WORLD_FRAME.into(),
                     child_frame_id: self.body_names[b].clone(),
-                    translation: Some(vec3(data.xpos()[b])),
-                    rotation: Some(quat(data.xquat()[b])),
+                    translation: Some(vec3(poses.xpos()[b])),
+                    rotation: Some(quat(poses.xquat()[b])),
                 })
                 .collect(),
         };
+        let head_at = poses.xipos()[model.body_head];
+        let xpos = poses.xpos().to_vec();
         self.write_encoded(self.channels.transforms, ns, &transforms)?;
+        self.keep_on_plate(model, &xpos, ns)?;
 
-        self.push_arrow(robot, scalars.push, ns)?;
+        self.push_arrow(head_at, scalars.push, ns)?;
 
         let mut fields = serde_json::Map::new();
         fields.insert("time_s".into(), t.into());
@@ -721,10 +786,11 @@ impl CellLog {
         Ok(())
     }
 
-    /// Shows the push arrow at the head while `push` is some, removes it when it ends.
+    /// Shows the push arrow at the head (its centre of mass, `head_at`) while `push` is some,
+    /// removes it when it ends.
     fn push_arrow(
         &mut self,
-        robot: &Robot,
+        head_at: [f64; 3],
         push: Option<[f64; 3]>,
         ns: u64,
     ) -> Result<(), LogError> {
@@ -741,7 +807,7 @@ impl CellLog {
                     .unwrap_or_else(|| {
                         UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), PI)
                     });
-                let head = nalgebra::Vector3::from(robot.data().xipos()[robot.model().body_head]);
+                let head = nalgebra::Vector3::from(head_at);
                 let tail = head - f.normalize() * length;
                 self.arrow_shown = true;
                 SceneUpdate {
