@@ -807,6 +807,14 @@ impl Model {
         )
     }
 
+    /// `actuator`'s force (torque) range, where it is limited (`None` otherwise).
+    pub fn force_range(&self, actuator: usize) -> Option<[f64; 2]> {
+        let nu = self.nu();
+        let limited = unsafe { std::slice::from_raw_parts(self.raw().actuator_forcelimited, nu) };
+        let range = self.slice(self.raw().actuator_forcerange, 2 * nu);
+        limited[actuator].then(|| [range[2 * actuator], range[2 * actuator + 1]])
+    }
+
     /// Limits `actuator`'s force (torque) to ±`limit`.
     pub fn set_force_limit(&mut self, actuator: usize, limit: f64) {
         let nu = self.nu();
@@ -1023,6 +1031,9 @@ pub struct Contact {
     pub geom: [usize; 2],
     pub dist: f64,
     pub pos: [f64; 3],
+    /// The contact frame, its rows the axes in world coordinates (the first is the normal,
+    /// pointing from the first geom to the second).
+    pub frame: [f64; 9],
 }
 
 /// An owned `mjData` for one thread, sharing its [`Model`].
@@ -1300,7 +1311,32 @@ impl Data {
             geom: [c.geom[0] as usize, c.geom[1] as usize],
             dist: c.dist,
             pos: c.pos,
+            frame: c.frame,
         })
+    }
+
+    /// Contact `i`'s force and torque in its contact frame (MuJoCo's `mj_contactForce`): the
+    /// normal force first, then the two frictional ones, then the torques; as of the last
+    /// step or forward.
+    pub fn contact_force(&self, i: usize) -> [f64; 6] {
+        let mut out = [0.0; 6];
+        let n = self.raw().ncon.max(0) as usize;
+        if i < n {
+            let (m, d) = (self.model.ptr.as_ptr(), self.ptr.as_ptr());
+            unsafe { ffi::mj_contactForce(m, d, i as c_int, out.as_mut_ptr()) }
+        }
+        out
+    }
+
+    /// Every actuator's force (torque), as of the last step or forward.
+    pub fn actuator_force(&self) -> &[f64] {
+        self.slice(self.raw().actuator_force, self.model.nu())
+    }
+
+    /// The force and torque applied to each body from outside (Cartesian, world frame).
+    pub fn xfrc_applied(&self) -> &[[f64; 6]] {
+        let flat = self.slice(self.raw().xfrc_applied, 6 * self.model.nbody());
+        unsafe { std::slice::from_raw_parts(flat.as_ptr().cast(), self.model.nbody()) }
     }
 }
 

@@ -112,6 +112,7 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
             ("foxglove.FrameTransforms", "protobuf"),
             ("foxglove.Log", "protobuf"),
             ("foxglove.SceneUpdate", "protobuf"),
+            ("minidog.Physics", "jsonschema"),
             ("minidog.RobotState", "jsonschema"),
             ("minidog.Sequence", "jsonschema"),
             ("minidog.State", "jsonschema"),
@@ -133,6 +134,7 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
     assert_eq!(count("/scene"), 2, "one scene per sequence");
     assert_eq!(count("/sequence"), 2);
     assert_eq!(count("/state"), frames);
+    assert_eq!(count("/physics"), frames);
     assert_eq!(count("/log"), 2, "one note per sequence start");
     assert!(
         summary
@@ -190,7 +192,8 @@ fn a_logged_gait_run_reads_back_complete_and_consistent() {
     );
 
     // Log times never decrease; sequences are apart by the gap; the first starts at the epoch.
-    assert_eq!(messages.len() as u64, 3 * frames + 2 + 2 + 2);
+    // Per frame /tf, /robot, /state and /physics; per sequence /scene, /sequence and /log.
+    assert_eq!(messages.len() as u64, 4 * frames + 2 + 2 + 2);
     assert!(messages.windows(2).all(|w| w[0].log_time <= w[1].log_time));
     assert_eq!(messages[0].log_time, LOG_EPOCH_NS);
     let seq_times: Vec<u64> = messages

@@ -129,6 +129,69 @@ fn every_frames_poses_are_the_kinematics_of_its_logged_state() {
     }
 }
 
+/// `/physics`, one message per frame, says what MuJoCo computes at the frame's state: at the
+/// end of a knockdown story (the robot at rest) the contacts carry its weight; a saturated
+/// motor's torque is at its limit, an unsaturated one's within it; the push shows as an applied
+/// force on the head during the knockdown story.
+#[test]
+fn physics_frames_carry_contacts_forces_and_saturation() {
+    let logged = LoggedCell::parse(&log_bytes(CELLS[0])).unwrap();
+    let model = logged.model().unwrap();
+    let weight: f64 = model.model.body_mass().iter().sum::<f64>() * 9.81;
+    let limit = |motor: &str| {
+        let m = minidog::robot::MOTORS
+            .iter()
+            .find(|m| m.joint_name() == motor)
+            .unwrap();
+        model.model.force_range(model.actuator[m.index()]).unwrap()
+    };
+    let (mut frames, mut pushed, mut saturated, mut rests) = (0, 0, 0, 0);
+    for sequence in &logged.sequences {
+        let messages: Vec<serde_json::Value> = sequence
+            .messages
+            .iter()
+            .filter(|m| m.topic == "/physics")
+            .map(|m| serde_json::from_slice(&m.data).unwrap())
+            .collect();
+        assert_eq!(messages.len(), sequence.frames.len(), "{}", sequence.id);
+        for p in &messages {
+            for m in minidog::robot::MOTORS {
+                let name = m.joint_name();
+                let f = p[format!("actuator_force_{name}")].as_f64().unwrap();
+                let [lo, hi] = limit(name);
+                assert!(lo <= f && f <= hi, "{name}: {f} outside [{lo}, {hi}]");
+                let at_limit = f <= lo + 1e-9 * lo.abs() || f >= hi - 1e-9 * hi.abs();
+                assert_eq!(p[format!("saturated_{name}")].as_u64() == Some(1), at_limit);
+                saturated += usize::from(at_limit);
+            }
+            let applied = p["applied"].as_array().unwrap();
+            if applied.iter().any(|a| a["body"] == "head") {
+                pushed += 1;
+            }
+        }
+        frames += messages.len();
+        // A knockdown story ends with the robot at rest: the ground carries its weight (flat
+        // ground: the normals are vertical).
+        if sequence.id >= minidog::paper::STORY_SEQUENCE_IDS {
+            let last = messages.last().unwrap();
+            let normal = last["contact_normal_force_n"].as_f64().unwrap();
+            assert!(
+                (normal - weight).abs() < 0.02 * weight,
+                "sequence {}: contacts carry {normal} N of {weight} N",
+                sequence.id
+            );
+            rests += 1;
+        }
+    }
+    assert!(
+        frames > 100 && pushed > 0 && rests > 0,
+        "{frames} frames, {pushed} pushed, {rests} rests"
+    );
+    eprintln!(
+        "{frames} frames, {pushed} with the push applied, {saturated} saturated motor-frames"
+    );
+}
+
 /// Every body of every frame lies on the ground plate the scene shows at that time, measured
 /// along the plate (on up22, along the slope): the plate grows when the robot goes further.
 #[test]
@@ -533,19 +596,26 @@ fn the_foxglove_layout_names_only_what_logs_have() {
         .values()
         .map(|c| c.topic.as_str())
         .collect();
-    let robot_schema = summary
-        .schemas
-        .values()
-        .find(|s| s.name == "minidog.RobotState")
-        .unwrap();
-    let schema: serde_json::Value = serde_json::from_slice(&robot_schema.data).unwrap();
-    let fields = schema["properties"].as_object().unwrap();
+    let fields_of = |name: &str| {
+        let schema = summary.schemas.values().find(|s| s.name == name).unwrap();
+        let schema: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+        schema["properties"].as_object().unwrap().clone()
+    };
+    let (robot, physics) = (
+        fields_of("minidog.RobotState"),
+        fields_of("minidog.Physics"),
+    );
     let mut paths = 0;
     for (id, config) in layout["configById"].as_object().unwrap() {
         for p in config["paths"].as_array().into_iter().flatten() {
             let value = p["value"].as_str().unwrap();
             let (topic, field) = value.split_once('.').unwrap();
             assert!(topics.contains(&topic), "{id}: {value}");
+            let fields = if topic == "/physics" {
+                &physics
+            } else {
+                &robot
+            };
             assert!(fields.contains_key(field), "{id}: {value}");
             paths += 1;
         }
@@ -560,10 +630,11 @@ fn the_foxglove_layout_names_only_what_logs_have() {
     }
     assert_eq!(
         paths,
-        12 + 2,
-        "every motor's angle and target, primitive and reward"
+        12 + 2 + 2,
+        "every motor's angle and target, primitive and reward, contact force and saturation"
     );
-    assert_eq!(layout["configById"]["3D!minidog"]["followTf"], "world");
+    // The 3D panel follows the robot.
+    assert_eq!(layout["configById"]["3D!minidog"]["followTf"], "hind");
 }
 
 #[test]

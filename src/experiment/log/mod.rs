@@ -16,6 +16,9 @@
 //!   which start state ([`super::replay::SequenceHeader`]), so `runner replay` can re-simulate it.
 //! - `/log` (`foxglove.Log`): what happens, for Foxglove's Log panel (sequence starts, each
 //!   primitive, pushes, the fall, the rest).
+//! - `/physics` (JSON): per frame what MuJoCo computes at its state: the centre of mass, the
+//!   contacts with their forces, each motor's torque and whether it is at its limit, the
+//!   external forces applied (pushes, nudges).
 //!
 //! Attachments: the compiled model as MJB (exact, what replay loads), the variant's MJCF as
 //! MuJoCo saves it, and the experiment's canonical `experiment.json`.
@@ -135,6 +138,7 @@ struct Channels {
     state: u16,
     sequence: u16,
     log: u16,
+    physics: u16,
 }
 
 /// Where a log's messages go: an MCAP file, or memory (to re-derive a logged sequence's
@@ -153,7 +157,15 @@ pub struct LoggedMessage {
 }
 
 /// The topics in the order of their channel ids (1 to 6 in memory; MCAP's own ids in a file).
-const TOPICS: [&str; 6] = ["/scene", "/tf", "/robot", "/state", "/sequence", "/log"];
+const TOPICS: [&str; 7] = [
+    "/scene",
+    "/tf",
+    "/robot",
+    "/state",
+    "/sequence",
+    "/log",
+    "/physics",
+];
 
 /// The metadata record, written when the log is finished, that lists its sequences: `format`
 /// ([`CONTENTS_FORMAT`]) and `sequences`, a JSON array of `[id, frames]` in log order, so a
@@ -163,7 +175,8 @@ pub const CONTENTS_METADATA: &str = "contents";
 /// `ground_m` of every `/sequence` message, and sequences whose every channel is re-derived
 /// from the `/sequence` message and the physics ([`recipe::log_sequence`]); 3: `/tf` (and the
 /// push arrow) are the kinematics of the frame's own state, no longer the poses from before
-/// its last physics step.
+/// its last physics step; the `/physics` channel; the ground plate measured along the slope and
+/// grown when the robot nears its edge.
 pub const CONTENTS_FORMAT: &str = "3";
 
 /// One cell's MCAP log being written.
@@ -183,6 +196,8 @@ pub struct CellLog {
     /// A data of that model in which each frame's poses are computed from its `qpos` (the
     /// simulation's own data holds the poses from before its last step).
     poses: Option<crate::mujoco::Data>,
+    /// The frame's integration state, copied into `poses` (reused, allocation-free).
+    state_buffer: crate::mujoco::Snapshot,
     /// Open sequence: id, log time of its first frame, simulation time of its first frame.
     current: Option<(u64, u64, Option<f64>)>,
     /// Frames of the open sequence so far.
@@ -225,6 +240,51 @@ fn robot_schema() -> String {
         "title": "minidog.RobotState",
         "description": "Motor angles and targets (rad), active primitive (-1: none), sequence \
                         and episode ids (-1: none), reward.",
+        "type": "object",
+        "properties": props,
+    })
+    .to_string()
+}
+
+/// JSON schema of the `/physics` channel: what MuJoCo computes at the frame's state.
+fn physics_schema() -> String {
+    let mut props = serde_json::Map::new();
+    let number = serde_json::json!({ "type": "number" });
+    let integer = serde_json::json!({ "type": "integer" });
+    let vector = serde_json::json!({ "type": "array", "items": { "type": "number" } });
+    for key in ["time_s", "contact_normal_force_n", "applied_force_n"] {
+        props.insert(key.into(), number.clone());
+    }
+    props.insert("sequence".into(), integer.clone());
+    props.insert("frame".into(), integer.clone());
+    props.insert("contact_count".into(), integer.clone());
+    props.insert("saturated_count".into(), integer.clone());
+    props.insert("com".into(), vector.clone());
+    for m in MOTORS {
+        props.insert(format!("actuator_force_{}", m.joint_name()), number.clone());
+        props.insert(format!("saturated_{}", m.joint_name()), integer.clone());
+    }
+    props.insert(
+        "contacts".into(),
+        serde_json::json!({ "type": "array", "items": { "type": "object", "properties": {
+            "geoms": { "type": "array", "items": { "type": "string" } },
+            "pos": vector, "normal": vector, "force": vector, "dist": number,
+        } } }),
+    );
+    props.insert(
+        "applied".into(),
+        serde_json::json!({ "type": "array", "items": { "type": "object", "properties": {
+            "body": { "type": "string" }, "force": vector, "torque": vector,
+        } } }),
+    );
+    serde_json::json!({
+        "title": "minidog.Physics",
+        "description": "What MuJoCo computes at the frame's state (mj_forward of the logged \
+                        state with the tick's controls): the centre of mass (m), every contact \
+                        with its position, normal and force in world coordinates (N), the sum \
+                        of the normal forces, each motor's actuator torque (N·m) and whether \
+                        it is at its force limit (1) or not (0), and the external forces \
+                        applied to bodies (pushes, nudges). See docs/logs.md.",
         "type": "object",
         "properties": props,
     })
@@ -433,6 +493,93 @@ pub fn plate_reach(ground: &crate::robot::Ground, point: [f64; 3]) -> f64 {
     in_plane.x.abs().max(in_plane.y.abs())
 }
 
+/// A geom's or body's name, or its kind and index where it has none.
+fn object_name(model: &RobotModel, kind: ObjType, id: usize, fallback: &str) -> String {
+    let name = model.model.name(kind, id);
+    if name.is_empty() {
+        format!("{fallback}{id}")
+    } else {
+        name
+    }
+}
+
+/// The `/physics` message of a frame from `data` after its forward pass at the frame's state.
+fn physics_message(
+    model: &RobotModel,
+    data: &crate::mujoco::Data,
+    sequence: u64,
+    frame: u64,
+    time_s: f64,
+) -> serde_json::Value {
+    let mut normal_total = 0.0;
+    let contacts: Vec<serde_json::Value> = data
+        .contacts()
+        .enumerate()
+        .map(|(i, c)| {
+            let f = data.contact_force(i);
+            let axis = |k: usize| {
+                nalgebra::Vector3::new(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2])
+            };
+            let world = axis(0) * f[0] + axis(1) * f[1] + axis(2) * f[2];
+            normal_total += f[0];
+            serde_json::json!({
+                "geoms": c.geom.map(|g| object_name(model, ObjType::Geom, g, "geom")),
+                "pos": c.pos,
+                "normal": [c.frame[0], c.frame[1], c.frame[2]],
+                "force": [world.x, world.y, world.z],
+                "dist": c.dist,
+            })
+        })
+        .collect();
+    let applied: Vec<serde_json::Value> = data
+        .xfrc_applied()
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| w.iter().any(|x| *x != 0.0))
+        .map(|(b, w)| {
+            serde_json::json!({
+                "body": object_name(model, ObjType::Body, b, "body"),
+                "force": [w[0], w[1], w[2]],
+                "torque": [w[3], w[4], w[5]],
+            })
+        })
+        .collect();
+    let applied_force: f64 = data
+        .xfrc_applied()
+        .iter()
+        .map(|w| nalgebra::Vector3::new(w[0], w[1], w[2]).norm())
+        .sum();
+    let mut fields = serde_json::Map::new();
+    fields.insert("sequence".into(), sequence.into());
+    fields.insert("frame".into(), frame.into());
+    fields.insert("time_s".into(), time_s.into());
+    fields.insert("com".into(), data.subtree_com()[0].to_vec().into());
+    fields.insert("contact_count".into(), contacts.len().into());
+    fields.insert("contact_normal_force_n".into(), normal_total.into());
+    let forces = data.actuator_force();
+    let mut saturated_count = 0;
+    for m in MOTORS {
+        let a = model.actuator[m.index()];
+        let force = forces[a];
+        // At the limit, within a relative 1e-9 (the actuator clamps to it exactly).
+        let saturated = model
+            .model
+            .force_range(a)
+            .is_some_and(|[lo, hi]| force <= lo + 1e-9 * lo.abs() || force >= hi - 1e-9 * hi.abs());
+        saturated_count += usize::from(saturated);
+        fields.insert(format!("actuator_force_{}", m.joint_name()), force.into());
+        fields.insert(
+            format!("saturated_{}", m.joint_name()),
+            u8::from(saturated).into(),
+        );
+    }
+    fields.insert("saturated_count".into(), saturated_count.into());
+    fields.insert("contacts".into(), contacts.into());
+    fields.insert("applied_force_n".into(), applied_force.into());
+    fields.insert("applied".into(), applied.into());
+    serde_json::Value::Object(fields)
+}
+
 impl CellLog {
     /// Starts the log for `path` (written to `path` + `.partial` until finished), with a
     /// metadata record named `cell` holding `metadata`.
@@ -473,6 +620,8 @@ impl CellLog {
         let state_schema =
             writer.add_schema("minidog.State", "jsonschema", state_schema().as_bytes())?;
         let log_schema = schema(&mut writer, Log::get_schema().expect("well-known"))?;
+        let physics_schema =
+            writer.add_schema("minidog.Physics", "jsonschema", physics_schema().as_bytes())?;
         let none = BTreeMap::new();
         let channels = Channels {
             scene: writer.add_channel(scene_schema, "/scene", "protobuf", &none)?,
@@ -481,6 +630,7 @@ impl CellLog {
             state: writer.add_channel(state_schema, "/state", "json", &none)?,
             sequence: writer.add_channel(seq_schema, "/sequence", "json", &none)?,
             log: writer.add_channel(log_schema, "/log", "protobuf", &none)?,
+            physics: writer.add_channel(physics_schema, "/physics", "json", &none)?,
         };
         Ok(CellLog::with_sink(
             Sink::File(Box::new(writer)),
@@ -494,7 +644,7 @@ impl CellLog {
     /// A log that keeps its messages in memory ([`CellLog::messages`]), for re-deriving a
     /// logged sequence: its next sequence starts at log time `start_ns`.
     pub fn in_memory(start_ns: u64) -> CellLog {
-        let [scene, transforms, robot, state, sequence, log] = [1, 2, 3, 4, 5, 6];
+        let [scene, transforms, robot, state, sequence, log, physics] = [1, 2, 3, 4, 5, 6, 7];
         let channels = Channels {
             scene,
             transforms,
@@ -502,6 +652,7 @@ impl CellLog {
             state,
             sequence,
             log,
+            physics,
         };
         let nowhere = (PathBuf::new(), PathBuf::new());
         let nothing = (BTreeMap::new(), Vec::new());
@@ -534,6 +685,7 @@ impl CellLog {
             sequence_numbers: BTreeMap::new(),
             scene_model: None,
             poses: None,
+            state_buffer: crate::mujoco::Snapshot::from_values(Vec::new()),
             body_names: Vec::new(),
             current: None,
             frame_in_sequence: 0,
@@ -720,8 +872,14 @@ impl CellLog {
         }
         let data = robot.data();
         let poses = self.poses.as_mut().expect("made above");
-        poses.qpos_mut().copy_from_slice(data.qpos());
-        poses.kinematics().map_err(LogError::Kinematics)?;
+        // The frame's whole integration state (controls, applied forces and warm start
+        // included), then MuJoCo's forward pass: the poses are the kinematics of its qpos, and
+        // the contacts and forces those of this state.
+        data.snapshot_into(&mut self.state_buffer);
+        poses
+            .restore(&self.state_buffer)
+            .map_err(LogError::Kinematics)?;
+        poses.forward().map_err(LogError::Kinematics)?;
         let stamp = timestamp(ns);
         let transforms = FrameTransforms {
             transforms: (1..model.model.nbody())
@@ -736,8 +894,11 @@ impl CellLog {
         };
         let head_at = poses.xipos()[model.body_head];
         let xpos = poses.xpos().to_vec();
+        let physics = physics_message(model, poses, id, self.frame_in_sequence, t);
         self.write_encoded(self.channels.transforms, ns, &transforms)?;
         self.keep_on_plate(model, &xpos, ns)?;
+        self.scratch = serde_json::to_vec(&physics).expect("JSON serialises");
+        self.write(self.channels.physics, ns)?;
 
         self.push_arrow(head_at, scalars.push, ns)?;
 

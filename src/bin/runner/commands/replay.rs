@@ -21,8 +21,8 @@ the sha256 of the complete state; every 10th frame (0, 10, 20, …) also holds t
 alone, restores each start state, executes the sequence again through the same code and \
 compares each frame's state (integration state, servo targets and setpoints, tick count, motion \
 history) with the logged one, bit for bit; then logs the sequence again in memory and compares \
-every message of every channel (/sequence, /log, /scene, /tf, /robot, /state), and checks that \
-the log holds every sequence, with its number of frames, that its contents record lists.
+every message of every channel (/sequence, /log, /scene, /tf, /robot, /state, /physics), and \
+checks that the log holds every sequence, with its number of frames, that its contents record lists.
 
 Exit status: 0 every replayed sequence identical and the log complete, 1 a difference (the \
 first differing frame or message, or the missing sequences, are printed), 2 a file that cannot \
