@@ -192,6 +192,82 @@ fn physics_frames_carry_contacts_forces_and_saturation() {
     );
 }
 
+/// docs/logs.md's recipe for re-simulating frames outside the project, followed with MuJoCo
+/// alone (no `Robot`): from a key frame's integration state, each tick's ctrl from the next
+/// frame's setpoints and its applied forces from `/physics`, then the tick's `mj_step` calls;
+/// every following frame's qpos, qvel and act are the log's bit for bit (the knockdown stories,
+/// push included, and the stand-ups of the flat log).
+#[test]
+fn frames_re_simulate_outside_the_project_as_docs_logs_says() {
+    let logged = LoggedCell::parse(&log_bytes(CELLS[0])).unwrap();
+    let model = logged.model().unwrap();
+    let steps = (0.01 / model.model.timestep()).round() as usize;
+    let mut data = minidog::mujoco::Data::new(model.model.clone()).unwrap();
+    let head = model
+        .model
+        .id(minidog::mujoco::ObjType::Body, "head")
+        .unwrap();
+    let mut ticks = 0;
+    for sequence in &logged.sequences {
+        let applied: Vec<[f64; 6]> = sequence
+            .messages
+            .iter()
+            .filter(|m| m.topic == "/physics")
+            .map(|m| {
+                let p: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+                let mut w = [0.0; 6];
+                for a in p["applied"].as_array().unwrap() {
+                    assert_eq!(a["body"], "head", "only the head is pushed");
+                    for (i, x) in a["force"].as_array().unwrap().iter().enumerate() {
+                        w[i] = x.as_f64().unwrap();
+                    }
+                }
+                w
+            })
+            .collect();
+        let key = sequence.frames[0]
+            .state
+            .as_ref()
+            .expect("frame 0 is a key frame");
+        let snapshot = minidog::mujoco::Snapshot::from_values(key.integration.clone());
+        data.restore(&snapshot).unwrap();
+        data.forward().unwrap();
+        for k in 1..sequence.frames.len() {
+            let next = &sequence.frames[k];
+            for m in minidog::robot::MOTORS {
+                data.ctrl_mut()[model.actuator[m.index()]] = next.servo_setpoint[m.index()];
+            }
+            for (b, w) in data.xfrc_applied_mut().iter_mut().enumerate() {
+                *w = if b == head { applied[k] } else { [0.0; 6] };
+            }
+            for _ in 0..steps {
+                data.step().unwrap();
+            }
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(data.qpos()),
+                bits(&next.qpos),
+                "sequence {} frame {k}",
+                sequence.id
+            );
+            assert_eq!(
+                bits(data.qvel()),
+                bits(&next.qvel),
+                "sequence {} frame {k}",
+                sequence.id
+            );
+            assert_eq!(
+                bits(data.act()),
+                bits(&next.act),
+                "sequence {} frame {k}",
+                sequence.id
+            );
+            ticks += 1;
+        }
+    }
+    assert!(ticks > 1000, "{ticks} ticks");
+}
+
 /// Every body of every frame lies on the ground plate the scene shows at that time, measured
 /// along the plate (on up22, along the slope): the plate grows when the robot goes further.
 #[test]
