@@ -232,13 +232,13 @@ fn frames_re_simulate_outside_the_project_as_docs_logs_says() {
         let snapshot = minidog::mujoco::Snapshot::from_values(key.integration.clone());
         data.restore(&snapshot).unwrap();
         data.forward().unwrap();
-        for k in 1..sequence.frames.len() {
-            let next = &sequence.frames[k];
+        let frames = sequence.frames.iter().zip(&applied).enumerate().skip(1);
+        for (k, (next, applied)) in frames {
             for m in minidog::robot::MOTORS {
                 data.ctrl_mut()[model.actuator[m.index()]] = next.servo_setpoint[m.index()];
             }
             for (b, w) in data.xfrc_applied_mut().iter_mut().enumerate() {
-                *w = if b == head { applied[k] } else { [0.0; 6] };
+                *w = if b == head { *applied } else { [0.0; 6] };
             }
             for _ in 0..steps {
                 data.step().unwrap();
