@@ -143,11 +143,6 @@ fn share(x: (usize, usize)) -> Option<f64> {
     (x.1 > 0).then(|| x.0 as f64 / x.1 as f64)
 }
 
-/// Reachable positions of a head on flat ground (the same for every vocabulary).
-fn reachable(results: &GridFacts, head: Head) -> Option<BTreeSet<Posture>> {
-    results.reachable(head)
-}
-
 fn fmt_set(s: &BTreeSet<Posture>) -> String {
     let v: Vec<String> = s.iter().map(|p| p.to_string()).collect();
     format!("{{{}}}", v.join(", "))
@@ -178,8 +173,8 @@ fn resting_positions(results: &GridFacts) -> Claim {
     let text = "The vertical head cannot roll onto its back; the round head can neither stand on \
                 its head nor lie on its back.";
     let (Some(v), Some(r)) = (
-        reachable(results, Head::Vertical),
-        reachable(results, Head::Round),
+        results.reachable(Head::Vertical),
+        results.reachable(Head::Round),
     ) else {
         return claim(
             "resting_positions",
@@ -188,7 +183,7 @@ fn resting_positions(results: &GridFacts) -> Claim {
             "the grid lacks the vertical or the round head's flat cells".into(),
         );
     };
-    let o = reachable(results, Head::Original).unwrap_or_default();
+    let o = results.reachable(Head::Original).unwrap_or_default();
     let holds =
         !v.contains(&Posture::Back) && !r.contains(&Posture::Head) && !r.contains(&Posture::Back);
     claim(
@@ -1027,7 +1022,7 @@ fn learning_and_positions(results: &GridFacts, table: &Table2) -> Claim {
     let positions: BTreeMap<Head, usize> = results
         .heads
         .iter()
-        .filter_map(|&h| reachable(results, h).map(|r| (h, r.len())))
+        .filter_map(|&h| results.reachable(h).map(|r| (h, r.len())))
         .collect();
     if positions.len() < 2 {
         return claim(id, text, Outcome::NotMeasurable, "needs two heads".into());

@@ -5,7 +5,9 @@ use std::fmt::Write;
 use super::table2::{COLUMNS, head_letter};
 use super::{GridResults, ReportDocument};
 
-fn opt(x: Option<f64>, digits: usize) -> String {
+/// `x` with `digits` decimals, "–" where there is none (every report page writes missing
+/// values so).
+pub(crate) fn opt(x: Option<f64>, digits: usize) -> String {
     x.map_or("–".into(), |v| format!("{v:.digits$}"))
 }
 

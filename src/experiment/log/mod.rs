@@ -6,7 +6,9 @@
 //!   sent at the start of each sequence. While the head is pushed, a `push` arrow entity shows
 //!   the force (1 cm per N) at the head, deleted when the push ends.
 //! - `/tf` (`foxglove.FrameTransforms`): every body's pose in `world`, once per frame: the
-//!   kinematics of the frame's `qpos` (`mujoco::Data::kinematics`), as `/state` logs it.
+//!   kinematics of the frame's `qpos` as `/state` logs it (computed by `mj_forward` of the
+//!   frame's state in a second data; `mujoco::Data::kinematics` of that `qpos` gives the same
+//!   bits).
 //! - `/robot` (JSON, flat numeric fields for the Plot panel): simulator time, motor angles and
 //!   targets, active primitive, sequence and episode ids, reward.
 //! - `/state` (JSON): per frame qpos, qvel, act, the servo targets and setpoints (exact) and the
@@ -100,8 +102,8 @@ pub enum LogError {
     Encode(String),
     #[error("{0}")]
     Usage(&'static str),
-    #[error("the logged poses' kinematics: {0}")]
-    Kinematics(crate::mujoco::Error),
+    #[error("the logged frame's forward pass: {0}")]
+    Forward(crate::mujoco::Error),
 }
 
 /// The numbers of one frame besides the robot's own state.
@@ -193,8 +195,9 @@ pub struct CellLog {
     /// Model the last scene was sent for (pointer identity), and its body names.
     scene_model: Option<usize>,
     body_names: Vec<String>,
-    /// A data of that model in which each frame's poses are computed from its `qpos` (the
-    /// simulation's own data holds the poses from before its last step).
+    /// A data of that model into which each frame's state is restored and run forward: its
+    /// poses, contacts and forces (the simulation's own data holds the poses from before its
+    /// last step, and is never touched).
     poses: Option<crate::mujoco::Data>,
     /// The frame's integration state, copied into `poses` (reused, allocation-free).
     state_buffer: crate::mujoco::Snapshot,
@@ -493,6 +496,16 @@ pub fn plate_reach(ground: &crate::robot::Ground, point: [f64; 3]) -> f64 {
     in_plane.x.abs().max(in_plane.y.abs())
 }
 
+/// The half side a plate needs so that every body at `xpos` (the world body first, skipped)
+/// is at least [`GROUND_MARGIN_M`] inside its edge.
+fn plate_need(ground: &crate::robot::Ground, xpos: &[[f64; 3]]) -> f64 {
+    xpos[1..]
+        .iter()
+        .map(|p| plate_reach(ground, *p) + GROUND_MARGIN_M)
+        .filter(|r| r.is_finite())
+        .fold(0.0, f64::max)
+}
+
 /// A geom's or body's name, or its kind and index where it has none.
 fn object_name(model: &RobotModel, kind: ObjType, id: usize, fallback: &str) -> String {
     let name = model.model.name(kind, id);
@@ -531,12 +544,15 @@ fn physics_message(
             })
         })
         .collect();
+    // Bodies without an external force are left out (they add 0 to the sum).
+    let mut applied_force = 0.0;
     let applied: Vec<serde_json::Value> = data
         .xfrc_applied()
         .iter()
         .enumerate()
         .filter(|(_, w)| w.iter().any(|x| *x != 0.0))
         .map(|(b, w)| {
+            applied_force += nalgebra::Vector3::new(w[0], w[1], w[2]).norm();
             serde_json::json!({
                 "body": object_name(model, ObjType::Body, b, "body"),
                 "force": [w[0], w[1], w[2]],
@@ -544,11 +560,6 @@ fn physics_message(
             })
         })
         .collect();
-    let applied_force: f64 = data
-        .xfrc_applied()
-        .iter()
-        .map(|w| nalgebra::Vector3::new(w[0], w[1], w[2]).norm())
-        .sum();
     let mut fields = serde_json::Map::new();
     fields.insert("sequence".into(), sequence.into());
     fields.insert("frame".into(), frame.into());
@@ -719,19 +730,9 @@ impl CellLog {
     }
 
     /// Keeps every body of this frame on the open sequence's plate: when one comes within
-    /// [`GROUND_MARGIN_M`] of its edge, the plate grows (to whole metres) and the ground is
-    /// sent again.
-    fn keep_on_plate(
-        &mut self,
-        model: &RobotModel,
-        xpos: &[[f64; 3]],
-        ns: u64,
-    ) -> Result<(), LogError> {
-        let need = xpos[1..]
-            .iter()
-            .map(|p| plate_reach(&model.ground, *p) + GROUND_MARGIN_M)
-            .filter(|r| r.is_finite())
-            .fold(0.0, f64::max);
+    /// [`GROUND_MARGIN_M`] of its edge (`need`, [`plate_need`]), the plate grows (to whole
+    /// metres) and the ground is sent again.
+    fn keep_on_plate(&mut self, model: &RobotModel, need: f64, ns: u64) -> Result<(), LogError> {
         if need <= self.sequence_ground_m / 2.0 {
             return Ok(());
         }
@@ -866,8 +867,7 @@ impl CellLog {
             .as_ref()
             .is_none_or(|d| !Arc::ptr_eq(d.model(), &model.model))
         {
-            let data =
-                crate::mujoco::Data::new(model.model.clone()).map_err(LogError::Kinematics)?;
+            let data = crate::mujoco::Data::new(model.model.clone()).map_err(LogError::Forward)?;
             self.poses = Some(data);
         }
         let data = robot.data();
@@ -878,8 +878,8 @@ impl CellLog {
         data.snapshot_into(&mut self.state_buffer);
         poses
             .restore(&self.state_buffer)
-            .map_err(LogError::Kinematics)?;
-        poses.forward().map_err(LogError::Kinematics)?;
+            .map_err(LogError::Forward)?;
+        poses.forward().map_err(LogError::Forward)?;
         let stamp = timestamp(ns);
         let transforms = FrameTransforms {
             transforms: (1..model.model.nbody())
@@ -893,10 +893,10 @@ impl CellLog {
                 .collect(),
         };
         let head_at = poses.xipos()[model.body_head];
-        let xpos = poses.xpos().to_vec();
+        let need = plate_need(&model.ground, poses.xpos());
         let physics = physics_message(model, poses, id, self.frame_in_sequence, t);
         self.write_encoded(self.channels.transforms, ns, &transforms)?;
-        self.keep_on_plate(model, &xpos, ns)?;
+        self.keep_on_plate(model, need, ns)?;
         self.scratch = serde_json::to_vec(&physics).expect("JSON serialises");
         self.write(self.channels.physics, ns)?;
 

@@ -4,11 +4,8 @@
 use super::{PhysicsDocument, VariantResult};
 use crate::report::claims::Outcome;
 use crate::report::ensemble::null::EMERGENT;
+use crate::report::markdown::opt;
 use crate::robot::{Head, Posture};
-
-fn f3(x: Option<f64>) -> String {
-    x.map_or("–".to_owned(), |x| format!("{x:.3}"))
-}
 
 /// The whole page.
 pub fn markdown(doc: &PhysicsDocument) -> String {
@@ -39,9 +36,9 @@ fn headline(doc: &PhysicsDocument) -> String {
          the baseline's is {} ({} of 54 ranks equal the paper's; chance 9.0). {valid} of {} \
          variants are valid. The parameters the ranks depend on most: {}.\n",
         doc.headline,
-        f3(doc.best.as_ref().map(|b| b.1)),
+        opt(doc.best.as_ref().map(|b| b.1), 3),
         doc.best.as_ref().map_or("none", |b| b.0.as_str()),
-        f3(doc.baseline.mean_rho_vs_paper),
+        opt(doc.baseline.mean_rho_vs_paper, 3),
         doc.baseline.equal_ranks,
         doc.variants.len(),
         if doc.most_influential.is_empty() {
@@ -64,11 +61,11 @@ fn variants(doc: &PhysicsDocument) -> String {
             "| {} | {} | {} | {} | {} | {:.2}{} | {} |\n",
             v.name,
             if v.valid { "yes" } else { "no" },
-            f3(v.mean_rho_vs_paper),
+            opt(v.mean_rho_vs_paper, 3),
             if with_base.is_empty() {
                 "–".to_owned()
             } else {
-                f3(crate::report::ensemble::null::mean_rho(&with_base))
+                opt(crate::report::ensemble::null::mean_rho(&with_base), 3)
             },
             v.equal_ranks,
             v.gait_body_lengths_per_s,
@@ -94,9 +91,9 @@ fn columns(doc: &PhysicsDocument) -> String {
             .collect();
         out.push_str(&format!(
             "| {column} | {} | {} | {} | {} |\n",
-            f3(doc.kendall_w[column]),
+            opt(doc.kendall_w[column], 3),
             doc.column_verdicts[column],
-            f3(doc.share_agreeing[column]),
+            opt(doc.share_agreeing[column], 3),
             if spanned.is_empty() {
                 "none".to_owned()
             } else {
@@ -116,8 +113,8 @@ fn influence(doc: &PhysicsDocument) -> String {
          ---|\n",
     );
     let level = |x: Option<f64>, valid: bool| match x {
-        Some(_) if !valid => format!("{} (invalid)", f3(x)),
-        _ => f3(x),
+        Some(_) if !valid => format!("{} (invalid)", opt(x, 3)),
+        _ => opt(x, 3),
     };
     for i in &doc.influence {
         out.push_str(&format!(

@@ -217,7 +217,7 @@ impl Plot for HeatMap<'_> {
                 let x = j as f64;
                 let fill = v.map_or(NO_VALUE, heat);
                 let cell = Rectangle::new([(x, y), (x + 1.0, y + 1.0)], fill.filled());
-                let text = v.map_or("–".to_owned(), |v| format!("{v:.2}"));
+                let text = crate::report::markdown::opt(*v, 2);
                 let value = EmptyElement::at((x + 0.5, y + 0.5))
                     + Text::new(text, (0, 0), label_font(HPos::Center, 11));
                 t!(chart.draw_series([cell]));

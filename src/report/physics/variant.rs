@@ -98,15 +98,16 @@ pub fn variant(name: &str, dir: &Path) -> Result<VariantResult, ReportError> {
         .collect();
     let ours = table2_vocabularies(&data, &invalid).map_err(|why| read_error(dir, why))?;
     let (table2, columns, rho_vs_paper, equal_ranks) = ranks(&ours);
+    let facts = GridFacts::from_compact(
+        &loaded.axes,
+        &loaded.definitions,
+        &loaded.experiment.config_hash,
+        loaded.lines(),
+    );
+    // The initial positions of a (head, flat ground) are the same for every vocabulary.
     let classes: BTreeMap<Head, Vec<Posture>> = Head::ALL
         .iter()
-        .map(|&h| {
-            let reached = ours[0]
-                .head(h)
-                .map(|d| d.solutions.keys().copied().collect())
-                .unwrap_or_default();
-            (h, reached)
-        })
+        .map(|&h| (h, facts.reachable(h).into_iter().flatten().collect()))
         .collect();
     invalid.extend(missing_classes(&classes));
     let physics = VariantPhysics::of(&data.experiment.config).map_err(|e| read_error(dir, e))?;
@@ -123,12 +124,6 @@ pub fn variant(name: &str, dir: &Path) -> Result<VariantResult, ReportError> {
         .map(|&h| Ok((h, physics.knockdowns(h)?)))
         .collect::<Result<_, String>>()
         .map_err(|e| read_error(dir, e))?;
-    let facts = GridFacts::from_compact(
-        &loaded.axes,
-        &loaded.definitions,
-        &loaded.experiment.config_hash,
-        loaded.lines(),
-    );
     let claims = claims::check(&facts, &crate::report::table2::table2(&facts))
         .into_iter()
         .map(|c| (c.id, c.outcome))
@@ -250,7 +245,8 @@ fn parameter_and_level(name: &str) -> (Option<String>, Option<String>) {
 
 /// What the simulations of a variant need of its experiment's canonical configuration.
 struct VariantPhysics {
-    overrides: PhysicsOverrides,
+    /// Each head's model on flat ground, compiled once for the gait and the knockdowns.
+    models: BTreeMap<Head, Arc<RobotModel>>,
     servo: ServoParams,
     gait: GaitParams,
     knockdown: KnockdownParams,
@@ -281,12 +277,21 @@ impl VariantPhysics {
                 .cloned()
                 .ok_or(format!("no {key} in experiment.json"))
         };
+        let overrides = PhysicsOverrides {
+            timestep: physics.get("timestep").and_then(|t| t.as_f64()),
+            body,
+            ..PhysicsOverrides::default()
+        };
+        let models = Head::ALL
+            .iter()
+            .map(|&head| {
+                let model = RobotModel::load(&MjcfSource::builtin(), head, Ground::FLAT, overrides)
+                    .map_err(|e| e.to_string())?;
+                Ok((head, Arc::new(model)))
+            })
+            .collect::<Result<_, String>>()?;
         Ok(VariantPhysics {
-            overrides: PhysicsOverrides {
-                timestep: physics.get("timestep").and_then(|t| t.as_f64()),
-                body,
-                ..PhysicsOverrides::default()
-            },
+            models,
             servo: serde_json::from_value(field("servo")?).map_err(|e| format!("servo: {e}"))?,
             gait: serde_json::from_value(field("gait")?).map_err(|e| format!("gait: {e}"))?,
             knockdown: serde_json::from_value(field("knockdown")?)
@@ -297,17 +302,11 @@ impl VariantPhysics {
         })
     }
 
-    fn model(&self, head: Head) -> Result<Arc<RobotModel>, String> {
-        RobotModel::load(&MjcfSource::builtin(), head, Ground::FLAT, self.overrides)
-            .map(Arc::new)
-            .map_err(|e| e.to_string())
-    }
-
     /// The gait's speed (body lengths/s) and whether it fell: the original head on flat
     /// ground, as `runner gait` measures it.
     fn gait(&self) -> Result<(f64, bool), String> {
-        let mut robot =
-            Robot::new(self.model(Head::Original)?, self.servo).map_err(|e| e.to_string())?;
+        let mut robot = Robot::new(self.models[&Head::Original].clone(), self.servo)
+            .map_err(|e| e.to_string())?;
         let report = run_gait(&mut robot, &self.gait, GAIT_SECONDS).map_err(|e| e.to_string())?;
         Ok((report.body_lengths_per_s, report.fell))
     }
@@ -317,7 +316,7 @@ impl VariantPhysics {
     fn knockdowns(&self, head: Head) -> Result<KnockdownShares, String> {
         let seed = initial_seed(self.seed, head, Ground::FLAT);
         let h = knockdown::histogram(
-            &self.model(head)?,
+            &self.models[&head],
             self.servo,
             &self.gait,
             &self.knockdown,
